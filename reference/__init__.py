@@ -1,0 +1,1 @@
+"""xol: the reference core."""
