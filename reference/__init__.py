@@ -1,1 +1,56 @@
-"""xol: the reference core."""
+"""xol: the reference implementation of Exploitation-oriented Learning.
+
+The reference core: rules and episodes, detours and rationality, penalty
+judgment (PRJ and PRJ[episode]), the penalty level and its gamma cut,
+action selection and Profit Sharing credit, each in its own module and each
+written against a clause of ``spec/core.md``.  Every efficient function has
+a literal *spec form* beside it (``*_spec``), collected in
+:mod:`xol.spec_forms`.
+
+Paper: K. Miyazaki, T. Namatame and H. Kobayashi, "Proposal and Evaluation
+of the Improved Penalty Avoiding Rational Policy Making Algorithm".
+"""
+
+from .detours import detour_free_path, detours
+from .errors import ConfigError, ObservationError, ProtocolError, SpecError
+from .penalty_level import check_gamma, is_penalty_rule, np_increments, penalty_level
+from .prj import Judgment, prj
+from .prj_episode import episode_transitions, prj_episode
+from .profit_sharing import ps_credits, rational_ratio, reinforce, satisfies_rationality
+from .rationality import Classification, classify, rational_rules, rule_class
+from .rules import check_episode, check_rule
+from .selection import least, penalty_avoiding_policy, roulette, sample, uniform
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "SpecError",
+    "ConfigError",
+    "ObservationError",
+    "ProtocolError",
+    "check_rule",
+    "check_episode",
+    "detour_free_path",
+    "detours",
+    "rational_rules",
+    "classify",
+    "Classification",
+    "rule_class",
+    "prj",
+    "Judgment",
+    "prj_episode",
+    "episode_transitions",
+    "penalty_level",
+    "is_penalty_rule",
+    "check_gamma",
+    "np_increments",
+    "ps_credits",
+    "satisfies_rationality",
+    "rational_ratio",
+    "reinforce",
+    "roulette",
+    "uniform",
+    "least",
+    "penalty_avoiding_policy",
+    "sample",
+]

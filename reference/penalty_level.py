@@ -1,0 +1,113 @@
+"""The penalty level of a rule and the gamma cut.
+
+``PL(r) = Np(r) / N(r)``, where ``N`` counts how often ``r`` was selected and
+``Np`` how often it was judged a penalty rule; ``r`` is a penalty rule iff
+``PL(r) > gamma``.  Paper §3.2 Eq. (1) and §3.3; spec ``spec/core.md``
+section *Penalty level* (PL-*), interpretation I-5.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections import Counter
+from collections.abc import Iterable, Sequence
+
+from .errors import SpecError
+from .rules import Rule
+
+__all__ = [
+    "penalty_level",
+    "is_penalty_rule",
+    "check_gamma",
+    "np_increments",
+    "NP_COUNTING",
+    "penalty_level_spec",
+]
+
+#: The two ways of growing Np when PRJ[episode] judges a rule (PL-6, PL-7).
+NP_COUNTING = ("selections", "once")
+
+
+def _count(value: object, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise SpecError("PL-2", f"{name} must be a whole number", value)
+    if value < 0:
+        raise SpecError("PL-2", f"{name} must not be negative", value)
+    return int(value)
+
+
+def penalty_level(n_penalty: int, n_selected: int) -> float:
+    """``Np / N``, and 0 for a rule never selected (PL-1, PL-2).
+
+    Parameters
+    ----------
+    n_penalty : int
+        ``Np``: times the rule was judged a penalty rule (counted as PL-6 says).
+    n_selected : int
+        ``N``: times the rule was selected.
+
+    Returns
+    -------
+    float
+        In [0, 1].
+
+    Raises
+    ------
+    SpecError
+        PL-2 if a count is negative or not whole, or ``Np > N``.
+
+    Examples
+    --------
+    >>> penalty_level(3, 4), penalty_level(0, 0)
+    (0.75, 0.0)
+    """
+    np_ = _count(n_penalty, "Np")
+    n = _count(n_selected, "N")
+    if np_ > n:
+        raise SpecError("PL-2", "Np must not exceed N", (np_, n))
+    return 0.0 if n == 0 else np_ / n
+
+
+def check_gamma(gamma: float) -> float:
+    """Return ``gamma`` as a float if it lies in [0, 1] (PL-4)."""
+    if isinstance(gamma, bool) or not isinstance(gamma, numbers.Real):
+        raise SpecError("PL-4", "gamma must be a real number", gamma)
+    g = float(gamma)
+    if not (math.isfinite(g) and 0.0 <= g <= 1.0):
+        raise SpecError("PL-4", "gamma must lie in [0, 1]", gamma)
+    return g
+
+
+def is_penalty_rule(level: float, gamma: float) -> bool:
+    """The gamma cut: a penalty rule iff ``PL > gamma``, strictly (PL-3).
+
+    >>> is_penalty_rule(0.8, 0.8), is_penalty_rule(0.81, 0.8)
+    (False, True)
+    """
+    return float(level) > check_gamma(gamma)
+
+
+def np_increments(episode: Sequence[Rule], judged: Iterable[Rule], counting: str = "selections") -> Counter:
+    """How much ``Np`` grows for each judged rule of an episode (PL-6, PL-7).
+
+    With ``counting="selections"`` (the default) a judged rule's ``Np`` grows
+    by the number of times it was selected in the episode, which keeps
+    ``Np <= N``; with ``"once"`` it grows by one.
+    """
+    if counting not in NP_COUNTING:
+        raise SpecError("PL-7", f"counting must be one of {NP_COUNTING}", counting)
+    judged = set(judged)
+    selected = Counter(r for r in episode if r in judged)
+    if counting == "once":
+        return Counter({r: 1 for r in selected})
+    return selected
+
+
+def penalty_level_spec(n_penalty: int, n_selected: int) -> float:
+    """Spec form of :func:`penalty_level`: Eq. (1) with PL-1's zero case."""
+    if not (0 <= n_penalty <= n_selected):
+        raise SpecError("PL-2", "need 0 <= Np <= N", (n_penalty, n_selected))
+    if n_selected == 0:
+        return 0.0
+    return n_penalty / n_selected

@@ -1,0 +1,159 @@
+"""Profit Sharing credit: the reinforcement function and its rationality condition.
+
+When an episode of length W ends in a reward R, the rule ``k`` steps before
+the end is reinforced by ``f_k = R * ratio**k``.  The credits are *rational*
+(every rational rule ends up preferred to every irrational one) when
+``L * sum_{j>=i} f_j < f_{i-1}`` for every ``i``, which holds for
+``ratio <= 1/(L+1)``.  Paper §1 and §2.2 (the rationality theorem of PS,
+Miyazaki et al. 1994); spec ``spec/core.md`` section *Profit Sharing*
+(PS-*), interpretation I-6.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Mapping, Sequence
+from fractions import Fraction
+
+from .errors import SpecError
+from .rules import Rule, check_episode
+
+__all__ = [
+    "ps_credits",
+    "satisfies_rationality",
+    "rational_ratio",
+    "reinforce",
+    "ps_credits_spec",
+    "satisfies_rationality_spec",
+]
+
+
+def _finite(value: object, clause: str, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise SpecError(clause, f"{name} must be a real number", value)
+    v = float(value)
+    if not math.isfinite(v):
+        raise SpecError(clause, f"{name} must be finite", value)
+    return v
+
+
+def _check(length: int, reward: float, ratio: float) -> tuple[int, float, float]:
+    if isinstance(length, bool) or not isinstance(length, numbers.Integral):
+        raise SpecError("PS-1", "the episode length must be a whole number", length)
+    if length < 1:
+        raise SpecError("EPI-2", "an episode must not be empty, so its length must be >= 1", length)
+    r = _finite(reward, "PS-2", "the reward")
+    if r <= 0:
+        raise SpecError("PS-2", "the reward must be positive", reward)
+    q = _finite(ratio, "PS-2", "the ratio")
+    if not 0.0 < q <= 1.0:
+        raise SpecError("PS-2", "the ratio must lie in (0, 1]", ratio)
+    return int(length), r, q
+
+
+def ps_credits(length: int, reward: float, ratio: float) -> list[float]:
+    """Geometric credits for an episode of ``length`` rules (PS-1, PS-2).
+
+    Parameters
+    ----------
+    length : int
+        Number of rules in the episode, at least 1.
+    reward : float
+        The reward ``R`` (finite, positive): the last rule's credit.
+    ratio : float
+        The common ratio, in (0, 1].
+
+    Returns
+    -------
+    list of float
+        Index 0 is the episode's first rule; entry ``i`` is
+        ``reward * ratio ** (length - 1 - i)``.
+
+    Examples
+    --------
+    >>> ps_credits(3, 1.0, 0.5)
+    [0.25, 0.5, 1.0]
+    """
+    n, r, q = _check(length, reward, ratio)
+    # The closed form is canonical (vectors and other implementations use it).
+    return [r * q ** (n - 1 - i) for i in range(n)]
+
+
+def satisfies_rationality(credits: Sequence[float], n_competing: int) -> bool:
+    """Whether credits meet PS's rationality condition for ``L = n_competing`` (PS-3).
+
+    With ``f`` counted from the end (``f_0`` is the last rule's credit), the
+    condition is ``L * sum_{j>=i} f_j < f_{i-1}`` for ``i = 1 .. W-1``.
+    One backward pass keeps the running suffix sum, in exact rational
+    arithmetic on the given floats (PS-3, interpretation I-6).
+
+    Examples
+    --------
+    >>> satisfies_rationality(ps_credits(5, 1.0, 1 / 3), 2)
+    True
+    >>> satisfies_rationality(ps_credits(5, 1.0, 1 / 2), 2)
+    False
+    """
+    L = _competing(n_competing)
+    # Exact rational arithmetic on the given floats: the answer does not
+    # depend on summation order, so every implementation can agree on it.
+    f = [Fraction(_finite(c, "PS-3", "a credit")) for c in reversed(list(credits))]
+    suffix = Fraction(0)
+    for i in range(len(f) - 1, 0, -1):
+        suffix += f[i]
+        if not L * suffix < f[i - 1]:
+            return False
+    return True
+
+
+def _competing(n_competing: int) -> int:
+    if isinstance(n_competing, bool) or not isinstance(n_competing, numbers.Integral) or n_competing < 0:
+        raise SpecError("PS-3", "L, the number of competing rules, must be a whole number >= 0", n_competing)
+    return int(n_competing)
+
+
+def rational_ratio(n_competing: int) -> float:
+    """The largest ratio the rationality theorem allows, ``1 / (L + 1)`` (PS-4).
+
+    >>> rational_ratio(6)  # L = M - 1 for the soccer task's 7 actions
+    0.14285714285714285
+    """
+    return 1.0 / (_competing(n_competing) + 1)
+
+
+def reinforce(weights: Mapping[Rule, float], episode: Sequence[Rule], reward: float, ratio: float) -> dict:
+    """PS reinforcement: add each position's credit to its rule's weight (PS-5).
+
+    Returns a new dict; a rule that occurs twice is reinforced twice.
+
+    >>> reinforce({}, [("x", "a"), ("y", "b")], 1.0, 0.5)
+    {('x', 'a'): 0.5, ('y', 'b'): 1.0}
+    """
+    rules = check_episode(episode)
+    new = dict(weights)
+    for r, c in zip(rules, ps_credits(len(rules), reward, ratio)):
+        new[r] = new.get(r, 0.0) + c
+    return new
+
+
+# --- spec forms --------------------------------------------------------------
+
+
+def ps_credits_spec(length: int, reward: float, ratio: float) -> list[float]:
+    """Spec form of :func:`ps_credits`: PS-1 as a recurrence, ``f_0 = R``, ``f_k = ratio * f_{k-1}``.
+
+    Agrees with the closed form to within float rounding, not bit for bit.
+    """
+    n, r, q = _check(length, reward, ratio)
+    f = [r]
+    for _ in range(n - 1):
+        f.append(q * f[-1])
+    return list(reversed(f))
+
+
+def satisfies_rationality_spec(credits: Sequence[float], n_competing: int) -> bool:
+    """Spec form of :func:`satisfies_rationality`: PS-3 term by term, O(W^2)."""
+    L = _competing(n_competing)
+    f = [Fraction(c) for c in reversed(list(credits))]
+    return all(L * sum(f[j] for j in range(i, len(f))) < f[i - 1] for i in range(1, len(f)))

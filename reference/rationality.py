@@ -1,0 +1,124 @@
+"""Rational, irrational and unclassified rules.
+
+A rule is *rational* once it lies on the detour-free path of a reward-ended
+episode, *irrational* while it has appeared in reward-ended episodes but only
+ever on their detours, and *unclassified* until it appears in a reward-ended
+episode at all.  Paper §2.1; spec ``spec/core.md`` section *Rationality*
+(RAT-*) and interpretation I-2.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+from .detours import detour_free_path, detour_free_path_spec
+from .rules import Rule, check_episode, check_rule
+
+__all__ = [
+    "Classification",
+    "rational_rules",
+    "classify",
+    "rule_class",
+    "rational_rules_spec",
+    "classify_spec",
+]
+
+
+@dataclass(frozen=True)
+class Classification:
+    """The rules proven rational, and those seen only on detours (RAT-2, RAT-3).
+
+    Attributes
+    ----------
+    rational : frozenset of rules
+        Rules on the detour-free path of at least one reward-ended episode.
+    irrational : frozenset of rules
+        Rules of reward-ended episodes that were never on such a path.
+        Disjoint from ``rational``.
+    """
+
+    rational: frozenset = field(default_factory=frozenset)
+    irrational: frozenset = field(default_factory=frozenset)
+
+    def add(self, episode: Sequence[Rule]) -> "Classification":
+        """Return the classification after one more reward-ended episode (RAT-2)."""
+        rules = check_episode(episode)
+        rational = self.rational | rational_rules(rules)
+        seen = self.rational | self.irrational | frozenset(rules)
+        return Classification(rational=rational, irrational=seen - rational)
+
+
+def rational_rules(episode: Sequence[Rule]) -> frozenset:
+    """The rules at the positions of the episode's detour-free path (RAT-1).
+
+    Examples
+    --------
+    >>> sorted(rational_rules([("x", "b"), ("x", "a"), ("y", "a"), ("z", "a"), ("y", "b")]))
+    [('x', 'a'), ('y', 'b')]
+    """
+    rules = check_episode(episode)
+    return frozenset(rules[p] for p in detour_free_path(rules))
+
+
+def classify(episodes: Iterable[Sequence[Rule]]) -> Classification:
+    """Classify the rules of a sequence of reward-ended episodes (RAT-2..RAT-5).
+
+    Parameters
+    ----------
+    episodes : iterable of episodes
+        Only reward-ended episodes: a penalty-ended episode classifies no rule
+        (RAT-5), so the caller leaves it out.
+
+    Returns
+    -------
+    Classification
+        A rule of these episodes that is not rational is irrational; a rule
+        in none of them is in neither set (unclassified, RAT-4).
+
+    Examples
+    --------
+    The two episodes of Fig. 1: ``za`` turns rational with the second.
+
+    >>> ep1 = [("x", "b"), ("x", "a"), ("y", "a"), ("z", "a"), ("y", "b")]
+    >>> ep2 = [("x", "a"), ("z", "a"), ("y", "b")]
+    >>> c = classify([ep1, ep2])
+    >>> sorted(c.rational), sorted(c.irrational)
+    ([('x', 'a'), ('y', 'b'), ('z', 'a')], [('x', 'b'), ('y', 'a')])
+    """
+    result = Classification()
+    for episode in episodes:
+        result = result.add(episode)
+    return result
+
+
+def rule_class(rule: Rule, classification: Classification) -> str:
+    """``"rational"``, ``"irrational"`` or ``"unclassified"`` (RAT-4)."""
+    check_rule(rule)
+    if rule in classification.rational:
+        return "rational"
+    if rule in classification.irrational:
+        return "irrational"
+    return "unclassified"
+
+
+# --- spec forms --------------------------------------------------------------
+
+
+def rational_rules_spec(episode: Sequence[Rule]) -> frozenset:
+    """Spec form of :func:`rational_rules` (RAT-1), on the spec-form path."""
+    return frozenset(episode[p] for p in detour_free_path_spec(episode))
+
+
+def classify_spec(episodes: Iterable[Sequence[Rule]]) -> Classification:
+    """Spec form of :func:`classify`: RAT-2 and RAT-3 as set comprehensions."""
+    episodes = [check_episode(e) for e in episodes]
+    appeared = {r for e in episodes for r in e}
+    rational = {r for r in appeared if any(r in rational_rules_spec(e) for e in episodes)}
+    irrational = {
+        r
+        for r in appeared
+        if any(r in e for e in episodes)
+        and all(r not in rational_rules_spec(e) for e in episodes)
+    }
+    return Classification(frozenset(rational), frozenset(irrational))

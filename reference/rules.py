@@ -1,0 +1,69 @@
+"""Rules and episodes as plain data, and the checks that guard them.
+
+Glossary: ``s`` state (sensory input), ``a`` action, ``r`` rule ``(s, a)``.
+
+Spec: ``spec/core.md`` sections *Rule* (RULE-*) and *Episode* (EPI-*);
+paper §2.1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Iterable, Sequence
+from typing import Any, TypeAlias
+
+from .errors import SpecError
+
+__all__ = ["Rule", "Episode", "check_rule", "check_episode", "states_of", "check_hashable"]
+
+#: A rule is the pair ``(state, action)`` (RULE-1).
+Rule: TypeAlias = tuple[Hashable, Hashable]
+#: An episode is the sequence of rules in the order they were selected (EPI-1).
+Episode: TypeAlias = Sequence[Rule]
+
+
+def check_hashable(value: Any, clause: str, what: str) -> None:
+    """Raise :class:`SpecError` under ``clause`` unless ``value`` is hashable."""
+    try:
+        hash(value)
+    except TypeError:
+        raise SpecError(clause, f"{what} must be hashable", value) from None
+
+
+def check_rule(rule: Any) -> Rule:
+    """Return ``rule`` if it is a ``(state, action)`` pair of hashables (RULE-1, RULE-2).
+
+    Raises
+    ------
+    SpecError
+        ``RULE-1`` if ``rule`` is not a tuple of length 2, ``RULE-2`` if its
+        state or action is unhashable.
+    """
+    if not isinstance(rule, tuple) or len(rule) != 2:
+        raise SpecError("RULE-1", "a rule must be a (state, action) tuple", rule)
+    check_hashable(rule[0], "RULE-2", "a state")
+    check_hashable(rule[1], "RULE-2", "an action")
+    return rule
+
+
+def check_episode(episode: Iterable[Any]) -> tuple[Rule, ...]:
+    """Return the episode as a tuple of checked rules (EPI-1, EPI-2).
+
+    Raises
+    ------
+    SpecError
+        ``EPI-2`` if the episode is empty (or not a sequence), and the rule
+        clauses for a malformed rule.
+    """
+    if isinstance(episode, (str, bytes)) or not isinstance(episode, Iterable):
+        raise SpecError("EPI-1", "an episode must be a sequence of rules", episode)
+    rules = tuple(episode)
+    if not rules:
+        raise SpecError("EPI-2", "an episode must not be empty", list(rules))
+    for rule in rules:
+        check_rule(rule)
+    return rules
+
+
+def states_of(episode: Sequence[Rule]) -> list[Hashable]:
+    """The state of each position of an episode: ``s_i`` of rule ``(s_i, a_i)``."""
+    return [s for s, _ in episode]

@@ -1,0 +1,199 @@
+"""Action selection: roulette over candidates, else the least penalty level.
+
+Improved PARP's candidates at a state are its rational rules that are not
+penalty rules.  If there are any, it selects among them by PS[+] roulette
+(or, as an option, uniformly as RPM does); otherwise it selects the rule of
+least penalty level, ties drawn uniformly.  Paper §3.3; spec
+``spec/core.md`` section *Action selection* (SEL-*).
+
+A *distribution* here is a dict ``{action: probability}`` over the whole
+action set, in the action set's order, zeros included.  Tie-breaking and
+sampling are written down in :func:`sample` and SEL-7.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Collection, Hashable, Mapping, Sequence
+
+import numpy as np
+
+from .errors import SpecError
+
+__all__ = [
+    "roulette",
+    "uniform",
+    "least",
+    "penalty_avoiding_policy",
+    "sample",
+    "check_actions",
+    "penalty_avoiding_policy_spec",
+]
+
+
+def check_actions(actions: Sequence[Hashable]) -> tuple:
+    """Return the action set as a tuple: non-empty, hashable, no duplicates (SEL-1).
+
+    It must be a sequence (list, tuple, range): its order fixes the order of
+    every distribution and of sampling, so a set, whose order can change
+    between processes, is refused.
+    """
+    if isinstance(actions, (str, bytes)) or not isinstance(actions, Sequence):
+        raise SpecError("SEL-1", "the action set must be a sequence (list, tuple or range) of actions", actions)
+    acts = tuple(actions)
+    if not acts:
+        raise SpecError("SEL-1", "the action set must not be empty", list(acts))
+    for a in acts:
+        try:
+            hash(a)
+        except TypeError:
+            raise SpecError("RULE-2", "an action must be hashable", a) from None
+    if len(set(acts)) != len(acts):
+        raise SpecError("SEL-1", "the action set must not contain duplicates", list(acts))
+    return acts
+
+
+def _weight(value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise SpecError("SEL-3", "a weight must be a real number", value)
+    w = float(value)
+    if not math.isfinite(w) or w < 0:
+        raise SpecError("SEL-3", "a weight must be finite and non-negative", value)
+    return w
+
+
+def uniform(actions: Sequence[Hashable]) -> dict:
+    """Probability ``1/len(actions)`` each."""
+    acts = check_actions(actions)
+    p = 1.0 / len(acts)
+    return {a: p for a in acts}
+
+
+def roulette(weights: Mapping[Hashable, float]) -> dict:
+    """Roulette selection: each action with probability ``w / sum(w)`` (SEL-3).
+
+    If every weight is zero the distribution is uniform (SEL-3).
+
+    >>> roulette({"a": 1.0, "b": 3.0})
+    {'a': 0.25, 'b': 0.75}
+    """
+    ws = {a: _weight(w) for a, w in weights.items()}
+    check_actions(list(ws))
+    total = math.fsum(ws.values())
+    if total == 0.0:
+        return uniform(list(ws))
+    return {a: w / total for a, w in ws.items()}
+
+
+def least(values: Mapping[Hashable, float]) -> dict:
+    """Uniform over the actions of least value, by exact comparison (SEL-5).
+
+    >>> least({"a": 0.5, "b": 0.0, "c": 0.0})
+    {'a': 0.0, 'b': 0.5, 'c': 0.5}
+    """
+    check_actions(list(values))
+    lowest = min(values.values())
+    ties = [a for a, v in values.items() if v == lowest]
+    p = 1.0 / len(ties)
+    return {a: (p if a in ties else 0.0) for a in values}
+
+
+def penalty_avoiding_policy(
+    actions: Sequence[Hashable],
+    rational: Collection[Hashable],
+    penalty: Collection[Hashable],
+    weights: Mapping[Hashable, float],
+    levels: Mapping[Hashable, float],
+    *,
+    mode: str = "ps",
+) -> dict:
+    """Improved PARP's distribution over the actions at one state (SEL-1..SEL-6).
+
+    Parameters
+    ----------
+    actions : sequence
+        The whole action set, in its fixed order.
+    rational : collection
+        Actions whose rule at this state is rational.
+    penalty : collection
+        Actions whose rule at this state is a penalty rule (PL > gamma).
+    weights : mapping
+        PS[+] weight of each action's rule; missing means 0.
+    levels : mapping
+        Penalty level of each action's rule; missing means 0 (never
+        selected, PL-1).
+    mode : {"ps", "rpm"}
+        ``"ps"``: roulette over the candidates' weights; ``"rpm"``: uniform
+        over the candidates (SEL-4).
+
+    Returns
+    -------
+    dict
+        ``{action: probability}`` over ``actions``, zeros included.
+
+    Examples
+    --------
+    ``b`` is rational but a penalty rule, so ``a`` is the only candidate:
+
+    >>> penalty_avoiding_policy(["a", "b", "c"], {"a", "b"}, {"b"}, {"a": 2.0, "b": 5.0}, {})
+    {'a': 1.0, 'b': 0.0, 'c': 0.0}
+
+    No candidate at all: the least penalty level wins, and ``c`` was never
+    selected, so its level is 0:
+
+    >>> penalty_avoiding_policy(["a", "b", "c"], {"b"}, {"b"}, {}, {"a": 0.5, "b": 0.9})
+    {'a': 0.0, 'b': 0.0, 'c': 1.0}
+    """
+    acts = check_actions(actions)
+    if mode not in ("ps", "rpm"):
+        raise SpecError("SEL-4", "mode must be 'ps' or 'rpm'", mode)
+    candidates = [a for a in acts if a in rational and a not in penalty]  # SEL-2
+    if candidates:
+        if mode == "rpm":
+            chosen = uniform(candidates)
+        else:
+            chosen = roulette({a: weights.get(a, 0.0) for a in candidates})  # SEL-3
+    else:
+        chosen = least({a: float(levels.get(a, 0.0)) for a in acts})  # SEL-5
+    return {a: chosen.get(a, 0.0) for a in acts}
+
+
+def sample(distribution: Mapping[Hashable, float], rng: np.random.Generator) -> Hashable:
+    """Draw one action: a single ``u = rng.random()``, walked in dict order (SEL-7).
+
+    The action returned is the first whose cumulative probability exceeds
+    ``u``, skipping zero-probability actions; if rounding leaves ``u`` past the
+    end, the last action of positive probability is returned.
+    """
+    if not isinstance(rng, np.random.Generator):
+        raise SpecError("SEL-7", "randomness must come from a numpy.random.Generator", rng)
+    u = rng.random()
+    cumulative = 0.0
+    last = None
+    for a, p in distribution.items():
+        if p <= 0.0:
+            continue
+        cumulative += p
+        last = a
+        if u < cumulative:
+            return a
+    if last is None:
+        raise SpecError("SEL-7", "a distribution needs an action of positive probability", dict(distribution))
+    return last
+
+
+def penalty_avoiding_policy_spec(actions, rational, penalty, weights, levels, *, mode="ps") -> dict:
+    """Spec form of :func:`penalty_avoiding_policy`, written from SEL-2..SEL-5."""
+    acts = list(actions)
+    cand = {a for a in acts if a in rational and a not in penalty}
+    if cand:
+        if mode == "rpm":
+            return {a: (1 / len(cand) if a in cand else 0.0) for a in acts}
+        total = sum(weights.get(a, 0.0) for a in cand)
+        if total == 0:
+            return {a: (1 / len(cand) if a in cand else 0.0) for a in acts}
+        return {a: (weights.get(a, 0.0) / total if a in cand else 0.0) for a in acts}
+    pl = {a: levels.get(a, 0.0) for a in acts}
+    best = {a for a in acts if all(pl[a] <= pl[b] for b in acts)}
+    return {a: (1 / len(best) if a in best else 0.0) for a in acts}
