@@ -1,6 +1,6 @@
 """The machine-readable index of the spec's clauses.
 
-Every clause in ``spec/*.md`` is written as a MyST target line ``(ID)=``
+Every clause in ``spec/*.md`` (but README.md, and outside fenced code) is written as a MyST target line ``(ID)=``
 followed by a paragraph that starts ``**ID** (LEVEL).``, where LEVEL is
 MUST, SHOULD or MAY (RFC 2119).  This module parses those files into
 ``reference/clauses.json`` (shipped as ``xol/clauses.json``), which tests and
@@ -36,7 +36,15 @@ def parse(text: str, filename: str) -> list[dict]:
     clauses = []
     section = ""
     i = 0
+    in_code = False
     while i < len(lines):
+        if lines[i].lstrip().startswith("```"):
+            in_code = not in_code
+            i += 1
+            continue
+        if in_code:
+            i += 1
+            continue
         head = _SECTION.match(lines[i])
         if head:
             section = head.group(2)
@@ -66,7 +74,7 @@ def parse(text: str, filename: str) -> list[dict]:
 def build_index(spec_dir: Path = SPEC_DIR) -> dict:
     """Parse every ``*.md`` file of ``spec_dir`` into one index; ids must be unique."""
     clauses: dict[str, dict] = {}
-    for path in sorted(spec_dir.glob("*.md")):
+    for path in sorted(p for p in spec_dir.glob("*.md") if p.name != "README.md"):
         for c in parse(path.read_text(encoding="utf-8"), f"spec/{path.name}"):
             if c["id"] in clauses:
                 raise ValueError(f"clause {c['id']} is defined twice ({clauses[c['id']]['file']}, {c['file']})")
