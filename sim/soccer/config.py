@@ -1,0 +1,245 @@
+"""The one frozen configuration of the soccer pass task (spec/soccer.md, SOC-2).
+
+Every dimension, initial pose and constant of the simulator is a field of
+:class:`SoccerConfig`, in SI units (metres, seconds, kilograms, newtons,
+radians).  Values the paper gives (§4.1) are marked *paper*; the others are
+documented choices, listed with their reasons under "Interpretations" in
+``spec/soccer.md``.
+
+Glossary: ``dt`` physics time step, ``r`` radius, ``θ`` heading (radians,
+counter-clockwise from +x).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from xol.errors import ConfigError
+
+__all__ = [
+    "SoccerConfig",
+    "make_config",
+    "ACTIONS",
+    "STOP",
+    "FORWARD",
+    "TURN_TO_BALL",
+    "TURN_RIGHT",
+    "TURN_LEFT",
+    "DRIBBLE_KICK",
+    "PASS_KICK",
+    "LEARNERS",
+    "OPPONENT",
+]
+
+#: The seven actions of a learner (SOC-6), in the order of their index.
+ACTIONS = ("stop", "forward", "turn_to_ball", "turn_right", "turn_left", "dribble_kick", "pass_kick")
+STOP, FORWARD, TURN_TO_BALL, TURN_RIGHT, TURN_LEFT, DRIBBLE_KICK, PASS_KICK = range(7)
+
+#: Agent names: learner_0 starts with the ball (the passer), learner_1 receives.
+LEARNERS = ("learner_0", "learner_1")
+OPPONENT = "opponent"
+
+Pose = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class SoccerConfig:
+    """All constants of the soccer pass simulator (SOC-2).
+
+    The field is the rectangle ``|x| <= field_length/2, |y| <= field_width/2``
+    inside the walls, centred on the origin.  Construct through
+    :func:`make_config` to get :class:`~xol.errors.ConfigError` for unknown
+    keys; direct construction validates values the same way.
+
+    Raises
+    ------
+    ConfigError
+        ``SOC-2`` if a size, mass, speed, force or time step is not positive,
+        a noise bound or tolerance is negative, ``decision_period`` is not a
+        positive integer, or ``timeout`` is not a whole number of steps;
+        ``SOC-3`` if an initial pose lies outside the field or overlaps
+        another body.
+    """
+
+    # --- time (SOC-1) ---------------------------------------------------
+    #: Physics time step and sensing period, 3 ms (*paper* §4.1).
+    dt: float = 0.003
+    #: Physics steps per learner decision; 1 is the paper's setting.
+    decision_period: int = 1
+    #: Trial length before TimeOut, 12 000 ms (*paper* §4.1).
+    timeout: float = 12.0
+
+    # --- field ------------------------------------------------------------
+    field_length: float = 3.0
+    field_width: float = 2.0
+    #: Thickness of the four walls (they lie outside the field rectangle).
+    wall_thickness: float = 0.05
+
+    # --- robots (round, Small Size League size) -----------------------
+    #: SSL robots fit in a 180 mm diameter cylinder.
+    robot_radius: float = 0.09
+    robot_mass: float = 2.0
+    #: Force limit of the drive joint: 2 kg at 5 m/s^2.
+    drive_max_force: float = 10.0
+    #: Speed commanded by the ``forward`` action.
+    forward_speed: float = 0.5
+    #: Heading change of one turn action, 5 degrees (*paper* §4.1).
+    turn_angle: float = math.radians(5.0)
+    #: Top speed of the opponent, slower than the learners (see spec).
+    opponent_speed: float = 0.3
+    #: Gain (1/s) of the opponent's approach: speed = min(top, gain * distance).
+    opponent_gain: float = 5.0
+
+    # --- ball ---------------------------------------------------------------
+    #: Golf ball: 42.7 mm diameter, 46 g (SSL ball).
+    ball_radius: float = 0.0215
+    ball_mass: float = 0.046
+    #: Rolling-resistance coefficient: deceleration = coefficient * gravity.
+    rolling_friction: float = 0.05
+    gravity: float = 9.81
+    ball_elasticity: float = 0.6
+    robot_elasticity: float = 0.3
+    wall_elasticity: float = 0.7
+    #: Coulomb friction between shapes (robot-ball, robot-wall, ...).
+    contact_friction: float = 0.2
+
+    # --- kicks (SOC-7) ------------------------------------------------------
+    #: Ball speed after a dribble kick.
+    dribble_speed: float = 0.5
+    #: Ball speed after a pass kick.
+    pass_speed: float = 2.5
+    #: Largest gap between robot and ball surfaces at which a kick connects.
+    kick_reach: float = 0.01
+    #: Largest bearing of the ball from the heading at which a kick connects.
+    kick_half_angle: float = math.radians(30.0)
+
+    # --- outcomes (SOC-11) --------------------------------------------------
+    #: The ball has "reached" a robot when the gap between their surfaces is
+    #: at most this (contacts overlap by up to ``collision_slop``).
+    contact_tolerance: float = 0.002
+    #: Learners must be farther apart than this at a reception, 40 cm (*paper*).
+    min_pass_distance: float = 0.40
+
+    # --- noise (SOC-8), uniform in [-bound, +bound] --------------------------
+    #: Movement noise per velocity component, 1/10 mm/s (*paper* §4.1).
+    move_noise: float = 1e-4
+    #: Turn and kick angle noise, 1/100 degree (*paper* §4.1).
+    angle_noise: float = math.radians(0.01)
+
+    # --- observation bins (SOC-9) -------------------------------------------
+    #: Distance (m) splitting the "near" and "far" rings for ball and opponent.
+    near_distance: float = 0.5
+    #: Largest |angle| between heading and ball-to-mate direction that counts
+    #: as "aligned" for the destination component.
+    aligned_angle: float = math.radians(5.0)
+
+    # --- initial poses (x, y, θ) as near Fig. 4 as the text allows ----------
+    learner_0_start: Pose = (-0.6, -0.3, 0.0)
+    learner_1_start: Pose = (0.6, 0.0, math.pi)
+    opponent_start: Pose = (0.0, 0.6, -math.pi / 2)
+    #: The ball starts 3 mm in front of learner_0.
+    ball_start: tuple[float, float] = (-0.4855, -0.3)
+
+    # --- solver (SOC-3) -----------------------------------------------------
+    #: Allowed overlap of shapes; pymunk's default 0.1 is sized for pixels.
+    collision_slop: float = 0.0005
+    solver_iterations: int = 10
+
+    # derived, not arguments
+    timeout_steps: int = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        positive = (
+            "dt", "timeout", "field_length", "field_width", "wall_thickness", "robot_radius",
+            "robot_mass", "drive_max_force", "forward_speed", "turn_angle", "opponent_speed",
+            "opponent_gain", "ball_radius", "ball_mass", "rolling_friction", "gravity",
+            "dribble_speed", "pass_speed", "kick_half_angle", "min_pass_distance",
+            "near_distance", "aligned_angle", "collision_slop",
+        )
+        non_negative = (
+            "ball_elasticity", "robot_elasticity", "wall_elasticity", "contact_friction",
+            "kick_reach", "contact_tolerance", "move_noise", "angle_noise",
+        )
+        for name in positive:
+            value = getattr(self, name)
+            if not _is_real(value) or not value > 0:
+                raise ConfigError("SOC-2", f"{name} must be a positive finite number", value)
+        for name in non_negative:
+            value = getattr(self, name)
+            if not _is_real(value) or not value >= 0:
+                raise ConfigError("SOC-2", f"{name} must be a non-negative finite number", value)
+        for name in ("decision_period", "solver_iterations"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ConfigError("SOC-2", f"{name} must be a positive integer", value)
+        steps = self.timeout / self.dt
+        if abs(steps - round(steps)) > 1e-6:
+            raise ConfigError("SOC-2", "timeout must be a whole number of time steps dt", self.timeout)
+        object.__setattr__(self, "timeout_steps", int(round(steps)))
+        self._check_start()
+
+    def _check_start(self) -> None:
+        starts = {
+            "learner_0_start": (self.learner_0_start, 3, self.robot_radius),
+            "learner_1_start": (self.learner_1_start, 3, self.robot_radius),
+            "opponent_start": (self.opponent_start, 3, self.robot_radius),
+            "ball_start": (self.ball_start, 2, self.ball_radius),
+        }
+        for name, (pose, length, r) in starts.items():
+            if not isinstance(pose, tuple) or len(pose) != length or not all(map(_is_real, pose)):
+                raise ConfigError("SOC-3", f"{name} must be a tuple of {length} finite numbers", pose)
+            if abs(pose[0]) > self.field_length / 2 - r or abs(pose[1]) > self.field_width / 2 - r:
+                raise ConfigError("SOC-3", f"{name} lies (partly) outside the field", pose)
+        items = list(starts.items())
+        for i, (name_a, (pa, _, ra)) in enumerate(items):
+            for name_b, (pb, _, rb) in items[i + 1:]:
+                if math.hypot(pa[0] - pb[0], pa[1] - pb[1]) < ra + rb:
+                    raise ConfigError("SOC-3", f"{name_a} overlaps {name_b}", (pa, pb))
+
+    @property
+    def decision_dt(self) -> float:
+        """Seconds between two decisions of the learners."""
+        return self.dt * self.decision_period
+
+
+def _is_real(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+_FIELDS = frozenset(f.name for f in dataclasses.fields(SoccerConfig) if f.init)
+
+
+def make_config(config: SoccerConfig | None = None, /, **overrides: Any) -> SoccerConfig:
+    """Return a :class:`SoccerConfig` with ``overrides`` applied (SOC-2).
+
+    Parameters
+    ----------
+    config : SoccerConfig, optional
+        The base; the defaults if omitted.
+    **overrides
+        Field names and values.
+
+    Raises
+    ------
+    ConfigError
+        ``SOC-2`` for a key that is not a field, or any value check of
+        :class:`SoccerConfig`.
+
+    Examples
+    --------
+    >>> make_config(decision_period=10).decision_dt
+    0.03
+    >>> make_config(dtt=0.1)
+    Traceback (most recent call last):
+    ...
+    xol.errors.ConfigError: [SOC-2] unknown config key; got 'dtt'
+    """
+    for key in overrides:
+        if key not in _FIELDS:
+            raise ConfigError("SOC-2", "unknown config key", key)
+    if config is None:
+        return SoccerConfig(**overrides)
+    return dataclasses.replace(config, **overrides)

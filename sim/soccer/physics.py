@@ -1,0 +1,159 @@
+"""The pymunk world of one trial: a walled field, three round robots and a ball (SOC-3, SOC-4, SOC-7).
+
+No Python runs inside ``Space.step``: both the robots' drive and the ball's
+rolling friction are force-limited pymunk joints (the "top-down friction"
+idiom of pymunk's tank demo), so the solver applies them in C.
+
+- A robot is a dynamic disc of infinite moment of inertia (contacts do not
+  spin it).  It translates by a :class:`pymunk.PivotJoint` to a kinematic
+  *control body* whose velocity is the commanded one; the joint has
+  ``max_bias = 0`` (no position correction) and ``max_force =
+  drive_max_force``, so the robot is pulled toward the commanded velocity by
+  at most that force and is stopped by walls and other robots like any body.
+- Its heading is set directly by a turn: turning a disc moves no geometry,
+  so it cannot push anything through a wall.
+- The ball has a :class:`pymunk.PivotJoint` to the static body with
+  ``max_bias = 0`` and ``max_force = rolling_friction * ball_mass *
+  gravity``: a constant deceleration ``rolling_friction * gravity`` until it
+  stops, which is Coulomb rolling resistance.
+
+The world is built anew for every trial (SOC-3): pymunk keeps a contact cache
+in a space, and a reused space does not replay a trial bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pymunk
+
+from .config import SoccerConfig
+from .geometry import Poses, ball_at_feet
+
+__all__ = ["World"]
+
+
+class World:
+    """The bodies and the space of one trial.
+
+    Parameters
+    ----------
+    config : SoccerConfig
+    poses : Poses
+        Initial poses; the ball starts at rest.
+
+    Attributes
+    ----------
+    space : pymunk.Space
+    robots : list of pymunk.Body
+        ``[learner_0, learner_1, opponent]``.
+    ball : pymunk.Body
+    """
+
+    def __init__(self, config: SoccerConfig, poses: Poses) -> None:
+        self.config = config
+        space = pymunk.Space()
+        space.solver_mode = pymunk.SolverMode.BASELINE  # explicit: a later default may differ
+        space.iterations = config.solver_iterations
+        space.collision_slop = config.collision_slop
+        space.gravity = (0.0, 0.0)
+        space.damping = 1.0
+        self.space = space
+        self._add_walls()
+        self.robots: list[pymunk.Body] = []
+        self.controls: list[pymunk.Body] = []
+        for x, y, theta in poses[:3]:
+            self._add_robot(x, y, theta)
+        self.ball = self._add_ball(*poses.ball)
+        #: commanded drive velocities (without noise), one per robot
+        self.commands = [(0.0, 0.0)] * 3
+
+    # --- construction ---------------------------------------------------------
+    def _add_walls(self) -> None:
+        cfg = self.config
+        h = cfg.wall_thickness / 2
+        # the wall centre lines lie h outside the field; extending them by the
+        # full thickness closes the corners
+        X, Y = cfg.field_length / 2 + h, cfg.field_width / 2 + h
+        X2, Y2 = X + h, Y + h
+        static = self.space.static_body
+        for a, b in (((-X2, -Y), (X2, -Y)), ((-X2, Y), (X2, Y)), ((-X, -Y2), (-X, Y2)), ((X, -Y2), (X, Y2))):
+            wall = pymunk.Segment(static, a, b, h)
+            wall.elasticity = cfg.wall_elasticity
+            wall.friction = cfg.contact_friction
+            self.space.add(wall)
+
+    def _add_robot(self, x: float, y: float, theta: float) -> None:
+        cfg = self.config
+        body = pymunk.Body(cfg.robot_mass, math.inf)
+        body.position = (x, y)
+        body.angle = theta
+        shape = pymunk.Circle(body, cfg.robot_radius)
+        shape.elasticity = cfg.robot_elasticity
+        shape.friction = cfg.contact_friction
+        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        control.position = (x, y)
+        drive = pymunk.PivotJoint(control, body, (0.0, 0.0), (0.0, 0.0))
+        drive.max_bias = 0.0
+        drive.max_force = cfg.drive_max_force
+        self.space.add(body, shape, control, drive)
+        self.robots.append(body)
+        self.controls.append(control)
+
+    def _add_ball(self, x: float, y: float) -> pymunk.Body:
+        cfg = self.config
+        body = pymunk.Body(cfg.ball_mass, math.inf)
+        body.position = (x, y)
+        shape = pymunk.Circle(body, cfg.ball_radius)
+        shape.elasticity = cfg.ball_elasticity
+        shape.friction = cfg.contact_friction
+        friction = pymunk.PivotJoint(self.space.static_body, body, (0.0, 0.0), (0.0, 0.0))
+        friction.max_bias = 0.0
+        friction.max_force = cfg.rolling_friction * cfg.ball_mass * cfg.gravity
+        self.space.add(body, shape, friction)
+        return body
+
+    # --- commands ---------------------------------------------------------------
+    def drive(self, robot: int, vx: float, vy: float) -> None:
+        """Command robot ``robot`` to move at ``(vx, vy)``, force-limited (SOC-4)."""
+        self.commands[robot] = (vx, vy)
+
+    def turn(self, robot: int, angle: float) -> None:
+        """Turn robot ``robot`` by ``angle`` radians (SOC-4)."""
+        self.robots[robot].angle += angle
+
+    def kick(self, robot: int, speed: float, angle_noise: float) -> bool:
+        """Kick the ball along the heading (plus ``angle_noise``) at ``speed`` if at feet (SOC-7).
+
+        Returns whether the kick connected.  A connecting kick sets the ball's
+        velocity, so repeated kicks do not add up.
+        """
+        body = self.robots[robot]
+        pose = (body.position.x, body.position.y, body.angle)
+        if not ball_at_feet(pose, tuple(self.ball.position), self.config):
+            return False
+        direction = body.angle + angle_noise
+        self.ball.velocity = (speed * math.cos(direction), speed * math.sin(direction))
+        return True
+
+    def step(self, noise: list[float]) -> None:
+        """Advance one time step ``dt`` with movement noise (SOC-1, SOC-8).
+
+        Parameters
+        ----------
+        noise : list of float
+            Eight velocity perturbations in m/s: ``(vx, vy)`` for each robot's
+            drive, then for the ball.
+        """
+        for control, (vx, vy), i in zip(self.controls, self.commands, (0, 2, 4)):
+            control.velocity = (vx + noise[i], vy + noise[i + 1])
+        v = self.ball.velocity
+        self.ball.velocity = (v.x + noise[6], v.y + noise[7])
+        self.space.step(self.config.dt)
+
+    # --- state ------------------------------------------------------------------
+    def poses(self) -> Poses:
+        """The true poses of the four bodies now (SOC-10)."""
+        (a, b, c), ball = self.robots, self.ball.position
+        pa, pb, pc = a.position, b.position, c.position
+        return Poses((pa.x, pa.y, a.angle), (pb.x, pb.y, b.angle), (pc.x, pc.y, c.angle), (ball.x, ball.y))
