@@ -1,0 +1,98 @@
+"""Top views of the field like the paper's Fig. 4, and animated GIFs of trials (SOC-15).
+
+Colours follow Table 2 of the paper (green field, white walls, black robots,
+orange ball) and the robot markers Table 1: ``learner_0`` yellow and light
+green, ``learner_1`` yellow and cyan, the opponent blue and light green.  The
+centre marker is drawn at the robot's centre and the outside marker toward
+its heading, as Fig. 14 measures orientation.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+from PIL import Image, ImageDraw
+
+from .config import SoccerConfig
+from .geometry import Poses
+from .trial import TrialResult, run_trial
+
+if TYPE_CHECKING:
+    from .env import SoccerPassEnv
+
+__all__ = ["render_top_view", "write_gif", "write_trial_gif"]
+
+FIELD, WALL, ROBOT, BALL = (25, 88, 52), (255, 255, 255), (10, 10, 10), (230, 120, 40)
+YELLOW, BLUE, LIGHT_GREEN, CYAN = (240, 220, 60), (60, 70, 220), (110, 220, 120), (120, 220, 230)
+MARKERS = ((YELLOW, LIGHT_GREEN), (YELLOW, CYAN), (BLUE, LIGHT_GREEN))
+
+
+def render_top_view(poses: Poses, config: SoccerConfig, scale: float = 160.0) -> np.ndarray:
+    """Draw the field seen from above as an ``(H, W, 3)`` uint8 array (SOC-15).
+
+    Parameters
+    ----------
+    poses : Poses
+    config : SoccerConfig
+    scale : float
+        Pixels per metre.
+    """
+    w = config.wall_thickness
+    width = round((config.field_length + 2 * w) * scale)
+    height = round((config.field_width + 2 * w) * scale)
+    image = Image.new("RGB", (width, height), WALL)
+    draw = ImageDraw.Draw(image)
+
+    def px(x: float, y: float) -> tuple[float, float]:  # field metres -> pixels, y up
+        return ((x + config.field_length / 2 + w) * scale, (config.field_width / 2 + w - y) * scale)
+
+    def disc(x: float, y: float, r: float, colour) -> None:
+        cx, cy = px(x, y)
+        draw.ellipse((cx - r * scale, cy - r * scale, cx + r * scale, cy + r * scale), fill=colour)
+
+    draw.rectangle((*px(-config.field_length / 2, config.field_width / 2), *px(config.field_length / 2, -config.field_width / 2)), fill=FIELD)
+    draw.line((*px(0, config.field_width / 2), *px(0, -config.field_width / 2)), fill=WALL, width=1)
+    r = config.robot_radius
+    for (x, y, theta), (centre, outside) in zip(poses[:3], MARKERS):
+        disc(x, y, r, ROBOT)
+        disc(x, y, 0.25 * r, centre)
+        disc(x + 0.6 * r * math.cos(theta), y + 0.6 * r * math.sin(theta), 0.2 * r, outside)
+    disc(*poses.ball, config.ball_radius, BALL)
+    return np.asarray(image)
+
+
+def write_gif(frames: list[np.ndarray], path: str | Path, fps: float = 30.0) -> None:
+    """Write RGB frames as an animated GIF that loops (SOC-15)."""
+    images = [Image.fromarray(f) for f in frames]
+    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
+
+
+def write_trial_gif(
+    env: SoccerPassEnv,
+    policies: tuple[Callable, Callable],
+    path: str | Path,
+    seed: int | None = None,
+    *,
+    fps: float = 30.0,
+    scale: float = 100.0,
+) -> TrialResult:
+    """Run one trial and write it to ``path`` as a GIF at about real time (SOC-15).
+
+    A frame is drawn every ``1 / fps`` simulated seconds (rounded to whole
+    decisions), plus the last one.
+    """
+    every = max(1, round(1.0 / (fps * env.config.decision_dt)))
+    frames: list[np.ndarray] = []
+    count = [0]
+
+    def grab(e: SoccerPassEnv) -> None:
+        if count[0] % every == 0 or not e.agents:
+            frames.append(render_top_view(e.poses(), e.config, scale))
+        count[0] += 1
+
+    result = run_trial(env, policies, seed, on_step=grab)
+    write_gif(frames, path, fps=1.0 / (every * env.config.decision_dt))
+    return result

@@ -1,0 +1,75 @@
+"""Run one trial of the pass task with a fixed policy per learner (SOC-12).
+
+Used by the CLI, the GIF helper, the benchmark and the tests; the learning
+code of xol drives the env itself.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+
+from .config import LEARNERS
+
+if TYPE_CHECKING:
+    from .env import SoccerPassEnv
+
+__all__ = ["TrialResult", "run_trial"]
+
+Policy = Callable[[int, np.random.Generator], int]
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """How a trial ended.
+
+    Attributes
+    ----------
+    outcome : str
+        One of ``OUTCOMES``.
+    steps : int
+        Physics steps simulated.
+    decisions : int
+        Env steps (decisions of the learners).
+    """
+
+    outcome: str
+    steps: int
+    decisions: int
+
+
+def run_trial(
+    env: SoccerPassEnv,
+    policies: tuple[Policy, Policy],
+    seed: int | None,
+    *,
+    on_step: Callable[[SoccerPassEnv], None] | None = None,
+) -> TrialResult:
+    """Reset ``env`` with ``seed`` and run it to its outcome.
+
+    Parameters
+    ----------
+    env : SoccerPassEnv
+    policies : (policy, policy)
+        For ``learner_0`` and ``learner_1``.
+    seed : int or None
+        Seeds the env; the policies draw from a generator seeded with
+        ``[seed, 1]`` (or from the operating system when ``seed`` is None).
+    on_step : callable, optional
+        Called with the env after the reset and after every step.
+    """
+    obs, _ = env.reset(seed=seed)
+    rng = np.random.default_rng(None if seed is None else [seed, 1])
+    if on_step is not None:
+        on_step(env)
+    decisions = 0
+    infos: dict = {}
+    while env.agents:
+        actions = {agent: policy(obs[agent], rng) for agent, policy in zip(LEARNERS, policies)}
+        obs, _, _, _, infos = env.step(actions)
+        decisions += 1
+        if on_step is not None:
+            on_step(env)
+    return TrialResult(infos[LEARNERS[0]]["outcome"], env.steps, decisions)
