@@ -17,8 +17,8 @@ from .penalty_level import check_gamma, is_penalty_rule, np_increments, penalty_
 from .prj import Judgment, prj
 from .prj_episode import episode_transitions, prj_episode
 from .profit_sharing import ps_credits, rational_ratio, reinforce, satisfies_rationality
-from .rationality import Classification, classify, rational_rules, rule_class
-from .rules import check_episode, check_rule
+from .rationality import Classification, classify, classify_outcomes, rational_rules, rule_class
+from .rules import OUTCOMES, check_episode, check_rule, split_episodes
 from .selection import least, penalty_avoiding_policy, roulette, sample, uniform
 
 __version__ = "0.1.0"
@@ -30,10 +30,13 @@ __all__ = [
     "ProtocolError",
     "check_rule",
     "check_episode",
+    "split_episodes",
+    "OUTCOMES",
     "detour_free_path",
     "detours",
     "rational_rules",
     "classify",
+    "classify_outcomes",
     "Classification",
     "rule_class",
     "prj",

@@ -13,12 +13,14 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 from .detours import detour_free_path, detour_free_path_spec
-from .rules import Rule, check_episode, check_rule
+from .errors import SpecError
+from .rules import OUTCOMES, Rule, check_episode, check_rule
 
 __all__ = [
     "Classification",
     "rational_rules",
     "classify",
+    "classify_outcomes",
     "rule_class",
     "rational_rules_spec",
     "classify_spec",
@@ -89,6 +91,22 @@ def classify(episodes: Iterable[Sequence[Rule]]) -> Classification:
     result = Classification()
     for episode in episodes:
         result = result.add(episode)
+    return result
+
+
+def classify_outcomes(episodes: Iterable[tuple[Sequence[Rule], str]]) -> Classification:
+    """Classify from ``(episode, outcome)`` pairs: penalty-ended ones are skipped (RAT-5).
+
+    >>> ep = [("x", "a"), ("y", "a")]
+    >>> classify_outcomes([(ep, "penalty")]) == Classification()
+    True
+    """
+    result = Classification()
+    for episode, outcome in episodes:
+        if outcome not in OUTCOMES:
+            raise SpecError("EPI-1", f"an outcome must be one of {OUTCOMES}", outcome)
+        if outcome == "reward":
+            result = result.add(episode)
     return result
 
 

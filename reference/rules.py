@@ -13,12 +13,14 @@ from typing import Any, TypeAlias
 
 from .errors import SpecError
 
-__all__ = ["Rule", "Episode", "check_rule", "check_episode", "states_of", "check_hashable"]
+__all__ = ["Rule", "Episode", "OUTCOMES", "check_rule", "check_episode", "states_of", "check_hashable", "split_episodes"]
 
 #: A rule is the pair ``(state, action)`` (RULE-1).
 Rule: TypeAlias = tuple[Hashable, Hashable]
 #: An episode is the sequence of rules in the order they were selected (EPI-1).
 Episode: TypeAlias = Sequence[Rule]
+#: The two outcomes that end an episode (EPI-1, EPI-3).
+OUTCOMES = ("reward", "penalty")
 
 
 def check_hashable(value: Any, clause: str, what: str) -> None:
@@ -67,3 +69,47 @@ def check_episode(episode: Iterable[Any]) -> tuple[Rule, ...]:
 def states_of(episode: Sequence[Rule]) -> list[Hashable]:
     """The state of each position of an episode: ``s_i`` of rule ``(s_i, a_i)``."""
     return [s for s, _ in episode]
+
+
+def split_episodes(history: Iterable[Any]) -> list[tuple[tuple[Rule, ...], str]]:
+    """Cut a history of selections and outcomes into episodes (EPI-1, EPI-3).
+
+    Parameters
+    ----------
+    history : iterable
+        Rules ``(state, action)`` and outcomes ``"reward"`` / ``"penalty"``, in
+        the order they happened.
+
+    Returns
+    -------
+    list of (episode, outcome)
+        Each episode is the run of rules since the previous outcome; after
+        either outcome the next episode starts empty (EPI-3).  Rules after the
+        last outcome form no episode yet and are not returned.
+
+    Raises
+    ------
+    SpecError
+        EPI-2 if an outcome follows no rule; the rule clauses for a
+        malformed rule.
+
+    Examples
+    --------
+    The selections of the paper's Fig. 1 b):
+
+    >>> h = [("x","b"), ("x","a"), ("y","a"), ("z","a"), ("y","b"), "reward",
+    ...      ("x","a"), ("z","a"), ("y","b"), "reward"]
+    >>> [(len(e), o) for e, o in split_episodes(h)]
+    [(5, 'reward'), (3, 'reward')]
+    """
+    out: list[tuple[tuple[Rule, ...], str]] = []
+    current: list[Rule] = []
+    for item in history:
+        if isinstance(item, str) and item in OUTCOMES:
+            if not current:
+                raise SpecError("EPI-2", f"the outcome {item!r} ends an empty episode", list(current))
+            out.append((tuple(current), item))
+            current = []  # EPI-3: the next episode starts empty
+        else:
+            current.append(check_rule(item))
+    return out
