@@ -1,0 +1,136 @@
+"""The reference implementation behind the conformance protocol.
+
+``python -m xol.conformance.adapter`` reads one JSON request per line on
+stdin and writes one reply per line on stdout (``spec/conformance.md``,
+*Protocol*).  :func:`factory` makes the same adapter for in-process runs
+(``xol conform --python xol.conformance.adapter:factory``).
+
+The adapter answers ``run`` with :mod:`xol.conformance.operations` and the
+learner requests with the learners of :mod:`xol`; a :class:`xol.SpecError`
+becomes an ``error`` reply naming its clause, an unknown family or learner a
+``skipped`` reply.  The mutants of the test suite subclass
+:class:`ReferenceAdapter` and replace one core function or learner.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from typing import Any
+
+import xol
+
+from .encoding import decode_atom, decode_atoms
+from .operations import OPERATIONS, reference_core
+from .protocol import PROTOCOL_VERSION, encode_line
+
+__all__ = ["ReferenceAdapter", "factory", "main", "LEARNERS"]
+
+#: Learner name in vectors -> attribute of :mod:`xol` holding its class.
+LEARNERS = ("ProfitSharing", "RPM", "PARP", "PAPS", "ImprovedPARP", "QLearning", "RandomAgent")
+
+
+class ReferenceAdapter:
+    """The reference core and learners, answering protocol messages.
+
+    Parameters
+    ----------
+    core : namespace, optional
+        The core functions the operations call (:func:`reference_core` by
+        default).
+    learners : mapping, optional
+        Learner name -> factory ``(actions, config) -> agent``; by default
+        the classes of :mod:`xol` named in :data:`LEARNERS`.
+    name : str
+        The implementation name reported in the handshake.
+    """
+
+    def __init__(self, core: Any = None, learners: dict | None = None, name: str = "xol-reference") -> None:
+        self.core = core if core is not None else reference_core()
+        self.learners = learners if learners is not None else default_learners()
+        self.name = name
+        self.agents: dict[str, Any] = {}
+
+    def handle(self, message: dict) -> dict | None:
+        """The reply to one request, or None for ``stop``."""
+        cmd = message.get("cmd")
+        if cmd == "start":
+            return {
+                "version": PROTOCOL_VERSION,
+                "implementation": {
+                    "name": self.name,
+                    "language": "python",
+                    "version": xol.__version__,
+                    "homepage": "spec/conformance.md",
+                },
+            }
+        if cmd == "stop":
+            return None
+        seq = message.get("seq", 0)
+        try:
+            return {"seq": seq, **self._answer(cmd, message)}
+        except xol.SpecError as exc:
+            return {"seq": seq, "error": {"message": str(exc), "clause": exc.clause}}
+        except (KeyError, TypeError, ValueError) as exc:
+            return {"seq": seq, "error": {"message": f"malformed input: {exc!r}"}}
+
+    def _answer(self, cmd: str, message: dict) -> dict:
+        if cmd == "run":
+            v = message["vector"]
+            op = OPERATIONS.get((v["family"], v["operation"]))
+            if op is None:
+                return {"skipped": {"reason": f"no operation {v['family']}/{v['operation']}"}}
+            return {"result": op(self.core, v["input"])}
+        if cmd == "create":
+            make = self.learners.get(message["learner"])
+            if make is None:
+                return {"skipped": {"reason": f"learner {message['learner']!r} is not available"}}
+            actions = decode_atoms(message["actions"], "$.actions")
+            self.agents[message["agent"]] = make(actions, message["config"])
+            self.agents[message["agent"]].reset_episode()
+            return {"result": {}}
+        agent = self.agents[message["agent"]]
+        if cmd == "policy":
+            dist = agent.policy(decode_atom(message["observation"], "$.observation"))
+            return {"result": {"distribution": [float(p) for p in dist.values()]}}
+        if cmd == "take":
+            agent.take(decode_atom(message["observation"], "$.observation"), decode_atom(message["action"], "$.action"))
+            return {"result": {}}
+        if cmd == "end_episode":
+            agent.end_episode(message["outcome"], kind=message.get("kind"))
+            return {"result": {}}
+        return {"error": {"message": f"unknown command {cmd!r}"}}
+
+
+def default_learners() -> dict:
+    """The learners of :mod:`xol` that exist, as ``(actions, config) -> agent``."""
+    from . import learner_families
+
+    return learner_families.reference_learners()
+
+
+def factory() -> ReferenceAdapter:
+    """A fresh reference adapter (the ``--python`` entry point)."""
+    return ReferenceAdapter()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Serve the protocol on stdin/stdout until ``stop`` or end of input."""
+    adapter = factory()
+    for line in sys.stdin:
+        if not line.strip():
+            continue
+        try:
+            message = json.loads(line)
+        except json.JSONDecodeError as exc:
+            message = {"cmd": "invalid", "seq": 0, "error": str(exc)}
+        reply = adapter.handle(message)
+        if reply is None:
+            break
+        sys.stdout.write(encode_line(reply))
+        sys.stdout.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
