@@ -39,20 +39,21 @@ class Judgment:
     states: frozenset
 
 
-def check_transitions(transitions: Mapping[Rule, Collection[Hashable]]) -> dict[Rule, frozenset]:
-    """Return ``transitions`` as ``{rule: frozenset(successor states)}`` (PRJ-1)."""
+def check_transitions(transitions: Mapping[Rule, Collection[Hashable]]) -> Mapping[Rule, Collection[Hashable]]:
+    """Check that ``transitions`` maps rules to collections of states (PRJ-1).
+
+    Returns the mapping itself, unchanged: the check allocates nothing, so
+    PRJ stays linear and light on memory.
+    """
     if not isinstance(transitions, Mapping):
         raise SpecError("PRJ-1", "transitions must map rules to collections of states", transitions)
-    checked: dict[Rule, frozenset] = {}
     for rule, successors in transitions.items():
         check_rule(rule)
         if isinstance(successors, (str, bytes)) or not isinstance(successors, Iterable):
             raise SpecError("PRJ-1", f"the successors of {rule!r} must be a collection of states", successors)
-        successors = tuple(successors)
         for s in successors:
             check_hashable(s, "RULE-2", "a state")
-        checked[rule] = frozenset(successors)
-    return checked
+    return transitions
 
 
 def _rule_set(rules: Iterable[Rule], clause: str) -> frozenset:
@@ -114,21 +115,31 @@ def prj(
     >>> sorted(j.rules), sorted(j.states)
     ([('x', 'a'), ('y', 'a'), ('z', 'a')], ['y', 'z'])
     """
-    T = check_transitions(transitions)
+    if not isinstance(transitions, Mapping):
+        raise SpecError("PRJ-1", "transitions must map rules to collections of states", transitions)
     base = _rule_set(penalized, "PRJ-1")
     irr = _rule_set(irrational, "PRJ-1")
-    known = set(T) | base | irr
 
-    # live[s]: rules known at s that are neither irrational nor penalty yet.
+    # One pass over the transitions checks them (PRJ-1) and builds both
+    # indexes: live[s], the rules known at s that are neither irrational nor
+    # penalty yet, and leads_to[s'], the rules r with s' in T[r].
     live: dict[Hashable, int] = defaultdict(int)
-    for s, a in known:
-        live[s] += 0  # every state with a known rule has a counter
-        if (s, a) not in irr:
-            live[s] += 1
-    leads_to: dict[Hashable, list[Rule]] = defaultdict(list)  # s' -> rules r with s' in T[r]
-    for r, successors in T.items():
-        for s2 in successors:
-            leads_to[s2].append(r)
+    leads_to: dict[Hashable, list[Rule]] = defaultdict(list)
+    for r, successors in transitions.items():
+        if not isinstance(r, tuple) or len(r) != 2:
+            check_rule(r)  # raises RULE-1; a mapping's keys are hashable already
+        if isinstance(successors, (str, bytes)) or not isinstance(successors, Iterable):
+            raise SpecError("PRJ-1", f"the successors of {r!r} must be a collection of states", successors)
+        live[r[0]] += r not in irr
+        try:
+            for s2 in successors:
+                leads_to[s2].append(r)
+        except TypeError:  # an unhashable successor state
+            for s2 in successors:
+                check_hashable(s2, "RULE-2", "a state")
+            raise
+    for r in (base | irr).difference(transitions):  # known, but lead nowhere (PRJ-3)
+        live[r[0]] += r not in irr
 
     penalty_rules: set[Rule] = set()
     queue: deque[Hashable] = deque()
@@ -184,7 +195,7 @@ def prj_spec(
     Starting from no marks and iterating the (monotone) definitions reaches
     their least fixpoint, by the Knaster-Tarski theorem.  Quadratic or worse.
     """
-    T = check_transitions(transitions)
+    T = {r: frozenset(succ) for r, succ in check_transitions(transitions).items()}
     base = _rule_set(penalized, "PRJ-1")
     irr = _rule_set(irrational, "PRJ-1")
     known = set(T) | base | irr
