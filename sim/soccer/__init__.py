@@ -35,7 +35,7 @@ GYM_ID = "xol/SoccerPass-v0"
 
 
 def parallel_env(render_mode: str | None = None, **config: Any) -> SoccerPassEnv:
-    """The PettingZoo ParallelEnv of the pass task; keywords are config fields (SOC-2, SOC-12)."""
+    """The PettingZoo ParallelEnv of the pass task; keywords are config fields (SOC-2, SOC-15)."""
     return make_env(render_mode=render_mode, **config)
 
 

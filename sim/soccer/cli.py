@@ -1,4 +1,4 @@
-"""``xol soccer``: run one trial of the pass task, print its outcome, optionally draw it (SOC-15).
+"""``xol soccer``: run one trial of the pass task, print its outcome, optionally draw it (SOC-17).
 
 Examples
 --------

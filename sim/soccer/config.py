@@ -34,7 +34,7 @@ __all__ = [
     "OPPONENT",
 ]
 
-#: The seven actions of a learner (SOC-6), in the order of their index.
+#: The seven actions of a learner (SOC-9), in the order of their index.
 ACTIONS = ("stop", "forward", "turn_to_ball", "turn_right", "turn_left", "dribble_kick", "pass_kick")
 STOP, FORWARD, TURN_TO_BALL, TURN_RIGHT, TURN_LEFT, DRIBBLE_KICK, PASS_KICK = range(7)
 
@@ -106,7 +106,7 @@ class SoccerConfig:
     #: Coulomb friction between shapes (robot-ball, robot-wall, ...).
     contact_friction: float = 0.2
 
-    # --- kicks (SOC-7) ------------------------------------------------------
+    # --- kicks (SOC-6) ------------------------------------------------------
     #: Ball speed after a dribble kick.
     dribble_speed: float = 0.5
     #: Ball speed after a pass kick.
@@ -116,20 +116,20 @@ class SoccerConfig:
     #: Largest bearing of the ball from the heading at which a kick connects.
     kick_half_angle: float = math.radians(30.0)
 
-    # --- outcomes (SOC-11) --------------------------------------------------
+    # --- outcomes (SOC-12) --------------------------------------------------
     #: The ball has "reached" a robot when the gap between their surfaces is
     #: at most this (contacts overlap by up to ``collision_slop``).
     contact_tolerance: float = 0.002
     #: Learners must be farther apart than this at a reception, 40 cm (*paper*).
     min_pass_distance: float = 0.40
 
-    # --- noise (SOC-8), uniform in [-bound, +bound] --------------------------
+    # --- noise (SOC-7), uniform in [-bound, +bound] --------------------------
     #: Movement noise per velocity component, 1/10 mm/s (*paper* §4.1).
     move_noise: float = 1e-4
     #: Turn and kick angle noise, 1/100 degree (*paper* §4.1).
     angle_noise: float = math.radians(0.01)
 
-    # --- observation bins (SOC-9) -------------------------------------------
+    # --- observation bins (SOC-10) -------------------------------------------
     #: Distance (m) splitting the "near" and "far" rings for ball and opponent.
     near_distance: float = 0.5
     #: Largest |angle| between heading and ball-to-mate direction that counts

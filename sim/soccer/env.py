@@ -1,17 +1,17 @@
-"""The soccer pass task as a PettingZoo ParallelEnv (SOC-12; paper §4).
+"""The soccer pass task as a PettingZoo ParallelEnv (SOC-15; paper §4).
 
 Description
     Two learners, ``learner_0`` (starting with the ball) and ``learner_1``,
     try to pass the ball from one to the other while a built-in opponent
-    (SOC-5) tries to cut the pass off, on a walled field simulated with
+    (SOC-8) tries to cut the pass off, on a walled field simulated with
     pymunk in steps of 3 ms.
 Action space
     ``Discrete(7)`` per learner: stop, forward, turn 5° toward the ball,
-    turn right 5°, turn left 5°, dribble kick, pass kick (SOC-6).
+    turn right 5°, turn left 5°, dribble kick, pass kick (SOC-9).
 Observation space
     ``Discrete(9000)`` per learner: the flat index of the 5-tuple of bins of
     :mod:`xol.sim.soccer.observation`; the tuple itself is in
-    ``info[agent]["observation_tuple"]`` (SOC-9).
+    ``info[agent]["observation_tuple"]`` (SOC-10).
 Rewards
     Both learners get +1 on success, -1 on any penalty (intercept, timeout,
     short pass), 0 otherwise (SOC-13).
@@ -59,14 +59,14 @@ from .physics import World
 __all__ = ["SoccerPassEnv", "RENDER_MODES"]
 
 RENDER_MODES = ("rgb_array",)
-# Columns of the per-step noise table (SOC-8): 8 movement components
+# Columns of the per-step noise table (SOC-7): 8 movement components
 # (vx, vy of learner_0, learner_1, opponent, ball), then turn noise and kick
 # noise of learner_0 and learner_1.
 _N_MOVE, _TURN, _KICK = 8, 8, 10
 
 
 class SoccerPassEnv(ParallelEnv):
-    """PettingZoo ParallelEnv of the soccer pass task; see the module docstring (SOC-12).
+    """PettingZoo ParallelEnv of the soccer pass task; see the module docstring (SOC-15).
 
     Parameters
     ----------
@@ -76,14 +76,14 @@ class SoccerPassEnv(ParallelEnv):
     Raises
     ------
     ConfigError
-        ``SOC-12`` for an unknown ``render_mode``.
+        ``SOC-15`` for an unknown ``render_mode``.
     """
 
     metadata = {"name": "soccer_pass_v0", "render_modes": list(RENDER_MODES), "render_fps": 30}
 
     def __init__(self, config: SoccerConfig | None = None, render_mode: str | None = None) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
-            raise ConfigError("SOC-12", f"render_mode must be None or one of {RENDER_MODES}", render_mode)
+            raise ConfigError("SOC-15", f"render_mode must be None or one of {RENDER_MODES}", render_mode)
         self.config = config if config is not None else SoccerConfig()
         self.render_mode = render_mode
         self.possible_agents = list(LEARNERS)
@@ -117,7 +117,7 @@ class SoccerPassEnv(ParallelEnv):
         cfg = self.config
         start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
         self.world = World(cfg, start)
-        # All noise of the trial, drawn now in one fixed order (SOC-8).
+        # All noise of the trial, drawn now in one fixed order (SOC-7).
         table = self._rng.uniform(-1.0, 1.0, size=(cfg.timeout_steps, 12)) * self._bounds
         self._noise = table.tolist()
         self._steps = 0
@@ -132,15 +132,17 @@ class SoccerPassEnv(ParallelEnv):
         return obs, infos
 
     def step(self, actions: dict[str, int]):
-        """Apply one decision of both learners and simulate ``decision_period`` steps (SOC-6, SOC-11, SOC-13).
+        """Apply one decision of both learners and simulate ``decision_period`` steps (SOC-9, SOC-12, SOC-13).
 
         Raises
         ------
         ObservationError
-            ``SOC-6`` if an action is not an integer in ``range(7)``, an agent
+            ``SOC-9`` if an action is not an integer in ``range(7)``, an agent
             is unknown, or a live learner has no action.
         """
         if not self.agents:
+            if actions:
+                raise ObservationError("SOC-9", "the trial has ended; no agent is live", sorted(actions))
             return {}, {}, {}, {}, {}
         cfg, world, poses = self.config, self.world, self._poses
         chosen = _check_actions(actions, self.agents)
@@ -180,7 +182,7 @@ class SoccerPassEnv(ParallelEnv):
         return obs, rewards, terms, truncs, infos
 
     def _act(self, i: int, a: int, poses: Poses, noise: list[float]) -> None:
-        """Turn the action ``a`` of learner ``i`` into drive, turn and kick commands (SOC-6).
+        """Turn the action ``a`` of learner ``i`` into drive, turn and kick commands (SOC-9).
 
         Actions do not persist: every action but ``forward`` commands the
         drive to stand still for the decision interval.
@@ -205,9 +207,9 @@ class SoccerPassEnv(ParallelEnv):
 
     # --- state and rendering --------------------------------------------------------
     def poses(self) -> Poses:
-        """The true poses now (SOC-10); the input of ``observation_from_poses``."""
+        """The true poses now (SOC-11); the input of ``observation_from_poses``."""
         if self.world is None:
-            raise ObservationError("SOC-12", "call reset() before poses()", None, has_value=False)
+            raise ObservationError("SOC-15", "call reset() before poses()", None, has_value=False)
         return self._poses
 
     @property
@@ -216,7 +218,7 @@ class SoccerPassEnv(ParallelEnv):
         return self._steps
 
     def render(self):
-        """A top view of the field as an RGB array (SOC-15), or None without ``render_mode``."""
+        """A top view of the field as an RGB array (SOC-17), or None without ``render_mode``."""
         if self.render_mode is None or self.world is None:
             return None
         from .render import render_top_view
@@ -230,18 +232,18 @@ class SoccerPassEnv(ParallelEnv):
 def _check_actions(actions: dict[str, Any], agents: list[str]) -> list[int]:
     unknown = set(actions) - set(agents)
     if unknown:
-        raise ObservationError("SOC-6", "actions for agents that are not live", sorted(unknown))
+        raise ObservationError("SOC-9", "actions for agents that are not live", sorted(unknown))
     chosen = []
     for agent in LEARNERS:
         if agent not in actions:
-            raise ObservationError("SOC-6", f"no action for live agent {agent}", actions)
+            raise ObservationError("SOC-9", f"no action for live agent {agent}", actions)
         a = actions[agent]
         if isinstance(a, (bool, np.bool_)) or not isinstance(a, (int, np.integer)) or not 0 <= a < len(ACTIONS):
-            raise ObservationError("SOC-6", f"an action is an integer in range({len(ACTIONS)})", a)
+            raise ObservationError("SOC-9", f"an action is an integer in range({len(ACTIONS)})", a)
         chosen.append(int(a))
     return chosen
 
 
 def make_env(render_mode: str | None = None, **config: Any) -> SoccerPassEnv:
-    """Build :class:`SoccerPassEnv` from config keywords (SOC-2, SOC-12)."""
+    """Build :class:`SoccerPassEnv` from config keywords (SOC-2, SOC-15)."""
     return SoccerPassEnv(make_config(**config), render_mode=render_mode)

@@ -21,7 +21,7 @@ TWO_PI = 2.0 * math.pi
 
 
 class Poses(NamedTuple):
-    """The true poses of the four bodies (SOC-10); plain data, hashable.
+    """The true poses of the four bodies (SOC-11); plain data, hashable.
 
     This is what a camera (§5.3 of the paper) measures, so observations are
     built from it alone.
@@ -57,12 +57,12 @@ def distance(a: tuple[float, ...], b: tuple[float, ...]) -> float:
 
 
 def ball_at_feet(robot: tuple[float, float, float], ball: tuple[float, float], config: SoccerConfig) -> bool:
-    """Whether a kick by ``robot`` connects with the ball (SOC-7).
+    """Whether a kick by ``robot`` connects with the ball (SOC-6).
 
     True when the gap between the robot's and the ball's surfaces is at most
     ``config.kick_reach`` and the ball's bearing is within
     ``±config.kick_half_angle`` of the heading.  The same predicate gives the
-    "ball at feet" bin of the observation (SOC-9).
+    "ball at feet" bin of the observation (SOC-10).
     """
     gap = distance(robot, ball) - config.robot_radius - config.ball_radius
     return gap <= config.kick_reach and abs(bearing(robot, ball[0], ball[1])) <= config.kick_half_angle
@@ -74,7 +74,7 @@ def check_poses(poses: object) -> Poses:
     Raises
     ------
     ObservationError
-        ``SOC-10`` if ``poses`` is not four entries (three robot poses of
+        ``SOC-11`` if ``poses`` is not four entries (three robot poses of
         three finite numbers and a ball of two).
     """
     try:
@@ -82,9 +82,9 @@ def check_poses(poses: object) -> Poses:
         robots = tuple(tuple(float(v) for v in p) for p in (l0, l1, opp))
         ball = tuple(float(v) for v in ball)
     except (TypeError, ValueError):
-        raise ObservationError("SOC-10", "poses must be (learner_0, learner_1, opponent, ball)", poses) from None
+        raise ObservationError("SOC-11", "poses must be (learner_0, learner_1, opponent, ball)", poses) from None
     if any(len(p) != 3 for p in robots) or len(ball) != 2:
-        raise ObservationError("SOC-10", "robot poses are (x, y, θ) and the ball is (x, y)", poses)
+        raise ObservationError("SOC-11", "robot poses are (x, y, θ) and the ball is (x, y)", poses)
     if not all(math.isfinite(v) for p in (*robots, ball) for v in p):
-        raise ObservationError("SOC-10", "poses must be finite", poses)
+        raise ObservationError("SOC-11", "poses must be finite", poses)
     return Poses(*robots, ball)

@@ -101,7 +101,7 @@ class SoccerPassGymEnv(gym.Env):
         return obs[a], rewards[a], terms[a], truncs[a], infos[a]
 
     def poses(self) -> Poses:
-        """The true poses now (SOC-10)."""
+        """The true poses now (SOC-11)."""
         return self.env.poses()
 
     def render(self):

@@ -1,4 +1,4 @@
-"""The learners' discrete observation, a pure function of the poses (SOC-9, SOC-10; paper §4.1, Fig. 5).
+"""The learners' discrete observation, a pure function of the poses (SOC-10, SOC-11; paper §4.1, Fig. 5).
 
 An observation of a learner is the 5-tuple ``(ball, opponent, mate,
 destination, self_from_mate)`` of bin indices with sizes ``(9, 10, 5, 4, 5)``,
@@ -7,7 +7,7 @@ or the same tuple flattened into one integer in ``range(9000)`` (mixed radix,
 are interpretations, see spec/soccer.md):
 
 ``ball`` (9)
-    0 if the ball is at the learner's feet (a kick would connect, SOC-7);
+    0 if the ball is at the learner's feet (a kick would connect, SOC-6);
     else ``1 + 2*quadrant + ring``.
 ``opponent`` (10)
     ``2*pentant + ring``.
@@ -92,7 +92,7 @@ def _observe(me, mate, opponent, ball, config: SoccerConfig) -> tuple[int, int, 
 
 
 def learner_observation(poses: Poses, config: SoccerConfig, learner: int) -> tuple[int, int, int, int, int]:
-    """The 5-tuple observation of learner ``learner`` (0 or 1) from ``poses`` (SOC-9).
+    """The 5-tuple observation of learner ``learner`` (0 or 1) from ``poses`` (SOC-10).
 
     Parameters
     ----------
@@ -108,7 +108,7 @@ def learner_observation(poses: Poses, config: SoccerConfig, learner: int) -> tup
 
 
 def observation_from_poses(poses, config: SoccerConfig) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """The observations of ``(learner_0, learner_1)`` from the poses alone (SOC-9, SOC-10).
+    """The observations of ``(learner_0, learner_1)`` from the poses alone (SOC-10, SOC-11).
 
     A pure function: the simulator uses it on its true poses, and the camera
     pipeline of paper §5 can use it on measured ones.
@@ -128,7 +128,7 @@ def observation_from_poses(poses, config: SoccerConfig) -> tuple[tuple[int, ...]
     Raises
     ------
     ObservationError
-        ``SOC-10`` if ``poses`` is malformed.
+        ``SOC-11`` if ``poses`` is malformed.
 
     Examples
     --------
@@ -143,12 +143,12 @@ def observation_from_poses(poses, config: SoccerConfig) -> tuple[tuple[int, ...]
 
 
 def flatten(observation: tuple[int, ...]) -> int:
-    """The flat index in ``range(9000)`` of a 5-tuple observation (SOC-9).
+    """The flat index in ``range(9000)`` of a 5-tuple observation (SOC-10).
 
     Raises
     ------
     ObservationError
-        ``SOC-9`` if ``observation`` is not five integers within ``SIZES``.
+        ``SOC-10`` if ``observation`` is not five integers within ``SIZES``.
 
     Examples
     --------
@@ -158,7 +158,7 @@ def flatten(observation: tuple[int, ...]) -> int:
     if len(observation) != len(SIZES) or not all(
         isinstance(v, int) and 0 <= v < n for v, n in zip(observation, SIZES)
     ):
-        raise ObservationError("SOC-9", f"an observation is five bin indices below {SIZES}", observation)
+        raise ObservationError("SOC-10", f"an observation is five bin indices below {SIZES}", observation)
     return _flatten(observation)
 
 
@@ -173,10 +173,10 @@ def unflatten(index: int) -> tuple[int, int, int, int, int]:
     Raises
     ------
     ObservationError
-        ``SOC-9`` if ``index`` is not an integer in ``range(9000)``.
+        ``SOC-10`` if ``index`` is not an integer in ``range(9000)``.
     """
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < N_OBSERVATIONS:
-        raise ObservationError("SOC-9", f"a flat observation lies in range({N_OBSERVATIONS})", index)
+        raise ObservationError("SOC-10", f"a flat observation lies in range({N_OBSERVATIONS})", index)
     out = []
     for n in reversed(SIZES):
         index, v = divmod(index, n)

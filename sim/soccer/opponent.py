@@ -1,4 +1,4 @@
-"""The opponent's built-in policy (SOC-5; paper §4.1, "The opponent agent").
+"""The opponent's built-in policy (SOC-8; paper §4.1, "The opponent agent").
 
 The opponent has two policies: reach the ball, or reach the midpoint of the
 two learners to block the pass.  It chases the ball when the ball is closer to
@@ -16,7 +16,7 @@ __all__ = ["opponent_target", "opponent_velocity"]
 
 
 def opponent_target(poses: Poses) -> tuple[float, float]:
-    """The point the opponent heads for: the ball or the learners' midpoint (SOC-5).
+    """The point the opponent heads for: the ball or the learners' midpoint (SOC-8).
 
     Examples
     --------

@@ -1,4 +1,4 @@
-"""How a trial ends: success, intercept, timeout or short pass (SOC-11; paper §4.1, "A reward and a penalty").
+"""How a trial ends: success, intercept, timeout or short pass (SOC-12; paper §4.1, "A reward and a penalty").
 
 The ball starts at the feet of ``learner_0`` (the passer), so "a ball in a
 learning agent reaches the other learning agent" is the ball reaching
@@ -19,12 +19,12 @@ PENALTIES = frozenset({"intercept", "timeout", "short_pass"})
 
 
 def reached(robot: tuple[float, ...], ball: tuple[float, ...], config: SoccerConfig) -> bool:
-    """Whether the ball touches ``robot``, within ``contact_tolerance`` (SOC-11)."""
+    """Whether the ball touches ``robot``, within ``contact_tolerance`` (SOC-12)."""
     return distance(robot, ball) <= config.robot_radius + config.ball_radius + config.contact_tolerance
 
 
 def judge_outcome(poses: Poses, config: SoccerConfig, steps: int) -> str | None:
-    """The outcome after ``steps`` physics steps, or None while the trial goes on (SOC-11).
+    """The outcome after ``steps`` physics steps, or None while the trial goes on (SOC-12).
 
     Checked in this order, so simultaneous events resolve the same way every
     time: the ball reaching the opponent (``"intercept"``); the ball reaching

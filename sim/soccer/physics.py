@@ -1,4 +1,4 @@
-"""The pymunk world of one trial: a walled field, three round robots and a ball (SOC-3, SOC-4, SOC-7).
+"""The pymunk world of one trial: a walled field, three round robots and a ball (SOC-3 … SOC-6).
 
 No Python runs inside ``Space.step``: both the robots' drive and the ball's
 rolling friction are force-limited pymunk joints (the "top-down friction"
@@ -15,7 +15,7 @@ idiom of pymunk's tank demo), so the solver applies them in C.
 - The ball has a :class:`pymunk.PivotJoint` to the static body with
   ``max_bias = 0`` and ``max_force = rolling_friction * ball_mass *
   gravity``: a constant deceleration ``rolling_friction * gravity`` until it
-  stops, which is Coulomb rolling resistance.
+  stops, which is Coulomb rolling resistance (SOC-5).
 
 The world is built anew for every trial (SOC-3): pymunk keeps a contact cache
 in a space, and a reused space does not replay a trial bit for bit.
@@ -123,7 +123,7 @@ class World:
         self.robots[robot].angle += angle
 
     def kick(self, robot: int, speed: float, angle_noise: float) -> bool:
-        """Kick the ball along the heading (plus ``angle_noise``) at ``speed`` if at feet (SOC-7).
+        """Kick the ball along the heading (plus ``angle_noise``) at ``speed`` if at feet (SOC-6).
 
         Returns whether the kick connected.  A connecting kick sets the ball's
         velocity, so repeated kicks do not add up.
@@ -137,7 +137,7 @@ class World:
         return True
 
     def step(self, noise: list[float]) -> None:
-        """Advance one time step ``dt`` with movement noise (SOC-1, SOC-8).
+        """Advance one time step ``dt`` with movement noise (SOC-1, SOC-7).
 
         Parameters
         ----------
@@ -153,7 +153,7 @@ class World:
 
     # --- state ------------------------------------------------------------------
     def poses(self) -> Poses:
-        """The true poses of the four bodies now (SOC-10)."""
+        """The true poses of the four bodies now (SOC-11)."""
         (a, b, c), ball = self.robots, self.ball.position
         pa, pb, pc = a.position, b.position, c.position
         return Poses((pa.x, pa.y, a.angle), (pb.x, pb.y, b.angle), (pc.x, pc.y, c.angle), (ball.x, ball.y))

@@ -1,4 +1,4 @@
-"""Top views of the field like the paper's Fig. 4, and animated GIFs of trials (SOC-15).
+"""Top views of the field like the paper's Fig. 4, and animated GIFs of trials (SOC-17).
 
 Colours follow Table 2 of the paper (green field, white walls, black robots,
 orange ball) and the robot markers Table 1: ``learner_0`` yellow and light
@@ -31,7 +31,7 @@ MARKERS = ((YELLOW, LIGHT_GREEN), (YELLOW, CYAN), (BLUE, LIGHT_GREEN))
 
 
 def render_top_view(poses: Poses, config: SoccerConfig, scale: float = 160.0) -> np.ndarray:
-    """Draw the field seen from above as an ``(H, W, 3)`` uint8 array (SOC-15).
+    """Draw the field seen from above as an ``(H, W, 3)`` uint8 array (SOC-17).
 
     Parameters
     ----------
@@ -65,7 +65,7 @@ def render_top_view(poses: Poses, config: SoccerConfig, scale: float = 160.0) ->
 
 
 def write_gif(frames: list[np.ndarray], path: str | Path, fps: float = 30.0) -> None:
-    """Write RGB frames as an animated GIF that loops (SOC-15)."""
+    """Write RGB frames as an animated GIF that loops (SOC-17)."""
     images = [Image.fromarray(f) for f in frames]
     images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
 
@@ -79,7 +79,7 @@ def write_trial_gif(
     fps: float = 30.0,
     scale: float = 100.0,
 ) -> TrialResult:
-    """Run one trial and write it to ``path`` as a GIF at about real time (SOC-15).
+    """Run one trial and write it to ``path`` as a GIF at about real time (SOC-17).
 
     A frame is drawn every ``1 / fps`` simulated seconds (rounded to whole
     decisions), plus the last one.

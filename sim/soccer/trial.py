@@ -1,4 +1,4 @@
-"""Run one trial of the pass task with a fixed policy per learner (SOC-12).
+"""Run one trial of the pass task with a fixed policy per learner (SOC-15).
 
 Used by the CLI, the GIF helper, the benchmark and the tests; the learning
 code of xol drives the env itself.

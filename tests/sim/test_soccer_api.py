@@ -1,4 +1,4 @@
-"""The PettingZoo and Gymnasium interfaces, rendering, the GIF helper and the CLI (SOC-12, SOC-15, SOC-16)."""
+"""The PettingZoo and Gymnasium interfaces, rendering, the GIF helper and the CLI (SOC-15, SOC-17, SOC-16)."""
 
 import re
 
@@ -15,7 +15,7 @@ from xol.sim.soccer.gym_env import SoccerPassGymEnv
 from xol.sim.soccer.render import ROBOT, BALL
 
 
-@pytest.mark.spec("SOC-12")
+@pytest.mark.spec("SOC-15")
 @pytest.mark.parametrize("period", [1, 50])
 def test_parallel_api(period):
     env = parallel_env(decision_period=period)
@@ -45,7 +45,7 @@ def test_gym_partner_follows_its_policy():
     assert info["outcome"] == "success" and total == 1.0
 
 
-@pytest.mark.spec("SOC-15")
+@pytest.mark.spec("SOC-17")
 def test_render_top_view():
     env = parallel_env(render_mode="rgb_array")
     env.reset(seed=0)
@@ -65,7 +65,7 @@ def test_render_top_view():
     assert parallel_env().render() is None
 
 
-@pytest.mark.spec("SOC-15")
+@pytest.mark.spec("SOC-17")
 def test_cli_writes_a_gif_and_prints_the_outcome(tmp_path, capsys):
     path = tmp_path / "trial.gif"
     assert soccer_main(["--agent", "pass", "--partner", "stop", "--render", str(path)]) == 0

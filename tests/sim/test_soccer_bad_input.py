@@ -61,37 +61,45 @@ def test_bad_start_pose(key, pose):
     assert info.value.clause == "SOC-3"
 
 
-@pytest.mark.spec("SOC-6")
+@pytest.mark.spec("SOC-9")
 @pytest.mark.parametrize("action", [7, -1, 2.0, True, "stop", None])
 def test_action_outside_the_seven(action):
     env = parallel_env()
     env.reset(seed=0)
     with pytest.raises(ObservationError) as info:
         env.step({"learner_0": action, "learner_1": 0})
-    assert info.value.clause == "SOC-6" and info.value.value is action
+    assert info.value.clause == "SOC-9" and info.value.value is action
 
 
-@pytest.mark.spec("SOC-6")
+@pytest.mark.spec("SOC-9")
 def test_missing_or_unknown_agent():
     env = parallel_env()
     env.reset(seed=0)
-    with pytest.raises(ObservationError, match="SOC-6"):
+    with pytest.raises(ObservationError, match="SOC-9"):
         env.step({"learner_0": 0})
-    with pytest.raises(ObservationError, match="SOC-6"):
+    with pytest.raises(ObservationError, match="SOC-9"):
         env.step({"learner_0": 0, "learner_1": 0, "opponent": 0})
+    # after the trial has ended no agent is live
+    env = parallel_env(decision_period=4000)
+    env.reset(seed=0)
+    env.step({"learner_0": 0, "learner_1": 0})
+    assert env.agents == [] and env.outcome == "timeout"
+    assert env.step({}) == ({}, {}, {}, {}, {})
+    with pytest.raises(ObservationError, match="SOC-9"):
+        env.step({"learner_0": 0, "learner_1": 0})
 
 
-@pytest.mark.spec("SOC-6", "SOC-16")
+@pytest.mark.spec("SOC-9", "SOC-16")
 def test_gym_action_outside_the_seven():
     env = gym.make(GYM_ID).unwrapped
     env.reset(seed=0)
-    with pytest.raises(ObservationError, match="SOC-6"):
+    with pytest.raises(ObservationError, match="SOC-9"):
         env.step(9)
 
 
-@pytest.mark.spec("SOC-12", "SOC-16")
+@pytest.mark.spec("SOC-15", "SOC-16")
 def test_bad_render_mode_agent_and_partner():
-    with pytest.raises(ConfigError, match="SOC-12"):
+    with pytest.raises(ConfigError, match="SOC-15"):
         parallel_env(render_mode="human")
     with pytest.raises(ConfigError, match="SOC-16"):
         gym.make(GYM_ID, agent="opponent")

@@ -1,4 +1,4 @@
-"""Full-episode determinism of the soccer simulator, within and across processes (SOC-14, SOC-3, SOC-8).
+"""Full-episode determinism of the soccer simulator, within and across processes (SOC-14, SOC-3, SOC-7).
 
 pettingzoo's ``parallel_seed_test`` checks one step only; these tests replay
 whole trials and name the first step where two runs differ.
@@ -66,7 +66,7 @@ def test_same_seed_same_trajectory_across_processes():
     assert_same(mine, json.loads(out))
 
 
-@pytest.mark.spec("SOC-8")
+@pytest.mark.spec("SOC-7")
 def test_noise_comes_from_the_seeded_generator_only():
     # different seeds give different trials (the noise acts) ...
     a, b = trajectory(1, 10), trajectory(2, 10)
@@ -83,7 +83,7 @@ def test_noise_comes_from_the_seeded_generator_only():
     assert env_a.poses() == env_b.poses()
 
 
-@pytest.mark.spec("SOC-8")
+@pytest.mark.spec("SOC-7")
 def test_global_random_state_is_untouched():
     np.random.seed(123)
     random.seed(123)
@@ -92,7 +92,7 @@ def test_global_random_state_is_untouched():
     assert (np.random.get_state()[1] == np_state).all() and random.getstate() == py_state
 
 
-@pytest.mark.spec("SOC-8")
+@pytest.mark.spec("SOC-7")
 def test_noise_bounds():
     env = parallel_env()
     env.reset(seed=0)

@@ -1,4 +1,4 @@
-"""The observation bins (SOC-9, SOC-10), checked on scenes worked out by hand.
+"""The observation bins (SOC-10, SOC-11), checked on scenes worked out by hand.
 
 Bins, from spec/soccer.md: quadrant 0 front [-45°, 45°), 1 left, 2 back,
 3 right; pentant 0 front [-36°, 36°), counting counter-clockwise; ring 0
@@ -19,7 +19,7 @@ CFG = SoccerConfig()
 DEG = math.pi / 180
 
 
-@pytest.mark.spec("SOC-9")
+@pytest.mark.spec("SOC-10")
 def test_sector_edges():
     # half-open sectors: an edge belongs to the sector counter-clockwise of it
     assert [quadrant(b * DEG) for b in (0, 44.9, 45, 134.9, 135, 180, -135.1, -135, -45.1, -45)] == [
@@ -30,7 +30,7 @@ def test_sector_edges():
     ]
 
 
-@pytest.mark.spec("SOC-9", "SOC-10")
+@pytest.mark.spec("SOC-10", "SOC-11")
 def test_scene_one():
     # learner_0 at the origin facing +x with the ball 8.5 mm in front of its surface;
     # learner_1 1 m ahead facing back; opponent 1 m to the left of learner_0.
@@ -46,7 +46,7 @@ def test_scene_one():
     assert l1 == (2, 9, 1, 0, 1)
 
 
-@pytest.mark.spec("SOC-9", "SOC-10")
+@pytest.mark.spec("SOC-10", "SOC-11")
 def test_scene_two():
     # learner_0 at the origin facing +y; ball 0.3 m to its left (world -x);
     # opponent 1 m behind it; learner_1 close at (0.3, 0.2) facing +x.
@@ -63,7 +63,7 @@ def test_scene_two():
     assert l1 == (6, 9, 0, 0, 0)
 
 
-@pytest.mark.spec("SOC-9")
+@pytest.mark.spec("SOC-10")
 @pytest.mark.parametrize(
     "gap, angle_deg, expected",
     [
@@ -82,7 +82,7 @@ def test_ball_bin(gap, angle_deg, expected):
     assert observation_from_poses(p, CFG)[0][0] == expected
 
 
-@pytest.mark.spec("SOC-9")
+@pytest.mark.spec("SOC-10")
 def test_destination_and_mate_distance_edges():
     # ball at (0.2, 0); mate on the ray from the ball at angle 4.9° / 5.1° / 100°
     def dest(angle_deg, heading=0.0):
@@ -100,7 +100,7 @@ def test_destination_and_mate_distance_edges():
     assert observation_from_poses(far, CFG)[0][2] == 1
 
 
-@pytest.mark.spec("SOC-9")
+@pytest.mark.spec("SOC-10")
 def test_flat_encoding():
     assert [flatten(t) for t in [(1, 0, 0, 0, 0), (0, 1, 0, 0, 0), (0, 0, 1, 0, 0), (0, 0, 0, 1, 0)]] == [
         1000, 100, 20, 5,
@@ -108,14 +108,14 @@ def test_flat_encoding():
     assert flatten((8, 9, 4, 3, 4)) == 8999
     assert all(flatten(unflatten(i)) == i for i in range(0, 9000, 7))
     for bad in [(9, 0, 0, 0, 0), (0, 0, 0, 0), (0, 0, 0, 0, -1), (0.0, 0, 0, 0, 0)]:
-        with pytest.raises(ObservationError, match="SOC-9"):
+        with pytest.raises(ObservationError, match="SOC-10"):
             flatten(bad)
     for bad in [9000, -1, 1.0, True]:
-        with pytest.raises(ObservationError, match="SOC-9"):
+        with pytest.raises(ObservationError, match="SOC-10"):
             unflatten(bad)
 
 
-@pytest.mark.spec("SOC-10")
+@pytest.mark.spec("SOC-11")
 @pytest.mark.parametrize(
     "poses",
     [
@@ -127,11 +127,11 @@ def test_flat_encoding():
     ],
 )
 def test_malformed_poses(poses):
-    with pytest.raises(ObservationError, match="SOC-10"):
+    with pytest.raises(ObservationError, match="SOC-11"):
         observation_from_poses(poses, CFG)
 
 
-@pytest.mark.spec("SOC-10", "SOC-12")
+@pytest.mark.spec("SOC-11", "SOC-15")
 def test_env_observation_is_the_function_of_its_poses():
     env = parallel_env(decision_period=20)
     obs, infos = env.reset(seed=3)

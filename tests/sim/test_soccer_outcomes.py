@@ -22,7 +22,7 @@ def last_step(env, policies):
             return obs, rew, term, trunc, info
 
 
-@pytest.mark.spec("SOC-11", "SOC-13")
+@pytest.mark.spec("SOC-12", "SOC-13")
 @pytest.mark.parametrize(
     "config, outcome, reward, event",
     [
@@ -62,7 +62,7 @@ def test_no_reward_before_the_outcome():
         assert info["learner_0"]["outcome"] is None and info["learner_0"]["event"] is None
 
 
-@pytest.mark.spec("SOC-11")
+@pytest.mark.spec("SOC-12")
 def test_judge_outcome_by_hand():
     reach = CFG.robot_radius + CFG.ball_radius + CFG.contact_tolerance  # 0.1135 m
     l0, l1, opp = (-1.0, 0.0, 0.0), (1.0, 0.0, math.pi), (0.0, 0.8, 0.0)
@@ -83,7 +83,7 @@ def test_judge_outcome_by_hand():
     assert judge_outcome(Poses(l0, l1, opp, at_l1), CFG, 4000) == "success"
 
 
-@pytest.mark.spec("SOC-5")
+@pytest.mark.spec("SOC-8")
 def test_opponent_target():
     l0, l1 = (-1.0, 0.0, 0.0), (1.0, 0.0, 0.0)  # midpoint (0, 0)
     # ball 0.3 m from the opponent, midpoint 0.5 m: chase the ball
@@ -94,7 +94,7 @@ def test_opponent_target():
     assert opponent_target(Poses(l0, l1, (0.0, 0.5, 0.0), (0.5, 0.5))) == (0.0, 0.0)
 
 
-@pytest.mark.spec("SOC-5")
+@pytest.mark.spec("SOC-8")
 def test_opponent_blocks_then_chases_in_the_env():
     env = parallel_env()
     env.reset(seed=0)

@@ -43,7 +43,7 @@ def test_world_settings_and_rebuild():
     assert env.world is not first and env.world.space is not space
 
 
-@pytest.mark.spec("SOC-17")
+@pytest.mark.spec("SOC-5")
 @pytest.mark.parametrize("v0", [0.5, 1.0, 1.5])
 def test_ball_stops_as_the_rolling_friction_says(v0):
     w = world(OPEN._replace(ball=(-1.3, -0.5)))
@@ -113,7 +113,7 @@ def test_robots_do_not_pass_through_each_other(force):
     assert gap >= contact - config.collision_slop - 1e-6
 
 
-@pytest.mark.spec("SOC-3", "SOC-7")
+@pytest.mark.spec("SOC-3", "SOC-6")
 @pytest.mark.parametrize("speed", [2.5, 10.0])
 def test_ball_does_not_pass_through_walls(speed):
     w = world(Poses((-1.0, 0.0, math.pi), (1.2, 0.8, 0.0), (1.2, -0.8, 0.0), (-1.0 - 0.1145, 0.0)))
@@ -126,7 +126,7 @@ def test_ball_does_not_pass_through_walls(speed):
     assert abs(w.ball.position.x) <= inner
 
 
-@pytest.mark.spec("SOC-7")
+@pytest.mark.spec("SOC-6")
 def test_kick_needs_the_ball_at_feet_and_sets_its_velocity():
     # ball 3 mm in front of learner_0 (default start): kicks connect
     start = Poses(CFG.learner_0_start, CFG.learner_1_start, CFG.opponent_start, CFG.ball_start)
@@ -140,7 +140,7 @@ def test_kick_needs_the_ball_at_feet_and_sets_its_velocity():
     assert tuple(w.ball.velocity) == (CFG.dribble_speed, 0.0)
 
 
-@pytest.mark.spec("SOC-6", "SOC-7")
+@pytest.mark.spec("SOC-9", "SOC-6")
 def test_actions_in_the_env():
     cfg = make_config(move_noise=0.0, angle_noise=0.0)
     env = parallel_env(move_noise=0.0, angle_noise=0.0)
