@@ -7,10 +7,15 @@ written against a clause of ``spec/core.md``.  Every efficient function has
 a literal *spec form* beside it (``*_spec``), collected in
 :mod:`xol.spec_forms`.
 
+The learners (``spec/learners.md``): :class:`ProfitSharing`, :class:`RPM`,
+:class:`PARP`, :class:`PAPS`, :class:`ImprovedPARP`, :class:`QLearning` and
+:class:`RandomAgent`, all with the interface of :class:`Agent`.
+
 Paper: K. Miyazaki, T. Namatame and H. Kobayashi, "Proposal and Evaluation
 of the Improved Penalty Avoiding Rational Policy Making Algorithm".
 """
 
+from .agent import Agent, AgentConfig, Outcome
 from .detours import detour_free_path, detours
 from .errors import ConfigError, ObservationError, ProtocolError, SpecError
 from .penalty_level import check_gamma, is_penalty_rule, np_increments, penalty_level
@@ -20,6 +25,15 @@ from .profit_sharing import ps_credits, rational_ratio, reinforce, satisfies_rat
 from .rationality import Classification, classify, classify_outcomes, rational_rules, rule_class
 from .rules import OUTCOMES, check_episode, check_rule, split_episodes
 from .selection import least, penalty_avoiding_policy, roulette, sample, uniform
+
+# The learners (spec/learners.md), all behind the interface of xol.agent.
+from .improved_parp import ImprovedPARP, ImprovedPARPConfig
+from .paps import PAPS, PAPSConfig
+from .parp import PARP, PARPConfig
+from .profit_sharing_agent import ProfitSharing, ProfitSharingConfig
+from .q_learning import QLearning, QLearningConfig
+from .random_agent import RandomAgent, RandomConfig
+from .rpm import RPM, RPMConfig
 
 __version__ = "0.1.0"
 
@@ -56,4 +70,21 @@ __all__ = [
     "least",
     "penalty_avoiding_policy",
     "sample",
+    "Agent",
+    "AgentConfig",
+    "Outcome",
+    "ProfitSharing",
+    "ProfitSharingConfig",
+    "RPM",
+    "RPMConfig",
+    "PARP",
+    "PARPConfig",
+    "PAPS",
+    "PAPSConfig",
+    "ImprovedPARP",
+    "ImprovedPARPConfig",
+    "QLearning",
+    "QLearningConfig",
+    "RandomAgent",
+    "RandomConfig",
 ]
