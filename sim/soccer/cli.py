@@ -9,6 +9,7 @@ Examples
 from __future__ import annotations
 
 import argparse
+import sys
 
 from xol.errors import SpecError
 
@@ -20,6 +21,13 @@ from .trial import run_trial
 __all__ = ["main"]
 
 
+def _positive(text: str) -> float:
+    value = float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be positive; got {text}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="xol soccer", description="Run one trial of the soccer pass task.")
     p.add_argument("--agent", choices=sorted(POLICIES), default="random", help="policy of learner_0")
@@ -27,7 +35,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--decision-period", type=int, default=1, help="physics steps per decision (default 1, the paper's)")
     p.add_argument("--render", metavar="GIF", default=None, help="write the trial as an animated GIF")
-    p.add_argument("--fps", type=float, default=30.0, help="frames per simulated second of the GIF")
+    p.add_argument("--fps", type=_positive, default=30.0, help="frames per simulated second of the GIF")
     return p
 
 
@@ -37,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         config = make_config(decision_period=args.decision_period)
     except SpecError as exc:
-        print(f"xol soccer: {exc}")
+        print(f"xol soccer: {exc}", file=sys.stderr)
         return 2
     policies = (POLICIES[args.agent], POLICIES[args.partner or args.agent])
     if args.render:

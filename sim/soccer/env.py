@@ -36,7 +36,6 @@ Examples
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import Any
 
@@ -92,14 +91,16 @@ class SoccerPassEnv(ParallelEnv):
         self._action_space = spaces.Discrete(len(ACTIONS))
         self._rng: np.random.Generator | None = None
         self.world: World | None = None
+        self.outcome: str | None = None
+        self._steps = 0
         cfg = self.config
         self._bounds = np.array([cfg.move_noise] * _N_MOVE + [cfg.angle_noise] * 4)
 
-    @functools.lru_cache(maxsize=None)
+    # One space object for both learners, returned on every call (pettingzoo
+    # requires the same object each time).
     def observation_space(self, agent: str) -> spaces.Discrete:
         return self._observation_space
 
-    @functools.lru_cache(maxsize=None)
     def action_space(self, agent: str) -> spaces.Discrete:
         return self._action_space
 
@@ -122,7 +123,7 @@ class SoccerPassEnv(ParallelEnv):
         self._noise = table.tolist()
         self._steps = 0
         self._poses = start
-        self.outcome: str | None = None
+        self.outcome = None
         self.agents = list(self.possible_agents)
         obs, infos = {}, {}
         for i, agent in enumerate(LEARNERS):
