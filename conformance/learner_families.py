@@ -1,15 +1,201 @@
-"""Learner families: whole seeded runs of each learner on small generated worlds."""
+"""Learner families: whole seeded runs of each learner on small generated worlds.
+
+A learner vector is one run, recorded as events (``input.trace``): a
+*step* carries the observation and the uniform ``u`` the runner samples
+with; an *end* carries the episode's outcome.  ``expected.output.steps``
+holds, for each step in order, the distribution the learner must report and
+the action the SEL-7 walk then takes.  The runner needs no world: the
+observations are recorded, and they follow from the recorded actions (a
+conforming learner reproduces them).  Spec: ``spec/conformance.md``,
+*Learner vectors* (VEC-12, VEC-13, PROTO-8, PROTO-9).
+
+Generation: the world comes from :func:`xol.sim.worlds.generate_world` with
+a recorded seed; ``u`` is drawn from a seeded generator and redrawn while it
+lies within :data:`MARGIN` of a cumulative boundary of the distribution, so
+that any distribution within the vector's tolerance samples the same action.
+"""
 
 from __future__ import annotations
 
-__all__ = ["reference_learners"]
+import dataclasses
+from collections.abc import Callable
+
+import numpy as np
+
+import xol
+
+from .generate import FORMAT_VERSION, GENERATOR_NAME, vector_file
+from .operations import sample_walk
+
+__all__ = [
+    "LEARNER_FAMILIES",
+    "RUNS",
+    "reference_learners",
+    "learner_vector_files",
+    "record_run",
+    "MARGIN",
+]
+
+#: family -> the learner's name in :mod:`xol` (and in ``create`` requests).
+LEARNER_FAMILIES = {
+    "learner_profit_sharing": "ProfitSharing",
+    "learner_rpm": "RPM",
+    "learner_parp": "PARP",
+    "learner_paps": "PAPS",
+    "learner_improved_parp": "ImprovedPARP",
+    "learner_q_learning": "QLearning",
+    "learner_random": "RandomAgent",
+}
+#: The core clauses every learner run exercises: episodes end at an outcome
+#: and restart empty, the policy is the exact distribution, the runner's walk.
+COMMON_CLAUSES = ["EPI-3", "SEL-1", "SEL-6", "SEL-7"]
+#: Clauses a learner's runs exercise besides the common ones.
+LEARNER_CLAUSES = {
+    "ProfitSharing": ["PS-1", "PS-4", "PS-5"],
+    "RPM": ["RAT-2", "RAT-3", "RAT-5"],
+    "PARP": ["PRJ-2", "PEN-1", "PEN-2", "RAT-5"],
+    "PAPS": ["PRJE-1", "PRJE-2", "PRJE-3", "PS-5", "RAT-5"],
+    "ImprovedPARP": ["PRJE-1", "PRJE-2", "PRJE-3", "PRJE-4", "PL-1", "PL-3", "PL-5", "PL-6", "SEL-2", "SEL-3", "SEL-5", "RAT-5"],
+    "QLearning": [],
+    "RandomAgent": [],
+}
+#: Distance a recorded u keeps from every cumulative boundary.
+MARGIN = 1e-9
+TOLERANCE = {"mode": "tolerance", "abs": 1e-12, "rel": 1e-12}
+SEED = 4200
+
+#: Small worlds: (name, WorldConfig fields, world seed, episodes, max steps).
+WORLDS = (
+    ("mdp-6x2", {"n_states": 6, "n_actions": 2, "branching": 2, "n_reward": 1, "n_penalty": 2}, 29, 14, 12),
+    ("mdp-8x3-trap", {"n_states": 8, "n_actions": 3, "branching": 2, "n_reward": 1, "n_penalty": 1, "n_traps": 1}, 12, 12, 16),
+    ("pomdp-8x2", {"n_states": 8, "n_actions": 2, "branching": 2, "n_reward": 1, "n_penalty": 2, "n_traps": 1, "n_observations": 5}, 13, 12, 16),
+)
+
+#: family -> [(run name, config overrides, clauses added)], one run per world each.
+RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
+    "learner_profit_sharing": [("default", {}, [])],
+    "learner_rpm": [("default", {}, [])],
+    "learner_parp": [("default", {}, []), ("confidence-0.8", {"confidence": 0.8}, [])],
+    "learner_paps": [("default", {}, [])],
+    "learner_improved_parp": [
+        ("default", {}, []),
+        ("gamma-0", {"gamma": 0.0}, []),
+        ("gamma-0.5", {"gamma": 0.5}, []),
+        ("gamma-1", {"gamma": 1.0}, []),
+        ("rpm-selection", {"selection": "rpm"}, ["SEL-4"]),
+        ("count-once", {"counting": "once"}, ["PL-7"]),
+    ],
+    "learner_q_learning": [("default", {}, [])],
+    "learner_random": [("default", {}, [])],
+}
 
 
-def reference_learners() -> dict:
-    """Learner name -> ``(actions, config) -> agent`` for the learners that exist."""
-    return {}
+def reference_learners() -> dict[str, Callable]:
+    """Learner name -> ``(actions, config dict) -> agent`` for the learners of :mod:`xol`."""
+    out = {}
+    for name in LEARNER_FAMILIES.values():
+        cls = getattr(xol, name, None)
+        if cls is not None:
+            out[name] = _maker(cls)
+    return out
 
 
-def learner_vector_files() -> dict[str, dict]:
-    """``{relative path: file content}`` for every learner family file."""
-    return {}
+def _maker(cls) -> Callable:
+    def make(actions, config: dict):
+        return cls(list(actions), cls.Config(**config))
+
+    return make
+
+
+def _safe_u(rng: np.random.Generator, distribution: dict) -> float:
+    """A uniform draw at least :data:`MARGIN` away from every cumulative boundary."""
+    bounds, total = [], 0.0
+    for p in distribution.values():
+        if p > 0.0:
+            total += p
+            bounds.append(total)
+    while True:
+        u = float(rng.random())
+        if all(abs(u - b) > MARGIN for b in bounds):
+            return u
+
+
+def record_run(agent, world, rng: np.random.Generator, episodes: int, max_steps: int) -> tuple[list, list]:
+    """Run ``agent`` in ``world`` sampling with the SEL-7 walk; return ``(trace, steps)``.
+
+    ``rng`` draws both the ``u`` of each step and the world's transitions;
+    a step that reaches neither outcome within ``max_steps`` ends the
+    episode with a penalty of kind ``"timeout"``.
+    """
+    trace, steps = [], []
+    for _ in range(episodes):
+        agent.reset_episode()
+        s = world.start
+        end = {"outcome": "penalty", "kind": "timeout"}
+        for _ in range(max_steps):
+            obs = world.observation[s]
+            dist = agent.policy(obs)
+            u = _safe_u(rng, dist)
+            action = sample_walk(dist, u)
+            agent.take(obs, action)
+            trace.append({"observation": int(obs), "u": u})
+            steps.append({"distribution": [float(p) for p in dist.values()], "action": action})
+            s = world.step(s, action, float(rng.random()))
+            outcome = world.outcome(s)
+            if outcome is not None:
+                end = {"outcome": outcome, "kind": None}
+                break
+        agent.end_episode(end["outcome"], kind=end["kind"])
+        trace.append(end)
+    return trace, steps
+
+
+def _config_json(cls, overrides: dict) -> dict:
+    config = cls.Config(**overrides)
+    return {f.name: getattr(config, f.name) for f in dataclasses.fields(config)}
+
+
+def learner_vector_files(learners: dict | None = None) -> dict[str, dict]:
+    """``{relative path: file content}`` for every learner family whose learner exists."""
+    from xol.sim.worlds import generate_world
+
+    files = {}
+    for family, name in LEARNER_FAMILIES.items():
+        cls = getattr(xol, name, None)
+        if cls is None:
+            continue
+        vectors = []
+        for k, (run_name, overrides, extra) in enumerate(RUNS[family]):
+            for w, (world_name, world_fields, world_seed, episodes, max_steps) in enumerate(WORLDS):
+                world = generate_world(seed=world_seed, **world_fields)
+                config = _config_json(cls, overrides)
+                actions = list(range(world.n_actions))
+                seed = SEED + 100 * k + w
+                trace, steps = record_run(cls(actions, cls.Config(**config)), world, np.random.default_rng(seed), episodes, max_steps)
+                ends = [e["outcome"] for e in trace if "outcome" in e]
+                vectors.append({
+                    "id": f"{family}/{run_name}-{world_name}",
+                    "family": family,
+                    "operation": "run",
+                    "clauses": list(dict.fromkeys(COMMON_CLAUSES + LEARNER_CLAUSES[name] + extra)),
+                    "description": (
+                        f"{name} ({run_name}) for {episodes} episodes on the generated world {world_name}: "
+                        f"{len(steps)} steps, {ends.count('reward')} rewards, {ends.count('penalty')} penalties"
+                    ),
+                    "input": {
+                        "learner": name,
+                        "config": config,
+                        "actions": actions,
+                        "world": {"generator": "xol.sim.worlds.generate_world", "config": world_fields, "seed": world_seed,
+                                  "max_steps": max_steps},
+                        "trace": trace,
+                    },
+                    "expected": {"output": {"steps": steps}},
+                    "compare": TOLERANCE,
+                    "format_version": FORMAT_VERSION,
+                    "generator": {"name": GENERATOR_NAME, "version": xol.__version__, "seed": seed},
+                })
+        files[f"{family}/generated.json"] = vector_file(
+            family, f"Whole seeded runs of {name} on small generated worlds, recorded as steps and outcomes.", vectors
+        )
+    return files

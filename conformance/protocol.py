@@ -187,44 +187,40 @@ def _pump(stream, put: Callable) -> None:
 class InProcessTransport:
     """A Python adapter made by ``factory()``, called on a worker thread.
 
-    A call that does not return within the timeout is abandoned (its daemon
-    thread is left behind) and a fresh adapter is made on the next
-    :meth:`open`; an exception is reported as a crash with its traceback.
+    One daemon worker thread serves an adapter.  A call that does not return
+    within the timeout is abandoned with its thread and a fresh adapter (and
+    thread) is made on the next :meth:`open`; an exception is reported as a
+    crash with the last line of its traceback.
     """
 
     def __init__(self, factory: Callable[[], object]) -> None:
         self.factory = factory
         self.adapter = None
+        self._inbox: queue.Queue | None = None
+        self._outbox: queue.Queue | None = None
 
     def open(self) -> None:
-        """Make a fresh adapter."""
+        """Make a fresh adapter and its worker thread."""
+        self.close()
         try:
             self.adapter = self.factory()
         except Exception as exc:  # noqa: BLE001 - reported, the run goes on
             raise TransportFault("crashed", f"the factory raised {exc!r}") from None
+        self._inbox, self._outbox = queue.Queue(), queue.Queue()
+        threading.Thread(target=_serve, args=(self.adapter, self._inbox, self._outbox), daemon=True).start()
 
     def request(self, message: dict, timeout: float) -> dict | None:
         """Pass ``message`` through JSON to ``adapter.handle`` and its reply back."""
         if self.adapter is None:
             raise TransportFault("crashed", "the implementation is not running")
-        text = encode_line(message)
-        box: queue.Queue = queue.Queue()
-        adapter = self.adapter
-
-        def call() -> None:
-            try:
-                box.put(("ok", adapter.handle(json.loads(text))))
-            except BaseException:  # noqa: BLE001 - any failure is the implementation's
-                box.put(("raised", traceback.format_exc(limit=4)))
-
-        threading.Thread(target=call, daemon=True).start()
+        self._inbox.put(encode_line(message))
         try:
-            status, value = box.get(timeout=timeout)
+            status, value = self._outbox.get(timeout=timeout)
         except queue.Empty:
-            self.adapter = None
+            self._drop()
             raise TransportFault("timeout", f"no reply within {timeout:g} s") from None
         if status == "raised":
-            self.adapter = None
+            self._drop()
             raise TransportFault("crashed", value.strip().splitlines()[-1])
         if message.get("cmd") == "stop":
             return None
@@ -234,11 +230,30 @@ class InProcessTransport:
             raise TransportFault("garbage", f"the reply is not JSON-serialisable: {exc}") from None
         return _decode_reply(line)
 
+    def _drop(self) -> None:
+        self.adapter = None
+        self._inbox = self._outbox = None
+
     def close(self, grace: float = 2.0) -> None:
-        """Send ``stop`` and drop the adapter."""
+        """Send ``stop`` and drop the adapter and its worker."""
         if self.adapter is not None:
             try:
                 self.request({"cmd": "stop"}, grace)
             except TransportFault:
                 pass
-        self.adapter = None
+            if self._inbox is not None:
+                self._inbox.put(None)
+        self._drop()
+
+
+def _serve(adapter, inbox: queue.Queue, outbox: queue.Queue) -> None:
+    """The worker: decode each line, call ``adapter.handle``, post the outcome."""
+    while True:
+        text = inbox.get()
+        if text is None:
+            return
+        try:
+            outbox.put(("ok", adapter.handle(json.loads(text))))
+        except BaseException:  # noqa: BLE001 - any failure is the implementation's
+            outbox.put(("raised", traceback.format_exc(limit=4)))
+            return
