@@ -1,0 +1,1 @@
+"""The xol documentation site (Sphinx sources) and its browser check, ``python -m docs.check``."""

@@ -1,0 +1,232 @@
+"""Local Sphinx extension of the xol docs: spec pages, CLI help, clause table.
+
+* Every ``spec/*.md`` (but README.md) gets a page ``reference/spec/<name>.md``
+  that includes it with MyST's ``{include}``, so each clause target
+  ``(DET-1)=`` becomes an HTML anchor (``#det-1``).  Missing pages are written
+  when the build starts, so a new spec file appears without an edit here.
+* ``{xol-cli-help} COMMAND [SUB]`` renders the ``--help`` of an ``xol``
+  subcommand at build time, from ``xol.cli.SUBCOMMANDS``; a subcommand whose
+  module has not been installed yet is shown as "not available" (no warning:
+  the page says so to the reader).
+* ``{xol-clause-table}`` renders the clause index ``xol.clauses.load()`` as a
+  table whose ids link to the clause anchors.
+* ``{xol-if-module} MODULE`` renders its content only if MODULE imports, and
+  otherwise a short note that the part has not landed yet.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import inspect
+import io
+import os
+import re
+from pathlib import Path
+
+from docutils import nodes
+from docutils.parsers.rst import Directive, directives
+from sphinx import addnodes
+from sphinx.util import logging
+
+logger = logging.getLogger(__name__)
+
+DOCS = Path(__file__).resolve().parents[1]
+ROOT = DOCS.parent
+SPEC_DIR = ROOT / "spec"
+SPEC_PAGES = DOCS / "reference" / "spec"
+
+STUB = """```{{include}} ../../../spec/{name}
+```
+"""
+
+
+def spec_files() -> list[Path]:
+    """The normative spec files, in name order (README.md is the folder's guide)."""
+    return sorted(p for p in SPEC_DIR.glob("*.md") if p.name != "README.md")
+
+
+def write_spec_pages(app=None) -> None:
+    """Write ``reference/spec/<name>.md`` for every spec file that has no page yet."""
+    SPEC_PAGES.mkdir(parents=True, exist_ok=True)
+    for path in spec_files():
+        page = SPEC_PAGES / path.name
+        text = STUB.format(name=path.name)
+        if not page.exists():
+            page.write_text(text, encoding="utf-8")
+
+
+def _importable(name: str) -> bool:
+    try:
+        importlib.import_module(name)
+    except Exception:
+        return False
+    return True
+
+
+def cli_help(command: str, *sub: str) -> str | None:
+    """The ``--help`` text of ``xol COMMAND [SUB]``, or None if not installed.
+
+    A subcommand whose ``main`` parses its arguments with argparse is asked
+    for ``--help``; one that takes no options is described by the docstring
+    of its ``main``.
+    """
+    from xol.cli import SUBCOMMANDS
+
+    target, summary = SUBCOMMANDS[command]
+    module_name, func_name = target.split(":")
+    try:
+        module = importlib.import_module(module_name)
+    except Exception:
+        return None
+    main = getattr(module, func_name, None)
+    if main is None:
+        return None
+    if "argparse" not in inspect.getsource(module):
+        doc = inspect.getdoc(main) or summary
+        return f"usage: xol {command}\n\n{doc}"
+    out = io.StringIO()
+    old = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "88"  # argparse wraps to the terminal width
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+            try:
+                main([*sub, "--help"])
+            except SystemExit:
+                pass
+    finally:
+        if old is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = old
+    return out.getvalue().rstrip() or None
+
+
+def _note(text: str) -> nodes.Node:
+    note = nodes.note()
+    note += nodes.paragraph(text=text)
+    return note
+
+
+class CliHelp(Directive):
+    """``{xol-cli-help} COMMAND [SUB]``: the subcommand's help as a literal block."""
+
+    required_arguments = 1
+    optional_arguments = 2
+
+    def run(self):
+        command, *sub = self.arguments
+        text = cli_help(command, *sub)
+        if text is None:
+            shown = " ".join(["xol", command, *sub])
+            return [_note(f"`{shown}` is not available in this build: the module that provides it has not landed yet.")]
+        block = nodes.literal_block(text, text)
+        block["language"] = "text"
+        return [block]
+
+
+class IfModule(Directive):
+    """``{xol-if-module} MODULE``: the content if MODULE imports, else a note."""
+
+    required_arguments = 1
+    has_content = True
+    option_spec = {"missing": directives.unchanged}
+
+    def run(self):
+        name = self.arguments[0]
+        if _importable(name):
+            container = nodes.container()
+            self.state.nested_parse(self.content, self.content_offset, container)
+            return container.children
+        text = self.options.get("missing") or f"{name} has not landed yet; this part will be filled in when it does."
+        return [_note(text)]
+
+
+class ClauseTable(Directive):
+    """``{xol-clause-table}``: every clause of the index, linked to its anchor."""
+
+    def run(self):
+        from xol.clauses import load
+
+        clauses = load()
+        table = nodes.table()
+        group = nodes.tgroup(cols=4)
+        table += group
+        for width in (12, 8, 30, 50):
+            group += nodes.colspec(colwidth=width)
+        head = nodes.thead()
+        group += head
+        row = nodes.row()
+        for title in ("clause", "level", "section", "text"):
+            row += nodes.entry("", nodes.paragraph(text=title))
+        head += row
+        body = nodes.tbody()
+        group += body
+        for cid, c in sorted(clauses.items(), key=lambda kv: (kv[1]["file"], _clause_key(kv[0]))):
+            # A std:ref to the clause's label: an id without an anchor in the
+            # site is an unresolved reference, which fails the -W build.
+            ref = addnodes.pending_xref(
+                "", nodes.inline("", cid), refdomain="std", reftype="ref",
+                reftarget=cid.lower(), refexplicit=True, refwarn=True,
+            )
+            row = nodes.row()
+            row += nodes.entry("", nodes.paragraph("", "", ref))
+            row += nodes.entry("", nodes.paragraph(text=c["level"]))
+            row += nodes.entry("", nodes.paragraph(text=f"{c['file']} — {c['section']}"))
+            text = c["text"]
+            row += nodes.entry("", nodes.paragraph(text=text if len(text) < 160 else text[:157] + "…"))
+            body += row
+        return [table]
+
+
+def _clause_key(cid: str):
+    prefix, _, number = cid.rpartition("-")
+    digits = "".join(ch for ch in number if ch.isdigit())
+    return (prefix, int(digits or 0), number)
+
+
+# Module docstrings name clause families as ``(DET-*)``; in reST a bare ``*``
+# opens emphasis.  Escaping it here keeps the docstrings readable as plain
+# text (they are written for ``help()`` as much as for the site).
+_FAMILY = re.compile(r"(?<![`\\])\b([A-Z][A-Z0-9]*)-\*")
+
+
+def escape_clause_families(app, what, name, obj, options, lines):
+    """``autodoc-process-docstring``: ``DET-*`` -> ``DET-\\*`` outside literals."""
+    for i, line in enumerate(lines):
+        if "-*" in line:
+            parts = re.split(r"(``.*?``)", line)
+            lines[i] = "".join(p if p.startswith("``") else _FAMILY.sub(r"\1-\\*", p) for p in parts)
+
+
+def _short_names(app) -> dict[str, str]:
+    return {k: v for k, v in app.config.numpydoc_xref_aliases.items() if v.startswith("xol.")}
+
+
+def resolve_short_name(app, env, node, contnode):
+    """``missing-reference``: resolve ``:class:`SpecError``` to xol's documented class.
+
+    Docstrings refer to xol's public classes by their short names
+    (``SpecError``, ``Judgment``) from inside the module that uses them; the
+    Python domain looks only in the current module.  A short name that is a
+    public class of xol (``numpydoc_xref_aliases``) is looked up under its
+    full name; anything else stays unresolved, and fails the build.
+    """
+    if node.get("refdomain") != "py":
+        return None
+    target = node.get("reftarget", "").lstrip("~.")
+    full = _short_names(app).get(target.rsplit(".", 1)[-1])
+    if full is None or full == target:
+        return None
+    domain = env.get_domain("py")
+    return domain.resolve_xref(env, node["refdoc"], app.builder, node["reftype"], full, node, contnode)
+
+
+def setup(app):
+    write_spec_pages()
+    app.connect("autodoc-process-docstring", escape_clause_families)
+    app.connect("missing-reference", resolve_short_name)
+    app.add_directive("xol-cli-help", CliHelp)
+    app.add_directive("xol-if-module", IfModule)
+    app.add_directive("xol-clause-table", ClauseTable)
+    return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}

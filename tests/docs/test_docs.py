@@ -1,0 +1,70 @@
+"""The Sphinx site builds with -W, and every spec clause has an anchor in it (issue 7).
+
+One build of the whole site, shared by the tests of this module, into a
+temporary folder; it takes a few seconds to a minute.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from docutils.nodes import make_id
+
+import xol.clauses
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCS = ROOT / "docs"
+
+# One group: under `-n 2 --dist loadgroup` the build runs once, on one worker.
+pytestmark = pytest.mark.xdist_group("docs")
+
+_ID = re.compile(r'\bid="([^"]+)"')
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory) -> Path:
+    """Build the site as `make docs` does (warnings are errors) into a temp dir."""
+    out = tmp_path_factory.mktemp("docs") / "html"
+    proc = subprocess.run(
+        [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html", str(DOCS), str(out)],
+        cwd=ROOT, capture_output=True, text=True, timeout=600,
+    )
+    assert proc.returncode == 0, f"sphinx -W failed:\n{proc.stdout}\n{proc.stderr}"
+    return out
+
+
+def _ids(page: Path) -> set[str]:
+    return set(_ID.findall(page.read_text(encoding="utf-8")))
+
+
+def test_every_clause_has_an_anchor(site):
+    """Each id of xol.clauses.load() is an HTML id on the page of its spec file."""
+    clauses = xol.clauses.load()
+    assert clauses
+    missing = []
+    for cid, c in clauses.items():
+        page = site / "reference" / "spec" / (Path(c["file"]).stem + ".html")
+        anchor = make_id(cid)  # what docutils/Sphinx emit for the target `(DET-1)=`: "det-1"
+        if not page.exists() or anchor not in _ids(page):
+            missing.append(f"{cid} (#{anchor} in {page.relative_to(site)})")
+    assert not missing, "clauses without an anchor: " + ", ".join(missing)
+
+
+def test_clause_anchor_is_the_clause(site):
+    """The anchor sits on the clause's own paragraph, which opens with its bold id."""
+    html = (site / "reference" / "spec" / "core.html").read_text(encoding="utf-8")
+    assert re.search(r'<p id="det-1"><strong>DET-1</strong> \(MUST\)', html)
+
+
+def test_the_four_sections_are_in_the_site(site):
+    for page in ("index", "tutorials/index", "howto/index", "explanation/index", "reference/index"):
+        assert (site / f"{page}.html").exists(), page
+
+
+def test_search_index_is_written(site):
+    text = (site / "searchindex.js").read_text(encoding="utf-8")
+    assert "detour" in text.lower()
