@@ -185,47 +185,125 @@ def _clause_key(cid: str):
     return (prefix, int(digits or 0), number)
 
 
-# Module docstrings name clause families as ``(DET-*)``; in reST a bare ``*``
-# opens emphasis.  Escaping it here keeps the docstrings readable as plain
-# text (they are written for ``help()`` as much as for the site).
+# Docstrings are written for ``help()`` as much as for the site, so a few
+# plain-text habits are turned into the reST they mean here, without
+# changing what the docstrings say:
+#
+# * clause families written ``(DET-*)``: a bare ``*`` opens emphasis in reST;
+# * ``|angle|`` for an absolute value: reST reads it as a substitution;
+# * numpydoc section headings (``Examples`` over a line of dashes) in *module*
+#   docstrings, which numpydoc leaves alone and reST would make into real
+#   sections (two modules with an ``Examples`` section on one page collide).
 _FAMILY = re.compile(r"(?<![`\\])\b([A-Z][A-Z0-9]*)-\*")
+_BARS = re.compile(r"(?<![`\\|])\|(\w[\w ]*?)\|(?!_)")
+_LITERAL = re.compile(r"(``.*?``)")
 
 
-def escape_clause_families(app, what, name, obj, options, lines):
-    """``autodoc-process-docstring``: ``DET-*`` -> ``DET-\\*`` outside literals."""
+def _plain_text_fixes(line: str) -> str:
+    parts = _LITERAL.split(line)
+    for k, part in enumerate(parts):
+        if not part.startswith("``"):
+            part = _FAMILY.sub(r"\1-\\*", part)
+            part = _BARS.sub(r"\\|\1\\|", part)
+            parts[k] = part
+    return "".join(parts)
+
+
+def tidy_docstring(app, what, name, obj, options, lines):
+    """``autodoc-process-docstring``: the plain-text habits above, made reST."""
     for i, line in enumerate(lines):
-        if "-*" in line:
-            parts = re.split(r"(``.*?``)", line)
-            lines[i] = "".join(p if p.startswith("``") else _FAMILY.sub(r"\1-\\*", p) for p in parts)
+        if "*" in line or "|" in line:
+            lines[i] = _plain_text_fixes(line)
+    if what == "module":
+        for i in range(len(lines) - 1):
+            title, under = lines[i].strip(), lines[i + 1].strip()
+            if title and under and set(under) == {"-"} and len(under) >= len(title) >= 3:
+                lines[i] = f".. rubric:: {title}"
+                lines[i + 1] = ""
 
 
-def _short_names(app) -> dict[str, str]:
-    return {k: v for k, v in app.config.numpydoc_xref_aliases.items() if v.startswith("xol.")}
+def _full_name(obj, owner, attr: str) -> str | None:
+    """The documented name of ``obj``, found as ``owner.attr``."""
+    if inspect.ismodule(obj):
+        return obj.__name__
+    module = getattr(obj, "__module__", None)
+    qualname = getattr(obj, "__qualname__", None)
+    if (inspect.isclass(obj) or inspect.isroutine(obj)) and module and qualname and "<" not in qualname:
+        return f"{module}.{qualname}"
+    if inspect.ismodule(owner):  # module-level data: documented where it is defined
+        return f"{owner.__name__}.{attr}"
+    if inspect.isclass(owner):
+        return f"{owner.__module__}.{owner.__qualname__}.{attr}"
+    return None
 
 
-def resolve_short_name(app, env, node, contnode):
-    """``missing-reference``: resolve ``:class:`SpecError``` to xol's documented class.
+def _lookup(base, dotted: str):
+    obj, owner = base, None
+    for attr in dotted.split("."):
+        if not hasattr(obj, attr):
+            return None
+        owner, obj = obj, getattr(obj, attr)
+    return _full_name(obj, owner, dotted.rsplit(".", 1)[-1])
 
-    Docstrings refer to xol's public classes by their short names
-    (``SpecError``, ``Judgment``) from inside the module that uses them; the
-    Python domain looks only in the current module.  A short name that is a
-    public class of xol (``numpydoc_xref_aliases``) is looked up under its
-    full name; anything else stays unresolved, and fails the build.
+
+def resolve_python_name(app, env, node, contnode):
+    """``missing-reference``: find a Python name of xol where the code finds it.
+
+    Docstrings refer to xol's objects as the module that uses them sees them:
+    ``:class:`SpecError``` from ``xol.rules`` (imported there from
+    ``xol.errors``), ``:meth:`policy``` on a learner (inherited from
+    ``xol.agent.Agent``), ``xol.Agent`` (re-exported by the package).  The
+    Python domain looks only for the name as written.  This handler imports
+    the objects, follows the name from the current class, the current module
+    and the ``xol`` package, and retries under the name at which the object
+    is documented.  Anything it cannot find stays unresolved and fails the
+    build.
     """
     if node.get("refdomain") != "py":
         return None
     target = node.get("reftarget", "").lstrip("~.")
-    full = _short_names(app).get(target.rsplit(".", 1)[-1])
-    if full is None or full == target:
+    if not target:
         return None
-    domain = env.get_domain("py")
-    return domain.resolve_xref(env, node["refdoc"], app.builder, node["reftype"], full, node, contnode)
+    modname, clsname = node.get("py:module"), node.get("py:class")
+    bases = []
+    try:
+        if modname:
+            module = importlib.import_module(modname)
+            if clsname:
+                cls = module
+                for part in clsname.split("."):
+                    cls = getattr(cls, part)
+                bases.append(cls)
+            bases.append(module)
+    except Exception:
+        pass
+    for package in ("xol", "xol.sim", "xol.conformance"):
+        try:
+            bases.append(importlib.import_module(package))
+        except Exception:
+            pass
+    for dotted in (target, target.split(".", 1)[1] if target.startswith("xol.") else None):
+        if not dotted:
+            continue
+        for base in bases:
+            try:
+                full = _lookup(base, dotted)
+            except Exception:
+                full = None
+            if full is None or full == target:
+                continue
+            domain = env.get_domain("py")
+            for reftype in (node["reftype"], "obj"):
+                found = domain.resolve_xref(env, node["refdoc"], app.builder, reftype, full, node, contnode)
+                if found is not None:
+                    return found
+    return None
 
 
 def setup(app):
     write_spec_pages()
-    app.connect("autodoc-process-docstring", escape_clause_families)
-    app.connect("missing-reference", resolve_short_name)
+    app.connect("autodoc-process-docstring", tidy_docstring)
+    app.connect("missing-reference", resolve_python_name)
     app.add_directive("xol-cli-help", CliHelp)
     app.add_directive("xol-if-module", IfModule)
     app.add_directive("xol-clause-table", ClauseTable)

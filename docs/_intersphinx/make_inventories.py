@@ -56,6 +56,10 @@ ENTRIES: dict[str, tuple[str, str, list[tuple[str, str, str, str]]]] = {
         ("doctest", "py:module", "library/doctest.html#module-doctest", "-"),
         ("json", "py:module", "library/json.html#module-json", "-"),
         ("fractions.Fraction", "py:class", "library/fractions.html#$", "-"),
+        ("enum.Enum", "py:class", "library/enum.html#$", "-"),
+        ("tracemalloc", "py:module", "library/tracemalloc.html#module-tracemalloc", "-"),
+        ("subprocess", "py:module", "library/subprocess.html#module-subprocess", "-"),
+        ("http.server", "py:module", "library/http.server.html#module-http.server", "-"),
         ("iterable", "std:term", "glossary.html#term-iterable", "-"),
         ("sequence", "std:term", "glossary.html#term-sequence", "-"),
         ("generator", "std:term", "glossary.html#term-generator", "-"),
@@ -96,6 +100,8 @@ ENTRIES: dict[str, tuple[str, str, list[tuple[str, str, str, str]]]] = {
     "gymnasium": ("Gymnasium", "1", [
         ("gymnasium", "py:module", "index.html#module-gymnasium", "-"),
         ("gymnasium.Env", "py:class", "api/env/#$", "-"),
+        # the class's own module path, which autodoc shows as a base class
+        ("gymnasium.core.Env", "py:class", "api/env/#gymnasium.Env", "gymnasium.Env"),
         ("gymnasium.Env.reset", "py:method", "api/env/#$", "-"),
         ("gymnasium.Env.step", "py:method", "api/env/#$", "-"),
         ("gymnasium.Env.render", "py:method", "api/env/#$", "-"),
@@ -105,6 +111,22 @@ ENTRIES: dict[str, tuple[str, str, list[tuple[str, str, str, str]]]] = {
         ("gymnasium.spaces.Space", "py:class", "api/spaces/#$", "-"),
         ("gymnasium.spaces.Discrete", "py:class", "api/spaces/fundamental/#$", "-"),
         ("gymnasium.spaces.Box", "py:class", "api/spaces/fundamental/#$", "-"),
+        ("gymnasium.utils.env_checker.check_env", "py:function", "api/utils/#$", "-"),
+    ]),
+    # Not asked for by issue 7, but the soccer simulator's classes derive
+    # from PettingZoo's and its docstrings name pymunk's joints.
+    "pettingzoo": ("PettingZoo", "1", [
+        ("pettingzoo.utils.env.ParallelEnv", "py:class", "api/parallel/#$", "-"),
+        ("pettingzoo.ParallelEnv", "py:class", "api/parallel/#pettingzoo.utils.env.ParallelEnv", "-"),
+    ]),
+    "pymunk": ("Pymunk", "7", [
+        ("pymunk", "py:module", "pymunk.html#module-pymunk", "-"),
+        ("pymunk.Space", "py:class", "pymunk.html#$", "-"),
+        ("pymunk.Body", "py:class", "pymunk.html#$", "-"),
+        ("pymunk.Circle", "py:class", "pymunk.html#$", "-"),
+        ("pymunk.Segment", "py:class", "pymunk.html#$", "-"),
+        ("pymunk.PivotJoint", "py:class", "pymunk.constraints.html#$", "-"),
+        ("pymunk.GearJoint", "py:class", "pymunk.constraints.html#$", "-"),
     ]),
 }
 
