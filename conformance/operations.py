@@ -55,14 +55,13 @@ def _rational_rules(core, x: dict) -> dict:
 
 
 def _classify(core, x: dict) -> dict:
-    # Only reward-ended episodes classify (RAT-5): the caller filters, as
-    # xol.classify documents; an implementation must do the same.
-    rewarded = []
-    for i, e in enumerate(x["episodes"]):
-        rules = decode_episode(e["rules"], f"$.input.episodes[{i}].rules")
-        if e["outcome"] == "reward":
-            rewarded.append(rules)
-    c = core.classify(rewarded)
+    # Every episode goes in with its outcome: only reward-ended ones may
+    # classify (RAT-5), and that is the implementation's to get right.
+    pairs = [
+        (decode_episode(e["rules"], f"$.input.episodes[{i}].rules"), e["outcome"])
+        for i, e in enumerate(x["episodes"])
+    ]
+    c = core.classify_outcomes(pairs)
     return {"rational": encode_set(c.rational), "irrational": encode_set(c.irrational)}
 
 
@@ -193,7 +192,7 @@ def reference_core():
     from types import SimpleNamespace
 
     names = [
-        "detour_free_path", "detours", "rational_rules", "classify", "prj", "prj_episode",
+        "detour_free_path", "detours", "rational_rules", "classify_outcomes", "prj", "prj_episode",
         "penalty_level", "is_penalty_rule", "np_increments", "penalty_avoiding_policy",
         "ps_credits", "satisfies_rationality", "reinforce",
     ]

@@ -67,6 +67,8 @@ def _decode_reply(line: str) -> dict:
 
 def reply_fault(reply: dict, definition: str) -> tuple[str, str] | None:
     """``(json path, message)`` of the first way ``reply`` breaks the protocol schema, or None."""
+    if definition == "reply" and _plain_result(reply):
+        return None  # the common case, checked without the schema machinery
     from .vectors import validator
 
     v = validator("urn:xol:conformance:protocol")
@@ -78,6 +80,18 @@ def reply_fault(reply: dict, definition: str) -> tuple[str, str] | None:
     while e.context:
         e = max(e.context, key=lambda c: len(c.absolute_path))
     return e.json_path, e.message
+
+
+def _plain_result(reply: dict) -> bool:
+    """Whether ``reply`` is ``{"seq": n, "result": {...}}``, as the schema's ``result`` says."""
+    seq = reply.get("seq")
+    return (
+        len(reply) == 2
+        and isinstance(reply.get("result"), dict)
+        and isinstance(seq, int)
+        and not isinstance(seq, bool)
+        and seq >= 0
+    )
 
 
 class SubprocessTransport:

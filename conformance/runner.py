@@ -24,7 +24,7 @@ from . import report as _report
 from .compare import compare_output, first_difference
 from .operations import sample_walk
 from .protocol import PROTOCOL_VERSION, InProcessTransport, SubprocessTransport, TransportFault, reply_fault
-from .vectors import VECTOR_DIR, Problem, is_optional, load_suite
+from .vectors import VECTOR_DIR, Problem, Suite, is_optional, load_suite
 
 __all__ = ["Result", "Run", "run_suite", "main", "run_demo", "MAX_CONSECUTIVE_FAULTS", "DEFAULT_TIMEOUT"]
 
@@ -192,6 +192,7 @@ def run_suite(
     families: list[str] | None = None,
     vectors_dir: Path | str = VECTOR_DIR,
     timeout: float = DEFAULT_TIMEOUT,
+    suite: Suite | None = None,
 ) -> Run:
     """Run the selected families against ``transport``; never raises for bad behaviour.
 
@@ -204,9 +205,16 @@ def run_suite(
         Where the vector files are.
     timeout : float
         Seconds each request may take (CONF-5).
+    suite : Suite, optional
+        Vectors already loaded (then ``vectors_dir`` is not read; ``families``
+        still selects).
     """
     t0 = time.perf_counter()
-    suite = load_suite(vectors_dir, families)
+    if suite is None:
+        suite = load_suite(vectors_dir, families)
+    elif families is not None:
+        suite = Suite([fv for fv in suite.vectors if fv[1]["family"] in families],
+                      [p for p in suite.problems if p.file.split("/")[0] in families])
     run = Run()
     for p in suite.problems:
         run.results.append(_problem_result(p))

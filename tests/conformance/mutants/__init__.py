@@ -1,0 +1,326 @@
+"""Deliberately wrong implementations: the suite must fail every one.
+
+Each mutant is the reference adapter with one bug: a core function replaced
+(:func:`core_mutant`) or a learner subclassed (:func:`learner_mutant`).
+``tests/conformance/test_mutants.py`` runs the whole suite in-process
+against each and names any mutant the suite lets through; the score is
+``killed / len(MUTANTS)``.  A mutant is also usable from the command line:
+``xol conform --python tests.conformance.mutants:<name>``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+import xol
+from xol.agent import IRRATIONAL, RATIONAL, Outcome, rules_where
+from xol.conformance.adapter import ReferenceAdapter
+from xol.conformance.learner_families import _maker, reference_learners
+from xol.conformance.operations import reference_core, sample_walk
+
+__all__ = ["Mutant", "MUTANTS"]
+
+
+@dataclass(frozen=True)
+class Mutant:
+    """A named bug and the factory of the adapter that has it."""
+
+    name: str
+    bug: str
+    factory: Callable[[], ReferenceAdapter]
+
+
+def core_mutant(**replacements) -> Callable[[], ReferenceAdapter]:
+    """A factory of the reference adapter with some core functions replaced."""
+
+    def factory() -> ReferenceAdapter:
+        core = reference_core()
+        for name, fn in replacements.items():
+            setattr(core, name, fn)
+        return ReferenceAdapter(core=core, name="mutant")
+
+    return factory
+
+
+def learner_mutant(name: str, cls) -> Callable[[], ReferenceAdapter]:
+    """A factory of the reference adapter whose learner ``name`` is ``cls``."""
+
+    def factory() -> ReferenceAdapter:
+        return ReferenceAdapter(learners={**reference_learners(), name: _maker(cls)}, name="mutant")
+
+    return factory
+
+
+# --- detours and rationality ----------------------------------------------------
+
+
+def _path_first_occurrence(episode):
+    """DET-1/DET-2 with the first occurrence of each state instead of the last."""
+    states = [s for s, _ in episode]
+    first = {}
+    for i, s in enumerate(states):
+        first.setdefault(s, i)
+    path = [first[states[0]]]
+    while path[-1] != len(states) - 1:
+        nxt = path[-1] + 1
+        path.append(max(first[states[nxt]], nxt))  # never step back, so it ends
+    return path
+
+
+def _detours_closed(episode):
+    """Detours as closed ranges ``(i, j - 1)`` instead of half-open ``(i, j)``."""
+    return [(i, j - 1) for i, j in xol.detours(episode)]
+
+
+def _rational_all_rules(episode):
+    """Every rule of the episode rational, detours included."""
+    return frozenset(xol.check_episode(episode))
+
+
+def _classify_with_penalty_episodes(pairs):
+    """Rational rules taken from penalty-ended episodes too (RAT-5 broken)."""
+    return xol.classify([e for e, _ in pairs])
+
+
+def _classify_last_episode_only(pairs):
+    """Only the last reward-ended episode counts: rational does not stay rational (RAT-2)."""
+    rewarded = [e for e, o in pairs if o == "reward"]
+    return xol.classify(rewarded[-1:])
+
+
+# --- PRJ ------------------------------------------------------------------------
+
+
+def _prj_ignoring_irrational(transitions, penalized, irrational=frozenset()):
+    """A state marked only when all its rules are penalty rules: irrational ones count as live."""
+    T = {r: set(s) for r, s in transitions.items()} | {r: set(transitions.get(r, ())) for r in irrational}
+    return xol.prj(T, penalized, frozenset())
+
+
+def _prj_all_successors(transitions, penalized, irrational=frozenset()):
+    """A rule marked only when *all* its successors are penalty states (PEN-1 says any)."""
+    penalized, irrational = frozenset(penalized), frozenset(irrational)
+    known = set(transitions) | penalized | irrational
+    rules: set = set()
+    while True:
+        states = _penalty_states(known, rules, irrational)
+        new = set(penalized) | {r for r in known if transitions.get(r) and all(s in states for s in transitions[r])}
+        if new == rules:
+            return xol.Judgment(frozenset(rules), frozenset(states))
+        rules = new
+
+
+def _penalty_states(known, penalty, irrational):
+    at = defaultdict(list)
+    for r in known:
+        at[r[0]].append(r)
+    return {s for s, rs in at.items() if all(r in penalty or r in irrational for r in rs)}
+
+
+def _prj_unknown_states_penal(transitions, penalized, irrational=frozenset()):
+    """A state with no known rule taken for a penalty state (PEN-3 broken)."""
+    known_states = {r[0] for r in set(transitions) | set(penalized) | set(irrational)}
+    fakes = {(s, "__none__") for succ in transitions.values() for s in succ if s not in known_states}
+    j = xol.prj({**transitions, **{f: () for f in fakes}}, penalized, set(irrational) | fakes)
+    return xol.Judgment(j.rules - fakes, j.states)
+
+
+def _prj_episode_ignoring_known(episode, known_rules, penalty_rules=frozenset(), irrational=frozenset()):
+    """PRJ[episode] that ignores the agent's known rules (PRJE-3 broken)."""
+    ep = set(episode)
+    return xol.prj_episode(episode, ep, set(penalty_rules) & ep, set(irrational) & ep)
+
+
+def _prj_episode_keeps_prior(episode, known_rules, penalty_rules=frozenset(), irrational=frozenset()):
+    """PRJ[episode] that also returns the prior penalty rules of the episode (PRJE-4 broken)."""
+    judged = xol.prj_episode(episode, known_rules, penalty_rules, irrational)
+    return judged | (frozenset(penalty_rules) & frozenset(episode))
+
+
+# --- penalty level and selection ----------------------------------------------------
+
+
+def _is_penalty_rule_ge(level, gamma):
+    """PL >= gamma instead of PL > gamma (PL-3)."""
+    return float(level) >= xol.check_gamma(gamma)
+
+
+def _penalty_level_unselected_one(n_penalty, n_selected):
+    """A rule never selected given PL 1 instead of 0 (PL-1)."""
+    return 1.0 if n_selected == 0 else xol.penalty_level(n_penalty, n_selected)
+
+
+def _np_increments_once(episode, judged, counting="selections"):
+    """Np grows by one per judged rule whatever the counting (PL-6 broken)."""
+    return xol.np_increments(episode, judged, "once")
+
+
+def _policy_roulette_all(actions, rational, penalty, weights, levels, *, mode="ps"):
+    """Roulette over every action's weight instead of the candidates' (SEL-3)."""
+    cand = [a for a in actions if a in rational and a not in penalty]
+    if cand and mode == "ps" and math.fsum(weights.get(a, 0.0) for a in actions) > 0:
+        return xol.roulette({a: weights.get(a, 0.0) for a in actions})
+    return xol.penalty_avoiding_policy(actions, rational, penalty, weights, levels, mode=mode)
+
+
+def _policy_ties_first(actions, rational, penalty, weights, levels, *, mode="ps"):
+    """Ties of least PL broken by the first action instead of uniformly (SEL-5)."""
+    dist = xol.penalty_avoiding_policy(actions, rational, penalty, weights, levels, mode=mode)
+    if any(a in rational and a not in penalty for a in actions):
+        return dist
+    first = next(a for a in actions if dist[a] > 0)
+    return {a: (1.0 if a == first else 0.0) for a in actions}
+
+
+def _policy_unclassified_candidates(actions, rational, penalty, weights, levels, *, mode="ps"):
+    """Every non-penalty rule a candidate, rational or not (SEL-2)."""
+    return xol.penalty_avoiding_policy(actions, set(actions), penalty, weights, levels, mode=mode)
+
+
+def _policy_zero_weights_to_levels(actions, rational, penalty, weights, levels, *, mode="ps"):
+    """Candidates whose weights are all 0 ignored: selection falls to the levels (SEL-3)."""
+    cand = [a for a in actions if a in rational and a not in penalty]
+    if cand and mode == "ps" and all(weights.get(a, 0.0) == 0 for a in cand):
+        return xol.penalty_avoiding_policy(actions, set(), set(), {}, levels)
+    return xol.penalty_avoiding_policy(actions, rational, penalty, weights, levels, mode=mode)
+
+
+def _sample_walk_le(distribution, u):
+    """The SEL-7 walk with ``u <= cumulative`` instead of ``<``."""
+    cumulative, last = 0.0, None
+    for a, p in distribution.items():
+        if p <= 0.0:
+            continue
+        cumulative += p
+        last = a
+        if u <= cumulative:
+            return a
+    return last if last is not None else sample_walk(distribution, u)
+
+
+# --- Profit Sharing ------------------------------------------------------------------
+
+
+def _ps_credits_off_by_one(length, reward, ratio):
+    """Every credit one step too far from the end: ``R * ratio ** (W - i)``."""
+    return [c * ratio for c in xol.ps_credits(length, reward, ratio)]
+
+
+def _satisfies_rationality_le(credits, n_competing):
+    """PS-3 with ``<=`` instead of ``<``."""
+    from fractions import Fraction
+
+    f = [Fraction(c) for c in reversed(list(credits))]
+    return all(n_competing * sum(f[i:]) <= f[i - 1] for i in range(1, len(f)))
+
+
+def _reinforce_once(weights, episode, reward, ratio):
+    """A rule that occurs twice reinforced once, at its last position (PS-5)."""
+    rules = list(episode)
+    credits = xol.ps_credits(len(rules), reward, ratio)
+    new = dict(weights)
+    for r, c in {r: c for r, c in zip(rules, credits)}.items():
+        new[r] = new.get(r, 0.0) + c
+    return new
+
+
+# --- learners ------------------------------------------------------------------------
+
+
+class _KeepsEpisodeAfterPenalty(xol.ImprovedPARP):
+    """Improved PARP that does not clear the episode after a penalty (EPI-3)."""
+
+    def end_episode(self, outcome, kind=None):
+        trace = list(self._trace)
+        super().end_episode(outcome, kind)
+        if outcome == "penalty":
+            self._trace = trace
+
+
+class _UnclassifiedAsIrrational(xol.ImprovedPARP):
+    """Improved PARP whose PRJ[episode] counts unclassified rules as irrational (PEN-4, I-3)."""
+
+    def _learn(self, outcome, kind):
+        if outcome is Outcome.REWARD:
+            return super()._learn(outcome, kind)
+        trace = self._trace
+        rows = self._states_rows()
+        n = self.n[rows]
+        levels = np.divide(self.n_penalty[rows], n, out=np.zeros(n.shape), where=n > 0)
+        judged = xol.prj_episode(
+            trace,
+            known_rules=rules_where(rows, n > 0),
+            penalty_rules=rules_where(rows, levels > self.gamma),
+            irrational=rules_where(rows, (self.cls[rows] != RATIONAL) & (n > 0)),
+        )
+        for rule, k in xol.np_increments(trace, judged, self.config.counting).items():
+            self.n_penalty[rule] += k
+
+
+class _PenaltyCountsSelectionsOnce(xol.ImprovedPARP):
+    """Improved PARP whose N counts a rule once per episode, not per selection (PL-5)."""
+
+    def _record(self, row, ai):
+        if (row, ai) not in self._trace:
+            self.n[row, ai] += 1
+
+
+class _NoIrrationalFlag(xol.ImprovedPARP):
+    """Improved PARP that never marks a rule irrational after a reward (RAT-3)."""
+
+    def _learn(self, outcome, kind):
+        super()._learn(outcome, kind)
+        self.cls[self.cls == IRRATIONAL] = 0
+
+
+MUTANTS: list[Mutant] = [
+    Mutant("detour_first_occurrence", "the detour walk jumps to the first occurrence instead of the last",
+           core_mutant(detour_free_path=_path_first_occurrence)),
+    Mutant("detours_closed_ranges", "detours reported as closed ranges", core_mutant(detours=_detours_closed)),
+    Mutant("rational_all_rules", "every rule of an episode rational", core_mutant(rational_rules=_rational_all_rules)),
+    Mutant("rational_from_penalty_episodes", "rational rules taken from penalty episodes",
+           core_mutant(classify_outcomes=_classify_with_penalty_episodes)),
+    Mutant("classify_last_episode_only", "rationality forgotten between episodes",
+           core_mutant(classify_outcomes=_classify_last_episode_only)),
+    Mutant("prj_ignores_irrational", "PRJ marks a state only when all its rules are penalty rules, ignoring irrational ones",
+           core_mutant(prj=_prj_ignoring_irrational)),
+    Mutant("prj_all_successors", "a rule marked only when all its successors are penalty states",
+           core_mutant(prj=_prj_all_successors)),
+    Mutant("prj_unknown_state_penal", "a state with no known rule counted as a penalty state",
+           core_mutant(prj=_prj_unknown_states_penal)),
+    Mutant("prj_episode_ignores_known", "PRJ[episode] ignoring the agent's known rules",
+           core_mutant(prj_episode=_prj_episode_ignoring_known)),
+    Mutant("prj_episode_keeps_prior", "PRJ[episode] returns prior penalty rules it did not judge",
+           core_mutant(prj_episode=_prj_episode_keeps_prior)),
+    Mutant("pl_ge_gamma", "PL >= gamma instead of >", core_mutant(is_penalty_rule=_is_penalty_rule_ge)),
+    Mutant("unselected_pl_one", "unselected rules given PL 1", core_mutant(penalty_level=_penalty_level_unselected_one)),
+    Mutant("np_once", "Np grows by one per judged rule instead of by its selections",
+           core_mutant(np_increments=_np_increments_once)),
+    Mutant("roulette_all_rules", "roulette over all rules instead of the candidates",
+           core_mutant(penalty_avoiding_policy=_policy_roulette_all)),
+    Mutant("ties_first_action", "ties broken by first action instead of uniformly",
+           core_mutant(penalty_avoiding_policy=_policy_ties_first)),
+    Mutant("unclassified_candidates", "unclassified and irrational rules taken as candidates",
+           core_mutant(penalty_avoiding_policy=_policy_unclassified_candidates)),
+    Mutant("zero_weights_to_levels", "candidates of weight 0 ignored", core_mutant(penalty_avoiding_policy=_policy_zero_weights_to_levels)),
+    Mutant("sample_walk_le", "the sampling walk compares u <= cumulative", core_mutant(sample_walk=_sample_walk_le)),
+    Mutant("ps_credit_off_by_one", "a PS credit off by one step", core_mutant(ps_credits=_ps_credits_off_by_one)),
+    Mutant("rationality_le", "the PS rationality condition with <=", core_mutant(satisfies_rationality=_satisfies_rationality_le)),
+    Mutant("reinforce_once", "a repeated rule reinforced once", core_mutant(reinforce=_reinforce_once)),
+    Mutant("episode_kept_after_penalty", "the episode not cleared after a penalty",
+           learner_mutant("ImprovedPARP", _KeepsEpisodeAfterPenalty)),
+    Mutant("unclassified_as_irrational", "unclassified rules counted as irrational (in Improved PARP's PRJ[episode])",
+           learner_mutant("ImprovedPARP", _UnclassifiedAsIrrational)),
+    Mutant("n_once_per_episode", "N counted once per episode instead of per selection",
+           learner_mutant("ImprovedPARP", _PenaltyCountsSelectionsOnce)),
+    Mutant("no_irrational_flag", "Improved PARP forgets which rules are irrational",
+           learner_mutant("ImprovedPARP", _NoIrrationalFlag)),
+]
+
+# ``xol conform --python tests.conformance.mutants:<name>``
+globals().update({m.name: m.factory for m in MUTANTS})
