@@ -1,0 +1,36 @@
+"""The real-robot perception of paper §5 against the simulator: a camera view, colour-threshold vision and the host/vision split over UDP (spec/vision.md).
+
+>>> from xol.sim.soccer import SoccerConfig
+>>> from xol.sim.vision import Camera, Vision, camera_config
+>>> camera = Camera(SoccerConfig(), camera_config("none"))
+>>> camera.render  # doctest: +ELLIPSIS
+<bound method Camera.render of ...>
+
+:func:`make_camera_env` is the soccer env whose learners observe through the
+camera; :mod:`xol.sim.vision.split` runs vision and host as separate
+processes speaking the datagrams of :mod:`xol.sim.vision.protocol`.
+"""
+
+from __future__ import annotations
+
+from .camera import NOISE_LEVELS, Camera, CameraConfig, camera_config
+from .colours import CLASS_ID, PRIORITY, RENDER_COLOURS, THRESHOLDS, check_colour, classify, classify_pixel
+from .markers import ROBOTS, RobotMarkers, marker_pairs, robot_pose
+from .measure import BODIES, MeasuredPoses, Vision
+from .segment import Blob, check_frame, find_blobs
+
+__all__ = [
+    "Camera", "CameraConfig", "camera_config", "NOISE_LEVELS", "THRESHOLDS", "PRIORITY", "CLASS_ID",
+    "RENDER_COLOURS", "check_colour", "classify", "classify_pixel", "ROBOTS", "RobotMarkers", "robot_pose",
+    "marker_pairs", "MeasuredPoses", "Vision", "BODIES", "Blob", "check_frame", "find_blobs",
+    "make_camera_env", "CameraPassEnv",
+]
+
+
+def __getattr__(name: str):
+    # the env wrapper pulls in pettingzoo; load it on first use
+    if name in ("make_camera_env", "CameraPassEnv"):
+        from . import camera_loop
+
+        return getattr(camera_loop, name)
+    raise AttributeError(name)
