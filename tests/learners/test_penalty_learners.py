@@ -1,0 +1,251 @@
+"""PARP, PAPS and Improved PARP on small hand-built worlds whose right behaviour follows from the spec."""
+
+import math
+
+import numpy as np
+import pytest
+
+import xol
+from xol.parp import wilson_upper
+from tests.learners.strategies_learners import run
+
+Z95 = 1.959963984540054
+
+
+def episodes(agent, *eps):
+    """Feed ``(rules, outcome)`` pairs through ``take``/``end_episode``."""
+    return run(agent, [(list(rules), outcome) for rules, outcome in eps])
+
+
+# --- PARP --------------------------------------------------------------------
+
+
+@pytest.mark.spec("PARP-1")
+def test_parp_stores_every_transition_with_counts():
+    ag = episodes(xol.PARP(["a", "b"], seed=0),
+                  ([("x", "a"), ("y", "a"), ("x", "a"), ("z", "b")], "reward"),
+                  ([("x", "a"), ("y", "b")], "penalty"))
+    r = lambda s, a: ag.rule(s, a)  # noqa: E731
+    row = lambda s: ag.rule(s, "a")[0]  # noqa: E731
+    assert ag.transitions[r("x", "a")] == {row("y"): 2, row("z"): 1}
+    assert ag.transitions[r("y", "a")] == {row("x"): 1}
+    assert ag.transitions[r("z", "b")] == {} and ag.transitions[r("y", "b")] == {}
+    assert ag.n_consequences[r("x", "a")] == 3 and ag.n_penalized[r("y", "b")] == 1
+    assert ag.penalized == {r("y", "b")}
+
+
+@pytest.mark.spec("PARP-2", "PRJE-2")
+def test_full_prj_finds_at_once_what_prj_episode_needs_another_episode_for():
+    # x.a led to y in a rewarded episode; later y's only rule is penalised on
+    # its own.  Full PRJ marks x.a at once (T[x.a] = {y}, y a penalty state);
+    # PRJ[episode] sees x.a only in an episode that goes x.a, y.a -> penalty.
+    first = ([("x", "a"), ("y", "a")], "reward")
+    second = ([("y", "a")], "penalty")
+    third = ([("x", "a"), ("y", "a")], "penalty")
+    parp = episodes(xol.PARP(["a"], seed=0), first, second)
+    assert parp.judgment() == (frozenset({("x", "a"), ("y", "a")}), frozenset({"x", "y"}))
+    ip = episodes(xol.ImprovedPARP(["a"], xol.ImprovedPARPConfig(gamma=0.0), seed=0), first, second)
+    assert ip.penalty_level("x", "a") == 0.0 and ip.penalty_level("y", "a") == 0.5
+    episodes(ip, third)
+    assert ip.penalty_level("x", "a") == 0.5  # judged now: Np 1 of N 2
+
+
+@pytest.mark.spec("PARP-2", "PARP-6")
+def test_parp_recomputes_when_a_penalty_state_gains_a_live_rule():
+    ag = episodes(xol.PARP(["a", "b"], seed=0),
+                  ([("x", "a"), ("y", "a")], "reward"),
+                  ([("y", "a")], "penalty"))
+    assert ag.judgment()[1] == {"x", "y"}
+    episodes(ag, ([("y", "b"), ("w", "a")], "reward"))  # y now knows a live rule
+    rules, states = ag.judgment()
+    assert states == frozenset() and rules == {("y", "a")}
+    assert ag.recomputations >= 1
+
+
+@pytest.mark.spec("PARP-3", "SEL-2")
+def test_parp_candidates_rational_non_penalty_roulette():
+    ag = episodes(xol.PARP(["a", "b", "c"], seed=0),
+                  ([("x", "a")], "reward"), ([("x", "b")], "reward"), ([("x", "b")], "reward"),
+                  ([("x", "a")], "penalty"))
+    assert ag.policy("x") == {"a": 0.0, "b": 1.0, "c": 0.0}
+    rpm = episodes(xol.PARP(["a", "b", "c"], xol.PARPConfig(selection="rpm"), seed=0),
+                   ([("x", "a")], "reward"), ([("x", "b")], "reward"), ([("x", "b")], "reward"))
+    assert rpm.policy("x") == {"a": 0.5, "b": 0.5, "c": 0.0}
+
+
+@pytest.mark.spec("PARP-4")
+def test_parp_least_wilson_upper_bound_when_no_candidate():
+    assert wilson_upper(0, 0, Z95) == 1.0 and wilson_upper(1, 1, Z95) == 1.0
+    # p = .1, n = 10: (.1 + z²/20 + z sqrt(.009 + z²/400)) / (1 + z²/10) = 0.4042
+    assert math.isclose(wilson_upper(1, 10, Z95), 0.40415, abs_tol=1e-4)
+    # x.a: one selection, a penalty: level 1.  x.b: penalised once, then nine
+    # times to a safe y: level wilson(1, 10).  Both are penalty rules.
+    eps = [([("x", "a")], "penalty"), ([("x", "b")], "penalty")]
+    eps += [([("x", "b"), ("y", "a")], "reward")] * 9
+    ag = episodes(xol.PARP(["a", "b"], seed=0), *eps)
+    row_x = ag.rule("x", "a")[0]
+    assert ag.penalty_level(row_x, 1) == pytest.approx(wilson_upper(1, 10, Z95))
+    assert ag.policy("x") == {"a": 0.0, "b": 1.0}
+    # y is made a penalty state: x.b's nine moves to y now count as penalties too.
+    episodes(ag, ([("y", "a")], "penalty"))
+    assert ag.penalty_level(row_x, 1) == 1.0
+    assert ag.policy("x") == {"a": 0.5, "b": 0.5}
+    lax = episodes(xol.PARP(["a", "b"], xol.PARPConfig(confidence=0.5), seed=0), *eps)
+    assert lax.penalty_level(lax.rule("x", "b")[0], 1) < wilson_upper(1, 10, Z95)
+
+
+@pytest.mark.spec("PARP-5")
+def test_parp_weights_from_rewards_only():
+    ag = episodes(xol.PARP(["a", "b"], seed=0), ([("x", "a"), ("y", "b")], "reward"))
+    w = ag.weights.copy()
+    episodes(ag, ([("x", "a"), ("y", "a")], "penalty"))
+    assert (ag.weights[: w.shape[0]] == w).all()
+    assert ag.weights[ag.rule("x", "a")] == 0.5 and ag.weights[ag.rule("y", "b")] == 1.0
+
+
+# --- PAPS --------------------------------------------------------------------
+
+
+@pytest.mark.spec("PAPS-1", "PRJE-3")
+def test_paps_marks_what_prj_episode_judges_for_good():
+    ep = [("w", "a"), ("x", "a"), ("y", "a"), ("z", "a")]
+    ag = episodes(xol.PAPS(["a", "b"], seed=0), ([("x", "b")], "reward"), (ep, "penalty"))
+    marked = {(ag.index.observation(r), ag.actions[a]) for r, a in zip(*np.nonzero(ag.marked))}
+    assert marked == {("x", "a"), ("y", "a"), ("z", "a")}  # core PRJE worked example
+    episodes(ag, (ep, "reward"), (ep, "reward"))
+    assert ag.marked[ag.rule("x", "a")] and not ag.marked[ag.rule("w", "a")]
+    # with x.b marked too, x is a penalty state and w.a is judged
+    episodes(ag, ([("x", "b")], "penalty"), (ep, "penalty"))
+    assert ag.marked[ag.rule("w", "a")]
+
+
+@pytest.mark.spec("PAPS-2", "PAPS-3", "PAPS-4")
+def test_paps_ps_plus_over_unmarked_else_least_ps_minus():
+    ag = xol.PAPS(["a", "b", "c"], xol.PAPSConfig(penalty=3.0), seed=0)
+    assert ag.ratio == 1 / 3
+    episodes(ag, ([("x", "a")], "penalty"))
+    assert ag.policy("x") == {"a": 0.0, "b": 0.5, "c": 0.5}  # untried rules are not marked
+    episodes(ag, ([("x", "b")], "reward"))
+    assert ag.policy("x") == {"a": 0.0, "b": 1.0, "c": 0.0}
+    episodes(ag, ([("x", "b")], "penalty"), ([("x", "c"), ("y", "a")], "penalty"))
+    # all three marked; PS[-]: x.a 3, x.b 3, x.c 3 * 1/3 = 1 (one step before the penalty)
+    assert ag.weights_minus[ag.rule("x", "c")] == 1.0 and ag.weights_minus[ag.rule("x", "a")] == 3.0
+    assert ag.policy("x") == {"a": 0.0, "b": 0.0, "c": 1.0}
+    episodes(ag, ([("x", "c")], "penalty"))  # x.c: 4; the tie a, b is drawn uniformly
+    assert ag.policy("x") == {"a": 0.5, "b": 0.5, "c": 0.0}
+
+
+def _memory_after(cls, steps, **kw):
+    ag = cls(4, seed=0, observations=50, **kw)
+    rng = np.random.default_rng(0)
+    s = 0
+    for t in range(steps):
+        ag.act(s)
+        s = int(rng.integers(50))
+        if t % 9 == 8:
+            ag.end_episode("penalty" if rng.random() < 0.5 else "reward")
+    return ag.memory()
+
+
+@pytest.mark.spec("PAPS-5", "IPARP-5")
+@pytest.mark.parametrize("cls", [xol.PAPS, xol.ImprovedPARP])
+def test_o_mn_learners_do_not_grow_with_transitions(cls):
+    assert _memory_after(cls, 90) == _memory_after(cls, 3000)
+
+
+@pytest.mark.spec("PARP-1")
+def test_parp_grows_with_transitions():
+    assert _memory_after(xol.PARP, 3000)["bytes"] > 3 * _memory_after(xol.PARP, 90)["bytes"]
+
+
+# --- Improved PARP ------------------------------------------------------------
+
+
+@pytest.mark.spec("IPARP-1", "PL-5")
+def test_improved_parp_counts_selections_at_once():
+    ag = xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.5), seed=0)
+    episodes(ag, ([("x", "a")], "penalty"), ([("x", "b")], "penalty"))
+    assert ag.policy("x") == {"a": 0.5, "b": 0.5}  # both PL 1
+    ag.take("x", "a")  # N(x.a) = 2: PL 1/2, now the least
+    assert ag.n[ag.rule("x", "a")] == 2 and ag.policy("x") == {"a": 1.0, "b": 0.0}
+
+
+@pytest.mark.spec("IPARP-2", "PL-6", "PL-7", "PRJE-3")
+def test_improved_parp_np_from_prj_episode_with_its_tables():
+    ep = [("w", "a"), ("x", "a"), ("y", "a"), ("y", "a"), ("z", "a")]
+    ag = episodes(xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.5), seed=0),
+                  ([("x", "b")], "reward"), (ep, "penalty"))
+    assert [int(ag.n_penalty[ag.rule(s, "a")]) for s in "wxyz"] == [0, 1, 2, 1]  # y.a selected twice
+    # x.b: PL 2/3 > gamma makes it a penalty rule, so x is a penalty state and w.a is judged
+    episodes(ag, ([("x", "b")], "penalty"), ([("x", "b")], "penalty"), (ep, "penalty"))
+    assert ag.penalty_level("x", "b") == 2 / 3 and int(ag.n_penalty[ag.rule("w", "a")]) == 1
+    once = episodes(xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(counting="once"), seed=0),
+                    ([("x", "b")], "reward"), (ep, "penalty"))
+    assert int(once.n_penalty[once.rule("y", "a")]) == 1 and once.penalty_level("y", "a") == 0.5
+
+
+@pytest.mark.spec("IPARP-3")
+def test_improved_parp_reward_reinforces_and_classifies_only():
+    ag = xol.ImprovedPARP(["a", "b"], seed=0)
+    episodes(ag, ([("x", "a"), ("x", "b"), ("y", "a")], "reward"))
+    n, npen = ag.n.copy(), ag.n_penalty.copy()
+    assert ag.cls[ag.rule("x", "a")] == xol.agent.IRRATIONAL and ag.cls[ag.rule("x", "b")] == xol.agent.RATIONAL
+    assert list(ag.weights[ag.rule("x", "a")[0]]) == [0.25, 0.5]
+    assert (ag.n == n).all() and (ag.n_penalty == npen).all()
+    assert ag.policy("x") == {"a": 0.0, "b": 1.0}
+
+
+@pytest.mark.spec("IPARP-6")
+def test_improved_parp_bytes_per_rule():
+    ag = xol.ImprovedPARP(4, seed=0, observations=1000)
+    m = ag.memory()
+    assert m["rules"] == 4000 and m["bytes"] / m["rules"] <= 64
+
+
+# --- The §2.2 argument: PAPS's PS[-] picks the penalty-prone rule ---------------
+
+CHAIN = 6
+
+
+def paper_world(agent, rng):
+    """x.a: penalty with probability 0.1, else reward.  x.b: a chain of CHAIN
+    states, whose last ends in a penalty with probability 0.9.  Every action of
+    a chain state moves on.  Returns the trial's outcome."""
+    a = agent.act("x")
+    if a == "a":
+        outcome = "penalty" if rng.random() < 0.1 else "reward"
+    else:
+        for i in range(CHAIN):
+            agent.act(f"y{i}")
+        outcome = "penalty" if rng.random() < 0.9 else "reward"
+    agent.end_episode(outcome)
+    return outcome
+
+
+@pytest.mark.spec("PAPS-4", "IPARP-4", "SEL-5")
+def test_paps_prefers_the_penalty_prone_rule_and_improved_parp_does_not_scripted():
+    # One penalty in 10 for x.a, nine in 10 for x.b: PRJ[episode] judges the whole chain
+    # (each chain state knows one rule), so both x rules are penalty rules for both.
+    chain = [(f"y{i}", "a") for i in range(CHAIN)]
+    eps = [([("x", "a")], "penalty")] + [([("x", "a")], "reward")] * 9
+    eps += [([("x", "b"), *chain], "penalty")] * 9 + [([("x", "b"), *chain], "reward")]
+    paps = episodes(xol.PAPS(["a", "b"], seed=0), *eps)
+    # PS[-]: x.a 1 (one penalty, 1 step); x.b 9 * (1/2)**6 = 0.14: the least, and 9x as risky
+    assert paps.weights_minus[paps.rule("x", "b")] == 9 / 64
+    assert paps.policy("x") == {"a": 0.0, "b": 1.0}
+    ip = episodes(xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.05), seed=0), *eps)
+    assert ip.penalty_level("x", "a") == 0.1 and ip.penalty_level("x", "b") == 0.9
+    assert ip.policy("x") == {"a": 1.0, "b": 0.0}
+
+
+@pytest.mark.spec("PAPS-4", "IPARP-4")
+def test_paps_learns_the_penalty_prone_policy_improved_parp_avoids_it():
+    # Long run, by the argument above: Improved PARP settles on x.a (penalty rate 0.1);
+    # PAPS balances PS[-] so x.b, 64/9 = 7 times less reinforced per penalty, is chosen
+    # about 7 times as often: penalty rate about (7 * .9 + .1) / 8 = 0.8.
+    rates = {}
+    for cls, cfg in [(xol.PAPS, None), (xol.ImprovedPARP, xol.ImprovedPARPConfig(gamma=0.05))]:
+        ag, rng = cls(["a", "b"], cfg, seed=1), np.random.default_rng(2)
+        outcomes = [paper_world(ag, rng) for _ in range(600)]
+        rates[cls.name] = outcomes[-300:].count("penalty") / 300
+    assert rates["PAPS"] > 0.6 and rates["Improved PARP"] < 0.25, rates
