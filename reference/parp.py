@@ -209,16 +209,23 @@ class PARP(Agent):
         self.n_consequences[last] += 1
         if outcome is Outcome.REWARD:
             add_credits(self.weights, trace, self.config.reward, self.ratio)
+            # First bring `live` in line with the new classes, then mark: the
+            # worklist reads the classes, so they must all be current.
+            exhausted = []
             for r, old, new in classify_reward_episode(self.cls, trace):
-                if r in self.penalty_rules:
-                    continue  # a penalty rule is not live, whatever its class
-                if new == IRRATIONAL and old == UNCLASSIFIED:
-                    self.live[r[0]] -= 1
-                    if self.live[r[0]] == 0:
-                        self._mark_state(r[0])
-                elif old == IRRATIONAL:  # turned rational: live again
-                    self.live[r[0]] += 1
+                if old == IRRATIONAL:
+                    # Turned rational: it may have been all that kept its state a
+                    # penalty state, even as a penalty rule (through a loop back
+                    # to that state), so a marked state is judged again.
                     recompute |= r[0] in self.penalty_states
+                    if r not in self.penalty_rules:
+                        self.live[r[0]] += 1
+                elif new == IRRATIONAL and r not in self.penalty_rules:
+                    self.live[r[0]] -= 1
+                    exhausted.append(r[0])
+            for s in exhausted:
+                if self.live[s] == 0:
+                    self._mark_state(s)
         else:
             self.n_penalized[last] += 1
             self.penalized.add(last)
