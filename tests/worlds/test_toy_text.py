@@ -51,7 +51,7 @@ def test_cliff_ends_the_agents_episode_not_the_environments():
 @pytest.mark.spec("WLD-10")
 def test_learners_solve_deterministic_frozen_lake():
     env = make_env("FrozenLake-v1", max_steps=100, is_slippery=False)
-    ag = xol.PAPS(4, seed=0, observations=16)
+    ag = xol.ProfitSharing(4, seed=0, observations=16)
     results = [run_episode(env, "FrozenLake-v1", ag, seed=i) for i in range(200)]
     assert sum(r["success"] for r in results[-50:]) >= 45
     env.close()
