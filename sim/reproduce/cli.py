@@ -1,0 +1,162 @@
+"""``xol reproduce``: the paper's §4 experiment on the soccer task, locally or on Ray (REP-7, REP-13, REP-14).
+
+Examples
+--------
+::
+
+    xol reproduce --quick                       # <= 5 min on 2 cores; what `make demo` runs
+    xol reproduce --full --ray auto             # the paper's settings on a Ray cluster
+    xol reproduce --quick --resume              # continue an interrupted run
+    xol reproduce --quick --report-only         # regenerate summary, figures, report
+    xol reproduce --camera                      # §5.4: perception through the simulated camera
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from xol.errors import ConfigError
+
+from .analysis import evaluate_claims, final_table
+from .camera import CAMERA_GAMMAS, CAMERA_METHODS, CAMERA_SEEDS, camera_hook
+from .experiment import METHODS, PRESETS, Experiment, JobConfig, preset
+from .run import load_experiment, run_experiment, write_outputs
+
+__all__ = ["main", "run_demo", "build_parser", "experiment_from_args"]
+
+DEFAULT_ROOT = Path("results") / "reproduce"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="xol reproduce", description="Reproduce the paper's experiments (spec/reproduce.md).")
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--quick", dest="preset", action="store_const", const="quick",
+                       help="small sweep, <= 5 minutes on 2 cores (the default)")
+    which.add_argument("--full", dest="preset", action="store_const", const="full",
+                       help="the paper's settings: 100 seeds, every gamma, 3 ms decisions")
+    which.add_argument("--preset", dest="preset", choices=sorted(PRESETS), help="a preset by name")
+    p.add_argument("--out", type=Path, help="results folder (default results/reproduce/PRESET)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the sweep recorded in OUT/experiment.json (finished jobs are kept)")
+    p.add_argument("--workers", type=int, help="local worker processes (default: all CPUs)")
+    p.add_argument("--ray", metavar="ADDRESS", help="run on Ray: 'local' or a cluster address such as 'auto'")
+    p.add_argument("--serial", action="store_true", help="run in this process (for debugging)")
+    p.add_argument("--seeds", type=int, help="number of seeds 0..N-1 (a departure from the preset)")
+    p.add_argument("--trials", type=int, help="trials per job")
+    p.add_argument("--block", type=int, help="trials per plotted point")
+    p.add_argument("--gammas", type=float, nargs="+", help="gammas of Improved PARP")
+    p.add_argument("--methods", nargs="+", choices=sorted(METHODS), help="methods to run")
+    p.add_argument("--decision-period", type=int, help="physics steps per decision (the paper: 1)")
+    p.add_argument("--camera", action="store_true",
+                   help="§5.4: Improved PARP (gamma 0.8), Q-learning and random, 4 seeds, observing through "
+                        "the simulated camera (xol.sim.vision), beside the true-state run")
+    p.add_argument("--report-only", action="store_true", help="only regenerate summary, figures and report")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def experiment_from_args(args: argparse.Namespace) -> Experiment:
+    """The sweep the arguments ask for: a preset, with each override a departure (REP-7, REP-8)."""
+    exp = preset(args.preset or "quick")
+    job = exp.job
+    soccer = dict(job.soccer)
+    if args.decision_period is not None:
+        soccer["decision_period"] = args.decision_period
+    trials = args.trials if args.trials is not None else job.trials
+    block = args.block if args.block is not None else job.block
+    if args.camera:
+        exp = exp.replace(methods=CAMERA_METHODS, gammas=CAMERA_GAMMAS, seeds=tuple(range(CAMERA_SEEDS)))
+    job = JobConfig(trials=trials, block=block, soccer=tuple(soccer.items()), camera=bool(args.camera),
+                    parp_memory_limit=job.parp_memory_limit)
+    changes = {"job": job}
+    if args.seeds is not None:
+        if args.seeds < 1:
+            raise ConfigError("REP-2", "--seeds must be at least 1", args.seeds)
+        changes["seeds"] = tuple(range(args.seeds))
+    if args.gammas is not None:
+        changes["gammas"] = tuple(args.gammas)
+    if args.methods is not None:
+        changes["methods"] = tuple(args.methods)
+    return exp.replace(**changes)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``xol reproduce`` (REP-7)."""
+    args = build_parser().parse_args(argv)
+    try:
+        if args.camera and camera_hook() is None:
+            print("xol reproduce --camera: not available: the camera pipeline (xol.sim.vision, its "
+                  "make_camera_env) is not installed in this version", file=sys.stderr)
+            return 2
+        if args.resume:
+            if args.out is None:
+                args.out = DEFAULT_ROOT / (args.preset or "quick")
+            exp = load_experiment(args.out)
+            if exp is None:
+                raise ConfigError("REP-11", "--resume needs OUT/experiment.json from an earlier run", str(args.out))
+        else:
+            exp = experiment_from_args(args)
+        out = args.out or DEFAULT_ROOT / (exp.name + ("-camera" if exp.job.camera else ""))
+        if args.report_only:
+            made = write_outputs(exp, out)
+            _print_summary(made["rates"], made, out)
+            return 0
+        executor = "ray" if args.ray else ("serial" if args.serial else "pool")
+        t0 = time.perf_counter()
+        try:
+            run_experiment(exp, out, executor=executor, workers=args.workers, ray_address=args.ray,
+                           progress=not args.no_progress)
+        except KeyboardInterrupt:
+            print(f"\ninterrupted: finished jobs are kept in {out}/jobs; continue with "
+                  f"`xol reproduce --resume --out {out}`", file=sys.stderr)
+            return 130
+        made = write_outputs(exp, out)
+        if exp.job.camera:
+            _camera_beside_true(exp, out, executor, args)
+        _print_summary(made["rates"], made, out, time.perf_counter() - t0)
+        return 0
+    except ConfigError as exc:
+        print(f"xol reproduce: {exc}", file=sys.stderr)
+        return 2
+
+
+def _camera_beside_true(exp: Experiment, out: Path, executor: str, args) -> None:
+    """Run (or reuse) the same sweep on the true state and set the two side by side (REP-14)."""
+    from .camera import write_comparison
+
+    true_exp = exp.replace(job=JobConfig(trials=exp.job.trials, block=exp.job.block, soccer=exp.job.soccer,
+                                         camera=False, parp_memory_limit=exp.job.parp_memory_limit))
+    true_out = out.parent / (out.name.removesuffix("-camera") + "-true-state")
+    run_experiment(true_exp, true_out, executor=executor, workers=args.workers, ray_address=args.ray,
+                   progress=not args.no_progress)
+    write_comparison(exp, out, true_exp, true_out)
+
+
+def _print_summary(rates, made, out: Path, wall: float | None = None) -> None:
+    print()
+    print(f"{'claim':<72} verdict")
+    for c in evaluate_claims(rates):
+        print(f"{c.id}. {c.text:<68} {c.verdict}")
+    print()
+    print(f"{'method':<22} {'seeds':>5} {'late success %':>15} {'TimeOut %':>10} {'miss %':>8}")
+    for label, n, st in final_table(rates):
+        print(f"{label:<22} {n:>5} {st['success'][0]:>15.1f} {st['timeout'][0]:>10.1f} {st['miss'][0]:>8.1f}")
+    print()
+    if made["figures"]:
+        print(f"figures: {Path(made['figures'][0]).parent}")
+    print(f"report:  {made['report']}")
+    print(f"summary: {made['summary']}")
+    if wall is not None:
+        print(f"wall time: {wall:.1f} s")
+
+
+def run_demo() -> int:
+    """``make demo``'s part: the ``--quick`` reproduction, its summary table and the paths of its outputs."""
+    return main(["--quick"])
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

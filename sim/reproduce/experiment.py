@@ -1,0 +1,388 @@
+"""The experiment of the paper's §4 as plain data: job configurations, jobs, presets and departures.
+
+A *job* is one learning run, ``(method, gamma, seed, config)``; an
+*experiment* is the set of jobs of a sweep.  Everything that can change a
+job's result is a field of :class:`JobConfig`, and its :meth:`JobConfig.digest`
+names it (REP-3).  Spec: ``spec/reproduce.md`` (REP-*); paper §4.1
+("Setting of the experiment"), §4.2, §5.4.
+
+Glossary: ``gamma`` the cutting parameter of Improved PARP (paper §3.3),
+``block`` a run of consecutive trials whose rates make one plotted point
+(the paper plots every 100 trials), ``dp`` the decision period in physics
+steps (the paper senses every 3 ms, i.e. ``dp = 1``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import hashlib
+import json
+import math
+import numbers
+from dataclasses import dataclass, field
+from typing import Any
+
+from xol.errors import ConfigError
+
+__all__ = [
+    "METHODS",
+    "GAMMA_METHODS",
+    "PAPER_GAMMAS",
+    "JobConfig",
+    "Job",
+    "Experiment",
+    "PRESETS",
+    "preset",
+    "departures",
+    "JOB_FORMAT",
+]
+
+#: Version tag of a job's result file; part of every digest (REP-3).
+JOB_FORMAT = "xol.reproduce.job/1"
+
+#: The methods of the sweep, in the order of tables and plots, with a fixed
+#: code each that keys the learners' random streams (REP-4).
+METHODS: dict[str, int] = {
+    "improved_parp": 1,
+    "paps": 2,
+    "parp": 3,
+    "q_learning": 4,
+    "random": 5,
+}
+
+#: Methods that take the cutting parameter gamma (paper §3.3).
+GAMMA_METHODS = frozenset({"improved_parp"})
+
+#: The paper's gamma sweep: every 0.1 from 0.5 up to 1.0 (§4.2).
+PAPER_GAMMAS = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
+
+#: The paper's number of seeds ("100 experiments with different random seeds", §4.1).
+PAPER_SEEDS = 100
+
+#: Bytes one PARP learner may hold before its job is stopped and reported (REP-9).
+DEFAULT_PARP_MEMORY_LIMIT = 2 * 1024**3
+
+
+def _whole(value: Any, name: str, low: int = 1) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
+        raise ConfigError("REP-2", f"{name} must be a whole number >= {low}", value)
+    return int(value)
+
+
+@dataclass(frozen=True)
+class JobConfig:
+    """Everything besides (method, gamma, seed) that a job's result depends on (REP-3).
+
+    Attributes
+    ----------
+    trials : int
+        Trials per job (a trial ends at a reward or a penalty, REP-5).
+    block : int
+        Trials per plotted point; the paper's is 100 (REP-6).  ``trials``
+        must be a multiple of it.
+    soccer : tuple of (str, value)
+        Overrides of :class:`xol.sim.soccer.SoccerConfig` (e.g.
+        ``(("decision_period", 10),)``); empty is the paper's setting.
+    camera : bool
+        Observations through the simulated camera of :mod:`xol.sim.vision`
+        instead of the true state (REP-14).
+    parp_memory_limit : int
+        Bytes a PARP learner may hold; beyond it the job stops and reports
+        the memory measured (REP-9).
+
+    Raises
+    ------
+    ConfigError
+        REP-2 for a count that is not a positive whole number, a ``trials``
+        that is not a multiple of ``block``, or a soccer override the
+        simulator rejects (then the simulator's clause, SOC-2).
+    """
+
+    trials: int = 1000
+    block: int = 100
+    soccer: tuple = ()
+    camera: bool = False
+    parp_memory_limit: int = DEFAULT_PARP_MEMORY_LIMIT
+
+    def __post_init__(self) -> None:
+        _whole(self.trials, "trials")
+        _whole(self.block, "block")
+        _whole(self.parp_memory_limit, "parp_memory_limit")
+        if self.trials % self.block:
+            raise ConfigError("REP-2", "trials must be a whole number of blocks", (self.trials, self.block))
+        if not isinstance(self.camera, bool):
+            raise ConfigError("REP-2", "camera must be True or False", self.camera)
+        soccer = self.soccer.items() if isinstance(self.soccer, dict) else self.soccer
+        try:
+            pairs = tuple(sorted((str(k), v) for k, v in soccer))
+        except (TypeError, ValueError):
+            raise ConfigError("REP-2", "soccer must be (key, value) pairs", self.soccer) from None
+        object.__setattr__(self, "soccer", pairs)
+        self.soccer_config()  # the simulator validates its own keys (SOC-2)
+
+    @property
+    def blocks(self) -> int:
+        """Blocks per job."""
+        return self.trials // self.block
+
+    def soccer_config(self):
+        """The resolved :class:`~xol.sim.soccer.SoccerConfig` of the job."""
+        from xol.sim.soccer import make_config
+
+        return make_config(**dict(self.soccer))
+
+    def as_dict(self) -> dict:
+        """Plain-data form, as stored in every result file."""
+        return {
+            "trials": self.trials,
+            "block": self.block,
+            "soccer": {k: v for k, v in self.soccer},
+            "camera": self.camera,
+            "parp_memory_limit": self.parp_memory_limit,
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "JobConfig":
+        """Inverse of :meth:`as_dict` (tuples given as lists are turned back into tuples)."""
+        soccer = tuple((k, tuple(v) if isinstance(v, list) else v) for k, v in data.get("soccer", {}).items())
+        return cls(
+            trials=data["trials"], block=data["block"], soccer=soccer,
+            camera=data.get("camera", False),
+            parp_memory_limit=data.get("parp_memory_limit", DEFAULT_PARP_MEMORY_LIMIT),
+        )
+
+    def digest(self) -> str:
+        """SHA-256 (hex, 16 digits) of the resolved configuration (REP-3).
+
+        It covers the job format, every field of the resolved soccer
+        configuration (not only the overrides, so a change of a simulator
+        default changes it), the learners' default configurations and the
+        fields above.
+        """
+        return _digest(self)
+
+    def _payload(self) -> dict:
+        from .jobs import learner_configs
+
+        return {
+            "format": JOB_FORMAT,
+            "job": {**self.as_dict(), "soccer": _plain(dataclasses.asdict(self.soccer_config()))},
+            "learners": learner_configs(),
+        }
+
+
+@functools.lru_cache(maxsize=256)
+def _digest(cfg: JobConfig) -> str:
+    text = json.dumps(cfg._payload(), sort_keys=True, separators=(",", ":"), default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _plain(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, float):
+        return float.hex(obj)  # exact, so two configs equal iff digests equal
+    return obj
+
+
+def _check_gamma(gamma: Any) -> float:
+    if isinstance(gamma, bool) or not isinstance(gamma, numbers.Real) or not 0.0 <= float(gamma) <= 1.0:
+        raise ConfigError("REP-2", "gamma must be a number in [0, 1] (PL-4)", gamma)
+    return round(float(gamma), 6)
+
+
+@dataclass(frozen=True)
+class Job:
+    """One learning run: two learners of ``method`` for ``config.trials`` trials with one seed (REP-1).
+
+    Attributes
+    ----------
+    method : str
+        A key of :data:`METHODS`.
+    gamma : float or None
+        The cut of Improved PARP; None for every other method.
+    seed : int
+        The experiment's seed (paper §4.1: one experiment per seed).
+    config : JobConfig
+    """
+
+    method: str
+    gamma: float | None
+    seed: int
+    config: JobConfig = field(default_factory=JobConfig)
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise ConfigError("REP-2", f"unknown method; choose from {sorted(METHODS)}", self.method)
+        if self.method in GAMMA_METHODS:
+            if self.gamma is None:
+                raise ConfigError("REP-2", f"{self.method} needs a gamma", None)
+            object.__setattr__(self, "gamma", _check_gamma(self.gamma))
+        elif self.gamma is not None:
+            raise ConfigError("REP-2", f"{self.method} takes no gamma", self.gamma)
+        _whole(self.seed, "seed", low=0)
+
+    @property
+    def name(self) -> str:
+        """File stem of the job's result, e.g. ``improved_parp-g0.8-s0007`` (REP-10)."""
+        g = "" if self.gamma is None else f"-g{self.gamma:g}"
+        return f"{self.method}{g}-s{self.seed:04d}"
+
+    @property
+    def label(self) -> str:
+        """The method as tables and plots name it, e.g. ``Improved PARP γ=0.8``."""
+        return method_label(self.method, self.gamma)
+
+
+def method_label(method: str, gamma: float | None) -> str:
+    """Display name of a (method, gamma) pair."""
+    names = {"improved_parp": "Improved PARP", "paps": "PAPS", "parp": "PARP",
+             "q_learning": "Q-learning", "random": "random"}
+    return names[method] + ("" if gamma is None else f" γ={gamma:g}")
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A sweep: every (method, gamma) of ``methods`` x ``gammas`` for every seed (REP-2).
+
+    Attributes
+    ----------
+    name : str
+        The preset's name, or ``"custom"``.
+    methods : tuple of str
+    gammas : tuple of float
+        The gammas of the methods in :data:`GAMMA_METHODS`.
+    seeds : tuple of int
+    job : JobConfig
+    """
+
+    name: str
+    methods: tuple
+    gammas: tuple
+    seeds: tuple
+    job: JobConfig
+
+    def __post_init__(self) -> None:
+        methods = tuple(self.methods)
+        if not methods:
+            raise ConfigError("REP-2", "at least one method is needed", methods)
+        for m in methods:
+            if m not in METHODS:
+                raise ConfigError("REP-2", f"unknown method; choose from {sorted(METHODS)}", m)
+        if len(set(methods)) != len(methods):
+            raise ConfigError("REP-2", "a method is listed twice", methods)
+        gammas = tuple(_check_gamma(g) for g in self.gammas)
+        if GAMMA_METHODS & set(methods) and not gammas:
+            raise ConfigError("REP-2", "Improved PARP needs at least one gamma", gammas)
+        if len(set(gammas)) != len(gammas):
+            raise ConfigError("REP-2", "a gamma is listed twice", gammas)
+        seeds = tuple(_whole(s, "seed", low=0) for s in self.seeds)
+        if not seeds:
+            raise ConfigError("REP-2", "at least one seed is needed", seeds)
+        if len(set(seeds)) != len(seeds):
+            raise ConfigError("REP-2", "a seed is listed twice", seeds)
+        if not isinstance(self.job, JobConfig):
+            raise ConfigError("REP-2", "job must be a JobConfig", self.job)
+        order = sorted(methods, key=METHODS.get)
+        object.__setattr__(self, "methods", tuple(order))
+        object.__setattr__(self, "gammas", tuple(sorted(gammas)))
+        object.__setattr__(self, "seeds", seeds)
+
+    def arms(self) -> list[tuple[str, float | None]]:
+        """The (method, gamma) pairs of the sweep, in table order."""
+        out = []
+        for m in self.methods:
+            out += [(m, g) for g in self.gammas] if m in GAMMA_METHODS else [(m, None)]
+        return out
+
+    def jobs(self) -> list[Job]:
+        """Every job of the sweep, seed-major so a partial run covers every arm (REP-2)."""
+        return [Job(m, g, s, self.job) for s in self.seeds for m, g in self.arms()]
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "methods": list(self.methods), "gammas": list(self.gammas),
+                "seeds": list(self.seeds), "job": self.job.as_dict(), "digest": self.job.digest()}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Experiment":
+        return cls(data["name"], tuple(data["methods"]), tuple(data["gammas"]), tuple(data["seeds"]),
+                   JobConfig.from_dict(data["job"]))
+
+    def replace(self, **changes: Any) -> "Experiment":
+        return dataclasses.replace(self, **changes)
+
+
+ALL_METHODS = tuple(METHODS)
+
+#: The presets (REP-7).  ``full`` is the paper's setting; the others depart
+#: from it as :func:`departures` lists.  The trial count of ``full`` is an
+#: interpretation (RI-4): the paper's figures do not state their span.
+PRESETS: dict[str, Experiment] = {
+    "full": Experiment("full", ALL_METHODS, PAPER_GAMMAS, tuple(range(PAPER_SEEDS)), JobConfig(trials=1000)),
+    "quick": Experiment(
+        "quick", ("improved_parp", "paps", "q_learning", "random"), (0.5, 0.8, 1.0), tuple(range(3)),
+        JobConfig(trials=400, soccer=(("decision_period", 10),)),
+    ),
+    "test": Experiment(
+        "test", ("improved_parp", "paps", "q_learning", "random"), (0.8,), tuple(range(2)),
+        JobConfig(trials=20, block=10, soccer=(("decision_period", 25),)),
+    ),
+}
+
+
+def preset(name: str) -> Experiment:
+    """The preset called ``name`` (REP-7).
+
+    Raises
+    ------
+    ConfigError
+        REP-7 for an unknown name.
+    """
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ConfigError("REP-7", f"unknown preset; choose from {sorted(PRESETS)}", name) from None
+
+
+def departures(exp: Experiment) -> list[str]:
+    """Every way ``exp`` departs from the paper's §4 setting, in words (REP-8).
+
+    The paper's setting is :data:`PRESETS` ``["full"]``: the methods of §4
+    and §5.4 (plus PARP, §4.2), gamma every 0.1 from 0.5 to 1.0, 100 seeds,
+    the simulator at its defaults (decision every 3 ms), plotted every 100
+    trials, true-state observations.  The trial count of ``full`` is itself an
+    interpretation and is listed too.
+
+    >>> departures(PRESETS["full"])[0].startswith("trials per seed: 1000")
+    True
+    """
+    paper = PRESETS["full"]
+    out = [f"trials per seed: {exp.job.trials} (the paper does not state its figures' span; "
+           f"`full` uses {paper.job.trials}, see RI-4)"]
+    if exp.job.trials != paper.job.trials:
+        out[0] = f"trials per seed: {exp.job.trials} instead of `full`'s {paper.job.trials} " \
+                 "(the paper does not state its figures' span, RI-4)"
+    missing = [m for m in paper.methods if m not in exp.methods]
+    if missing:
+        out.append("methods left out: " + ", ".join(missing))
+    if GAMMA_METHODS & set(exp.methods) and exp.gammas != paper.gammas:
+        out.append(f"gammas {', '.join(f'{g:g}' for g in exp.gammas)} instead of 0.5, 0.6, ..., 1.0")
+    if len(exp.seeds) != PAPER_SEEDS:
+        out.append(f"{len(exp.seeds)} seeds instead of {PAPER_SEEDS}")
+    if exp.job.block != 100:
+        out.append(f"one plotted point per {exp.job.block} trials instead of 100")
+    cfg = exp.job.soccer_config()
+    for key, value in exp.job.soccer:
+        if key == "decision_period":
+            if value != 1:
+                out.append(f"a decision every {value} physics steps ({value * cfg.dt * 1000:g} ms) "
+                           f"instead of every step (3 ms)")
+        else:
+            out.append(f"soccer setting {key} = {value!r} instead of the default")
+    if exp.job.camera:
+        out.append("observations through the simulated camera and colour-threshold vision (§5) "
+                   "instead of the true state")
+    return out

@@ -1,0 +1,119 @@
+"""Figures in the style of the paper's Figs. 6-9 and 16: rate against trials, mean with a band across seeds (REP-17).
+
+Matplotlib with the Agg backend, imported only here.  Each figure's
+caption, drawn under the axes, says what the band is and lists every
+departure from the paper's settings (REP-8).
+"""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from pathlib import Path
+
+import numpy as np
+
+from .analysis import Rates
+from .experiment import departures, method_label
+
+__all__ = ["write_figures", "FIGURES", "BAND"]
+
+#: What the shaded band is.
+BAND = "the band is ±1 standard error of the mean across seeds"
+
+#: file name -> (title, rate, which arms)
+FIGURES = {
+    "fig6_paps_success.png": ("Success rate (%) of pass behaviour by PAPS", "success", "paps"),
+    "fig7_improved_parp_success.png": ("Success rate (%) of pass behaviour by Improved PARP", "success", "iparp"),
+    "fig8_improved_parp_timeout.png": ("TimeOut rate (%) by Improved PARP", "timeout", "iparp"),
+    "fig9_improved_parp_miss.png": ("Miss rate (%) of pass behaviour by Improved PARP", "miss", "iparp"),
+    "fig16_success_iparp_q_random.png": ("Success rate (%): Improved PARP γ=0.8, Q-learning and random",
+                                         "success", "fig16"),
+    "all_methods_success.png": ("Success rate (%) of every method", "success", "all"),
+}
+
+
+def _arms(rates: Rates, which: str) -> list:
+    arms = list(rates.values)
+    if which == "paps":
+        return [a for a in arms if a[0] == "paps"]
+    if which == "iparp":
+        return [a for a in arms if a[0] == "improved_parp"]
+    if which == "fig16":
+        return [a for a in arms if a in (("improved_parp", 0.8), ("q_learning", None), ("random", None))]
+    return arms
+
+
+def _initial_point(rates: Rates, rate: str):
+    """The random walk's first block, plotted at trial 0 (paper §4.2, RI-3); None without a random arm."""
+    rnd = rates.arm("random")
+    if rnd is None:
+        return None
+    v = rnd[rate][:, 0]
+    v = v[~np.isnan(v)]
+    return float(v.mean()) if len(v) else None
+
+
+def caption(rates: Rates) -> str:
+    """The caption of every figure: seeds, band, departures."""
+    exp = rates.exp
+    deps = departures(exp)
+    text = (f"Mean over {len(exp.seeds)} seeds per line; {BAND}. One point per {exp.job.block} trials; "
+            "the point at 0 trials is the random walk's first block. ")
+    text += "Departures from the paper: " + "; ".join(deps) + "." if deps else "The paper's settings."
+    return text
+
+
+def write_figures(rates: Rates, folder: Path | str) -> list[Path]:
+    """Write the figures of :data:`FIGURES` that have data into ``folder``; return their paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    cap = "\n".join(textwrap.wrap(caption(rates), 110))
+    n_cap = cap.count("\n") + 1
+    written = []
+    x = rates.x()
+    for name, (title, rate, which) in FIGURES.items():
+        arms = _arms(rates, which)
+        if not arms:
+            continue
+        fig_h = 4.2 + 0.17 * n_cap
+        fig, ax = plt.subplots(figsize=(7.5, fig_h))
+        start = _initial_point(rates, rate)
+        cmap = plt.get_cmap("viridis" if which == "iparp" else "tab10")
+        for i, arm in enumerate(arms):
+            a = rates.values[arm][rate]
+            n = np.sum(~np.isnan(a), axis=0)
+            if not n.any():
+                continue
+            cols = range(a.shape[1])
+            mean = np.array([np.nanmean(a[:, b]) if n[b] else np.nan for b in cols])
+            se = np.array([np.nanstd(a[:, b], ddof=1) / math.sqrt(n[b]) if n[b] > 1 else 0.0 for b in cols])
+            xs, ys = x, mean
+            if start is not None:
+                xs, ys = np.concatenate([[0], x]), np.concatenate([[start], mean])
+            colour = cmap(i / max(1, len(arms) - 1)) if which == "iparp" else cmap(i % 10)
+            ax.plot(xs, ys, marker="o", ms=3, color=colour, label=method_label(*arm))
+            ax.fill_between(x, mean - se, mean + se, color=colour, alpha=0.2, linewidth=0)
+        ax.set_xlabel("trials")
+        ax.set_ylabel(f"{rate.replace('_', ' ')} rate (%)")
+        ax.set_ylim(-2, 102)
+        ax.set_xlim(0, x[-1])
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+        bottom = (0.5 + 0.17 * n_cap) / fig_h
+        fig.subplots_adjust(bottom=bottom + 0.08, top=0.92)
+        fig.text(0.01, 0.01, cap, fontsize=6.5, va="bottom", ha="left", family="sans-serif")
+        path = folder / name
+        tmp = folder / f".tmp-{name}"
+        fig.savefig(tmp, dpi=110, format="png")
+        plt.close(fig)
+        tmp.replace(path)
+        written.append(path)
+    return written
+

@@ -1,0 +1,141 @@
+"""Run a sweep into a results folder, skipping finished jobs, then regenerate its outputs (REP-10, REP-11).
+
+:func:`run_experiment` is what ``xol reproduce`` calls: it writes
+``experiment.json``, removes temporary files a killed run left, runs the
+jobs without a valid result on the chosen executor with a progress bar
+(time left included), writes each result atomically as it arrives, and
+then regenerates ``summary.csv``, ``blocks.csv``, the figures and
+``report.md`` from the job files (:func:`write_outputs`).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+from .analysis import blocks_csv, collect, summary_csv
+from .executors import default_workers, run_pool, run_ray, run_serial
+from .experiment import Experiment
+from .figures import write_figures
+from .report import build_report
+from .store import finished_jobs, job_path, remove_partial, write_json_atomic, write_text_atomic
+
+__all__ = ["run_experiment", "write_outputs", "load_experiment"]
+
+
+def load_experiment(out: Path | str) -> Experiment | None:
+    """The sweep recorded in ``out/experiment.json``, or None."""
+    try:
+        with open(Path(out) / "experiment.json", encoding="utf-8") as fh:
+            return Experiment.from_dict(json.load(fh))
+    except FileNotFoundError:
+        return None
+
+
+def run_experiment(
+    exp: Experiment,
+    out: Path | str,
+    *,
+    executor: str = "pool",
+    workers: int | None = None,
+    ray_address: str | None = None,
+    progress: bool = True,
+    outputs: bool = True,
+) -> dict:
+    """Run every unfinished job of ``exp`` into ``out`` and regenerate the outputs (REP-10, REP-11, REP-13).
+
+    Parameters
+    ----------
+    exp : Experiment
+    out : path
+    executor : {"pool", "ray", "serial"}
+    workers : int, optional
+        Pool processes, or CPUs of a local Ray instance (default: all CPUs).
+    ray_address : str, optional
+        For ``executor="ray"``: ``"local"`` or a cluster address.
+    progress : bool
+        Show a tqdm progress bar with the time left.
+    outputs : bool
+        Regenerate summary, figures and report at the end.
+
+    Returns
+    -------
+    dict
+        The ``run.json`` record: executor, workers, jobs ran and skipped, wall seconds.
+
+    Notes
+    -----
+    A ``KeyboardInterrupt`` stops the executor (pending jobs are cancelled,
+    the pool's workers end), keeps every result already written and
+    propagates; rerunning resumes (REP-11).
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    remove_partial(out)
+    write_json_atomic(out / "experiment.json", exp.as_dict())
+    done = finished_jobs(out, exp)
+    todo = [j for j in exp.jobs() if j not in done]
+    workers = workers or default_workers()
+    if executor == "ray":
+        stream = run_ray(todo, ray_address or "local", workers)
+    elif executor == "pool":
+        stream = run_pool(todo, workers)
+    elif executor == "serial":
+        stream = run_serial(todo)
+    else:
+        from xol.errors import ConfigError
+
+        raise ConfigError("REP-13", "executor must be 'pool', 'ray' or 'serial'", executor)
+    bar = _bar(len(exp.jobs()), len(done), progress, exp.name)
+    t0 = time.perf_counter()
+    ran = 0
+    try:
+        for job, result in stream:
+            write_json_atomic(job_path(out, job), result)
+            ran += 1
+            if bar is not None:
+                bar.set_postfix_str(job.name, refresh=False)
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+        close = getattr(stream, "close", None)
+        if close is not None:
+            close()
+    run = {"executor": executor if executor != "ray" else f"ray ({ray_address or 'local'})",
+           "workers": workers, "ran": ran, "skipped": len(done), "wall_s": time.perf_counter() - t0,
+           "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    write_json_atomic(out / "run.json", run)
+    if outputs:
+        write_outputs(exp, out, run)
+    return run
+
+
+def write_outputs(exp: Experiment, out: Path | str, run: dict | None = None) -> dict[str, Any]:
+    """Regenerate ``summary.csv``, ``blocks.csv``, the figures and ``report.md`` from the job files (REP-6, REP-17)."""
+    out = Path(out)
+    results = finished_jobs(out, exp)
+    rates = collect(exp, results)
+    write_text_atomic(out / "summary.csv", summary_csv(rates))
+    write_text_atomic(out / "blocks.csv", blocks_csv(rates))
+    figures = write_figures(rates, out / "figures") if results else []
+    if run is None:
+        try:
+            run = json.loads((out / "run.json").read_text())
+        except (OSError, ValueError):
+            run = None
+    write_text_atomic(out / "report.md", build_report(rates, figures, out, run))
+    return {"rates": rates, "figures": figures, "report": out / "report.md", "summary": out / "summary.csv"}
+
+
+def _bar(total: int, initial: int, enabled: bool, name: str):
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ModuleNotFoundError:  # pragma: no cover - tqdm is in the sim extra
+        return None
+    return tqdm(total=total, initial=initial, unit="job", desc=f"xol reproduce {name}", dynamic_ncols=True,
+                smoothing=0.1)
