@@ -304,7 +304,7 @@ CORE_GENERATORS: dict[str, tuple[Callable, dict]] = {
     "classify": (_classify, {"mode": "exact", "sets": ["rational", "irrational"]}),
     "prj": (_prj, {"mode": "exact", "sets": ["rules", "states"]}),
     "prj_episode": (_prj_episode, {"mode": "exact", "sets": ["judged"]}),
-    "penalty_level": (_penalty_level, {"mode": "exact", "maps": ["n", "np"]}),
+    "penalty_level": (_penalty_level, {"mode": "exact", "maps": ["n", "np"]}),  # episode_counts
     "selection": (_selection, TOLERANCE),
     "ps_credits": (_ps_credits, TOLERANCE),
 }
@@ -313,7 +313,7 @@ CORE_GENERATORS: dict[str, tuple[Callable, dict]] = {
 def _compare_for(family: str, operation: str) -> dict:
     if family == "ps_credits":
         return {"satisfies_rationality": EXACT, "reinforce": dict(TOLERANCE, maps=["weights"])}.get(operation, TOLERANCE)
-    if family == "selection" and operation == "sample":
+    if (family, operation) in (("selection", "sample"), ("penalty_level", "penalty_level")):
         return EXACT
     return CORE_GENERATORS[family][1]
 

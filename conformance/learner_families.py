@@ -48,16 +48,17 @@ LEARNER_FAMILIES = {
 }
 #: The core clauses every learner run exercises: episodes end at an outcome
 #: and restart empty, the policy is the exact distribution, the runner's walk.
-COMMON_CLAUSES = ["EPI-3", "SEL-1", "SEL-6", "SEL-7"]
+COMMON_CLAUSES = ["EPI-3", "SEL-1", "SEL-6", "SEL-7", "AG-2", "AG-4", "AG-5"]
 #: Clauses a learner's runs exercise besides the common ones.
 LEARNER_CLAUSES = {
-    "ProfitSharing": ["PS-1", "PS-4", "PS-5"],
-    "RPM": ["RAT-2", "RAT-3", "RAT-5"],
-    "PARP": ["PRJ-2", "PEN-1", "PEN-2", "RAT-5"],
-    "PAPS": ["PRJE-1", "PRJE-2", "PRJE-3", "PS-5", "RAT-5"],
-    "ImprovedPARP": ["PRJE-1", "PRJE-2", "PRJE-3", "PRJE-4", "PL-1", "PL-3", "PL-5", "PL-6", "SEL-2", "SEL-3", "SEL-5", "RAT-5"],
-    "QLearning": [],
-    "RandomAgent": [],
+    "ProfitSharing": ["PSL-1", "PSL-2", "PSL-3", "PS-1", "PS-4", "PS-5"],
+    "RPM": ["RPM-1", "RPM-2", "RPM-3", "RAT-2", "RAT-3", "RAT-5"],
+    "PARP": ["PARP-1", "PARP-2", "PARP-3", "PARP-4", "PARP-5", "PRJ-2", "PEN-1", "PEN-2", "RAT-5"],
+    "PAPS": ["PAPS-1", "PAPS-2", "PAPS-3", "PAPS-4", "PRJE-1", "PRJE-2", "PRJE-3", "PS-5", "RAT-5"],
+    "ImprovedPARP": ["IPARP-1", "IPARP-2", "IPARP-3", "IPARP-4", "PRJE-1", "PRJE-2", "PRJE-3", "PRJE-4",
+                     "PL-1", "PL-3", "PL-5", "PL-6", "SEL-2", "SEL-3", "SEL-5", "RAT-5"],
+    "QLearning": ["QL-2", "QL-3", "QL-4"],
+    "RandomAgent": ["RND-1"],
 }
 #: Distance a recorded u keeps from every cumulative boundary.
 MARGIN = 1e-9

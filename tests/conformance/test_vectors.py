@@ -1,0 +1,119 @@
+"""The vector files: schemas, freshness, ids, clauses, encoding order, margins."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from xol import clauses
+from xol.conformance.encoding import canonical_key
+from xol.conformance.learner_families import MARGIN
+from xol.conformance.vectors import SCHEMA_DIR, VECTOR_DIR, is_optional, validator
+from xol.conformance.vectors_cli import main as vectors_main
+from xol.conformance.vectors_cli import stale_files
+
+from .helpers import SUITE  # noqa: E402
+
+
+def _vectors():
+    return [v for _, v in SUITE.vectors]
+
+
+@pytest.mark.spec("VEC-2", "VEC-14")
+def test_every_schema_is_a_valid_2020_12_schema():
+    from jsonschema import Draft202012Validator
+
+    ids = []
+    for path in sorted(SCHEMA_DIR.glob("*.json")):
+        schema = json.loads(path.read_text(encoding="utf-8"))
+        Draft202012Validator.check_schema(schema)
+        ids.append(schema["$id"])
+        validator(schema["$id"])  # every $ref resolves
+    assert "urn:xol:conformance:protocol" in ids
+
+
+@pytest.mark.spec("VEC-1", "VEC-2", "CONF-9")
+def test_every_shipped_vector_file_is_well_formed():
+    assert SUITE.problems == []
+    assert len(SUITE.vectors) > 400
+
+
+@pytest.mark.spec("VEC-11")
+def test_generated_files_match_the_reference():
+    stale = stale_files()
+    assert not stale, "regenerate with `xol vectors generate`:\n" + "\n".join(stale.values())
+
+
+@pytest.mark.spec("VEC-11")
+def test_vectors_check_command_passes(capsys):
+    assert vectors_main(["check"]) == 0
+    assert "up to date" in capsys.readouterr().out
+
+
+@pytest.mark.spec("VEC-3")
+def test_ids_are_unique_and_name_their_family():
+    ids = [v["id"] for v in _vectors()]
+    assert len(ids) == len(set(ids))
+    assert all(v["id"].split("/")[0] == v["family"] for v in _vectors())
+
+
+@pytest.mark.spec("VEC-4")
+def test_every_cited_clause_exists():
+    index = clauses.load()
+    unknown = {(v["id"], c) for v in _vectors() for c in v["clauses"] if c not in index}
+    assert not unknown
+
+
+@pytest.mark.spec("VEC-10")
+def test_generated_sets_are_in_canonical_order():
+    for file, v in SUITE.vectors:
+        if not file.endswith("generated.json") or "output" not in v["expected"]:
+            continue
+        out = v["expected"]["output"]
+        for key in v["compare"].get("sets", []) + v["compare"].get("maps", []):
+            keys = [canonical_key(x if key in v["compare"].get("sets", []) else x[0]) for x in out[key]]
+            assert keys == sorted(keys), (v["id"], key)
+
+
+@pytest.mark.spec("VEC-12", "VEC-13")
+def test_learner_vectors_keep_u_away_from_boundaries():
+    runs = [v for v in _vectors() if v["family"].startswith("learner_")]
+    assert {v["family"] for v in runs} >= {"learner_improved_parp", "learner_paps", "learner_parp"}
+    for v in runs:
+        steps = [e for e in v["input"]["trace"] if "observation" in e]
+        assert len(steps) == len(v["expected"]["output"]["steps"]), v["id"]
+        for event, want in zip(steps, v["expected"]["output"]["steps"]):
+            assert len(want["distribution"]) == len(v["input"]["actions"])
+            total = 0.0
+            for p in want["distribution"]:
+                if p > 0:
+                    total += p
+                    assert abs(event["u"] - total) > MARGIN, v["id"]
+
+
+@pytest.mark.spec("VEC-15")
+def test_hand_written_edge_cases_exist_for_every_core_family():
+    hand = {v["family"] for f, v in SUITE.vectors if v["generator"]["name"] == "hand"}
+    assert hand >= {"detours", "rational_rules", "classify", "prj", "prj_episode", "penalty_level", "selection", "ps_credits"}
+    assert all(f.endswith("edge-cases.json") for f, v in SUITE.vectors if v["generator"]["name"] == "hand")
+
+
+@pytest.mark.spec("VEC-6")
+def test_rejection_vectors_name_a_must_clause():
+    index = clauses.load()
+    rejections = [v for v in _vectors() if "error" in v["expected"]]
+    assert len(rejections) >= 10
+    for v in rejections:
+        assert index[v["expected"]["error"]["clause"]]["level"] == "MUST", v["id"]
+
+
+@pytest.mark.spec("VEC-7")
+def test_variants_are_optional_and_the_rest_required():
+    optional = {v["id"] for v in _vectors() if is_optional(v)}
+    assert "selection/rpm-mode" in optional and "penalty_level/counts-once" in optional
+    assert "prj/docstring-trap" not in optional
+
+
+def test_vector_dir_is_the_shipped_package_data():
+    assert (VECTOR_DIR / "prj" / "generated.json").exists()
