@@ -6,8 +6,8 @@
 >>> camera.render  # doctest: +ELLIPSIS
 <bound method Camera.render of ...>
 
-:func:`make_camera_env` is the soccer env whose learners observe through the
-camera; :mod:`xol.sim.vision.split` runs vision and host as separate
+:func:`make_camera_env` builds, and :func:`camera_env` wraps, the soccer env
+whose learners observe through the camera; :mod:`xol.sim.vision.split` runs vision and host as separate
 processes speaking the datagrams of :mod:`xol.sim.vision.protocol`.
 """
 
@@ -23,13 +23,13 @@ __all__ = [
     "Camera", "CameraConfig", "camera_config", "NOISE_LEVELS", "THRESHOLDS", "PRIORITY", "CLASS_ID",
     "RENDER_COLOURS", "check_colour", "classify", "classify_pixel", "ROBOTS", "RobotMarkers", "robot_pose",
     "marker_pairs", "MeasuredPoses", "Vision", "BODIES", "Blob", "check_frame", "find_blobs",
-    "make_camera_env", "CameraPassEnv",
+    "make_camera_env", "camera_env", "CameraPassEnv",
 ]
 
 
 def __getattr__(name: str):
     # the env wrapper pulls in pettingzoo; load it on first use
-    if name in ("make_camera_env", "CameraPassEnv"):
+    if name in ("make_camera_env", "camera_env", "CameraPassEnv"):
         from . import camera_loop
 
         return getattr(camera_loop, name)

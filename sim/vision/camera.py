@@ -40,6 +40,9 @@ __all__ = ["CameraConfig", "Camera", "NOISE_LEVELS", "camera_config", "OUTSIDE"]
 #: Colour of the image outside the walls (no Table 2 box holds it).
 OUTSIDE = (40, 40, 40)
 
+# standard deviation of a + b - 255 for independent uniform bytes a, b
+_TRIANGLE_SD = math.sqrt(2 * (256 ** 2 - 1) / 12)
+
 #: The named noise levels: ``{name: (pixel_noise, lighting)}`` (VIS-2).
 NOISE_LEVELS = {"none": (0.0, 0.0), "low": (3.0, 0.05), "high": (6.0, 0.10)}
 
@@ -53,8 +56,11 @@ class CameraConfig:
     width, height : int
         Resolution in pixels; default 640 x 480 (VIS-1).
     pixel_noise : float
-        Standard deviation, in 8-bit levels, of the Gaussian noise added to
-        every channel of every pixel (VIS-2).  Default 0.
+        Standard deviation, in 8-bit levels, of the noise added to every
+        channel of every pixel, independently (VIS-2).  The noise is the sum
+        of two independent uniform variables (a triangular distribution),
+        scaled: zero-mean, bounded at ``±2.45 σ``, close to Gaussian, and
+        several times cheaper to draw than normal variates.  Default 0.
     lighting : float
         Largest relative change of brightness: each frame's gain is
         ``1 + lighting * U(-1, 1)`` and a linear gradient of strength
@@ -142,8 +148,9 @@ class Camera:
         self.cu, self.cv = cam.width / 2.0, cam.height / 2.0
         self.marker_px = cam.marker_radius * cfg.robot_radius * self.scale
         self._background = self._draw_background()
-        ys, xs = np.mgrid[0:cam.height, 0:cam.width].astype(np.float32)
-        self._unit = ((xs - self.cu) / self.cu, (ys - self.cv) / self.cv)
+        # pixel-centre coordinates scaled to [-1, 1], for the lighting gradient
+        self._ux = ((np.arange(cam.width, dtype=np.float32) + 0.5) - self.cu) / self.cu
+        self._uy = ((np.arange(cam.height, dtype=np.float32) + 0.5) - self.cv) / self.cv
 
     # --- geometry ---------------------------------------------------------------
     def to_image(self, x: float, y: float) -> tuple[float, float]:
@@ -216,7 +223,8 @@ class Camera:
         rng : numpy.random.Generator, optional
             The only source of noise; needed unless both noise levels are 0.
             Draws, in this order: gain, gradient direction, gradient
-            strength, then the pixel noise of the whole frame.
+            strength (if ``lighting``), then ``2 * height * width * 3``
+            bytes of pixel noise (if ``pixel_noise``).
 
         Returns
         -------
@@ -230,17 +238,24 @@ class Camera:
         if rng is None:
             raise ConfigError("VIS-2", "a noisy camera needs a numpy.random.Generator", rng)
         out = image.astype(np.float32)
+        # rounding to the nearest level is folded into the offset: clip, then truncate
+        offset = 0.5
         if cam.lighting > 0:
             gain = 1.0 + cam.lighting * rng.uniform(-1.0, 1.0)
             phi = rng.uniform(0.0, 2.0 * math.pi)
             strength = cam.lighting * rng.uniform(0.0, 1.0)
-            ux, uy = self._unit
-            factor = gain * (1.0 + strength * (math.cos(phi) * ux + math.sin(phi) * uy))
-            out *= factor[:, :, None]
+            across = gain * (1.0 + strength * math.cos(phi) * self._ux)
+            down = (gain * strength * math.sin(phi)) * self._uy
+            out *= (across[None, :] + down[:, None])[:, :, None]
         if cam.pixel_noise > 0:
-            noise = rng.standard_normal(out.shape, dtype=np.float32)
-            noise *= cam.pixel_noise
+            # (a + b - 255) * k for two uniform bytes a, b: triangular on [-255 k, 255 k]
+            k = cam.pixel_noise / _TRIANGLE_SD
+            n = out.size
+            raw = np.frombuffer(rng.bytes(2 * n), dtype=np.uint8)
+            noise = np.add(raw[:n], raw[n:], dtype=np.float32).reshape(out.shape)
+            noise *= np.float32(k)
             out += noise
+            offset -= 255.0 * k
+        out += np.float32(offset)
         np.clip(out, 0.0, 255.0, out=out)
-        np.rint(out, out=out)
         return out.astype(np.uint8)

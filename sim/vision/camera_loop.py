@@ -1,7 +1,7 @@
 """The soccer pass env with the camera in the loop: the learners observe through rendered frames and the vision pipeline (VIS-12; paper §5.4, Fig. 16).
 
-:func:`make_camera_env` is the entry point the reproduction's ``--camera``
-uses.  The env is :class:`~xol.sim.soccer.env.SoccerPassEnv` unchanged
+:func:`make_camera_env` builds one and :func:`camera_env` wraps an existing
+simulator (the hook ``f(env, rng)`` of the reproduction's ``--camera``).  The env is :class:`~xol.sim.soccer.env.SoccerPassEnv` unchanged
 (physics, opponent, outcomes and rewards all use the true state); only the
 learners' observations differ: at each decision the camera renders the true
 poses with its noise, :class:`~xol.sim.vision.measure.Vision` measures them,
@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from pettingzoo import ParallelEnv
 
+from xol.errors import ConfigError
 from xol.sim.soccer.config import LEARNERS, SoccerConfig, make_config
 from xol.sim.soccer.env import SoccerPassEnv
 from xol.sim.soccer.observation import _flatten, observation_from_poses
@@ -29,7 +30,7 @@ from .camera import Camera, CameraConfig, camera_config
 from .latest import LatestPoses
 from .measure import MeasuredPoses, Vision
 
-__all__ = ["CameraPassEnv", "make_camera_env", "CAMERA_STREAM"]
+__all__ = ["CameraPassEnv", "make_camera_env", "camera_env", "CAMERA_STREAM"]
 
 #: ``reset(seed=s)`` re-seeds the camera's generator with ``[s, CAMERA_STREAM]``,
 #: a stream apart from the env's own (``s``) and the trial runner's (``[s, 1]``).
@@ -46,10 +47,16 @@ class CameraPassEnv(ParallelEnv):
 
     Parameters
     ----------
-    config : SoccerConfig, optional
+    env : SoccerPassEnv, optional
+        The simulator to wrap; a default one if omitted.
     camera : CameraConfig, optional
+    rng : numpy.random.Generator, optional
+        If given, all camera noise is drawn from it, and ``reset(seed=...)``
+        does not re-seed it: the caller owns the stream.
     seed : int, optional
-        Seeds the camera noise until the first ``reset(seed=...)``.
+        Without ``rng``: seeds the camera noise until the first
+        ``reset(seed=s)``, which re-seeds it with ``[s, CAMERA_STREAM]`` so
+        that every seeded trial can be replayed on its own.
     render_mode : {None, "rgb_array"}
         ``"rgb_array"``: :meth:`render` returns the last camera frame.
 
@@ -67,16 +74,21 @@ class CameraPassEnv(ParallelEnv):
 
     metadata = {"name": "soccer_pass_camera_v0", "render_modes": ["rgb_array"], "render_fps": 30}
 
-    def __init__(self, config: SoccerConfig | None = None, camera: CameraConfig | None = None, seed: Any = None,
-                 render_mode: str | None = None) -> None:
-        self.env = SoccerPassEnv(config)
+    def __init__(self, env: SoccerPassEnv | None = None, camera: CameraConfig | None = None,
+                 rng: np.random.Generator | None = None, *, seed: Any = None, render_mode: str | None = None) -> None:
+        if env is not None and not isinstance(env, SoccerPassEnv):
+            raise ConfigError("VIS-12", "the camera wraps a SoccerPassEnv", type(env).__name__)
+        if rng is not None and not isinstance(rng, np.random.Generator):
+            raise ConfigError("VIS-12", "rng must be a numpy.random.Generator", rng)
+        self.env = env if env is not None else SoccerPassEnv()
         self.config = self.env.config
         self.render_mode = render_mode
         self.camera = Camera(self.config, camera)
         self.vision = Vision(self.camera)
         self.latest = LatestPoses(self.config)
         self.possible_agents = list(self.env.possible_agents)
-        self._rng = np.random.default_rng(seed)
+        self._reseed = rng is None
+        self._rng = rng if rng is not None else np.random.default_rng(seed)
         self.frame: np.ndarray | None = None
         self.measured: MeasuredPoses | None = None
         self.frames = 0
@@ -107,7 +119,7 @@ class CameraPassEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None):
         """Reset the simulator and, with ``seed``, the camera's generator; observe the first frame."""
         _, infos = self.env.reset(seed=seed, options=options)
-        if seed is not None:
+        if seed is not None and self._reseed:
             self._rng = np.random.default_rng([seed, CAMERA_STREAM])
         self.latest.reset()
         return self._observe(infos)
@@ -172,5 +184,21 @@ def make_camera_env(config: SoccerConfig | None = None, noise: str | CameraConfi
         ``SOC-2`` for a bad simulator key or value; ``VIS-1``/``VIS-2`` for
         a bad camera.
     """
-    config = make_config(config, **overrides)
-    return CameraPassEnv(config, camera_config(noise), seed, render_mode)
+    env = SoccerPassEnv(make_config(config, **overrides))
+    return CameraPassEnv(env, camera_config(noise), seed=seed, render_mode=render_mode)
+
+
+def camera_env(env: SoccerPassEnv, rng: np.random.Generator, noise: str | CameraConfig = "low") -> CameraPassEnv:
+    """Wrap an existing simulator so that its learners observe through the camera (VIS-12).
+
+    The hook form ``f(env, rng) -> env`` of the reproduction
+    (``xol.sim.reproduce.camera``): all camera noise is drawn from ``rng``.
+
+    Parameters
+    ----------
+    env : SoccerPassEnv
+    rng : numpy.random.Generator
+    noise : {"none", "low", "high"} or CameraConfig
+        Default ``"low"``.
+    """
+    return CameraPassEnv(env, camera_config(noise), rng)

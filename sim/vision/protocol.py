@@ -1,0 +1,178 @@
+"""The datagrams between the vision process and the host, over UDP (UDP-1..UDP-5; paper §5.3).
+
+Every datagram is one JSON object in UTF-8, at most :data:`MAX_DATAGRAM`
+bytes, with a ``kind``, a sequence number ``seq`` (a whole number counted by
+its sender from 0, one per datagram of that kind) and a timestamp ``t``
+(seconds, a finite number).  The three kinds:
+
+``poses`` (vision -> host), one per camera frame::
+
+    {"kind": "poses", "seq": 17, "t": 0.051, "trial": 0, "previous": null,
+     "poses": {"learner_0": [x, y, theta], "learner_1": null,
+               "opponent": [x, y, theta], "ball": [x, y]}}
+
+``t`` is the simulated time of the frame within its trial, ``trial`` the
+trial's index from 0 and ``previous`` the outcome of trial ``trial - 1``
+(``null`` in trial 0), repeated in every frame so that a lost datagram never
+loses an outcome.  A missing body is ``null`` (VIS-9).  Field coordinates,
+metres and radians (spec/soccer.md).
+
+``actions`` (host -> vision)::
+
+    {"kind": "actions", "seq": 5, "t": 0.42, "ack": 17,
+     "actions": {"learner_0": 1, "learner_1": 6}}
+
+``t`` is the host's clock (seconds since it started) and ``ack`` the
+``seq`` of the poses the actions answer.
+
+``end`` (vision -> host), after the last trial::
+
+    {"kind": "end", "seq": 0, "t": 12.0, "trials": 3, "previous": "success"}
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import numbers
+from typing import Any
+
+from xol.errors import ProtocolError
+
+__all__ = ["MAX_DATAGRAM", "KINDS", "BODIES", "OUTCOME_NAMES", "encode", "decode", "poses_message",
+           "actions_message", "end_message"]
+
+#: Largest datagram, in bytes, either side sends or accepts (UDP-2).
+MAX_DATAGRAM = 1024
+KINDS = ("poses", "actions", "end")
+BODIES = ("learner_0", "learner_1", "opponent", "ball")
+#: The outcomes a ``previous`` field may name (spec/soccer.md, SOC-12).
+OUTCOME_NAMES = ("success", "intercept", "timeout", "short_pass")
+_LEARNERS = ("learner_0", "learner_1")
+_FIELDS = {
+    "poses": {"kind", "seq", "t", "trial", "previous", "poses"},
+    "actions": {"kind", "seq", "t", "ack", "actions"},
+    "end": {"kind", "seq", "t", "trials", "previous"},
+}
+
+
+def encode(message: dict) -> bytes:
+    """The datagram of ``message``, checked as :func:`decode` checks it (UDP-1, UDP-2).
+
+    Raises
+    ------
+    ProtocolError
+        As :func:`decode`: ``UDP-1`` for a malformed message, ``UDP-2`` if
+        the encoding is longer than :data:`MAX_DATAGRAM`.
+    """
+    try:
+        data = json.dumps(message, separators=(",", ":"), allow_nan=False).encode("utf-8")
+    except (TypeError, ValueError):
+        raise ProtocolError("UDP-1", "a message must be JSON without NaN or infinity", message) from None
+    return _check(data, return_bytes=True)
+
+
+def decode(data: bytes) -> dict:
+    """The message of a datagram, validated (UDP-1, UDP-2).
+
+    Raises
+    ------
+    ProtocolError
+        ``UDP-2`` if ``data`` is longer than :data:`MAX_DATAGRAM`; ``UDP-1``
+        if it is not UTF-8 JSON, not an object of a known kind, lacks or adds
+        a field, or has a field of the wrong type or range.
+
+    Examples
+    --------
+    >>> decode(b'{"kind":"end","seq":0,"t":1.5,"trials":2,"previous":"success"}')["trials"]
+    2
+    >>> decode(b'{"kind":"end"')
+    Traceback (most recent call last):
+    ...
+    xol.errors.ProtocolError: [UDP-1] a datagram must be one UTF-8 JSON object; got b'{"kind":"end"'
+    """
+    return _check(data, return_bytes=False)
+
+
+def _check(data: bytes, return_bytes: bool):
+    if not isinstance(data, (bytes, bytearray)):
+        raise ProtocolError("UDP-1", "a datagram is bytes", type(data).__name__)
+    if len(data) > MAX_DATAGRAM:
+        raise ProtocolError("UDP-2", f"a datagram must be at most {MAX_DATAGRAM} bytes", len(data))
+    try:
+        message = json.loads(bytes(data).decode("utf-8"), parse_constant=_no_constant)
+    except (UnicodeDecodeError, ValueError):
+        raise ProtocolError("UDP-1", "a datagram must be one UTF-8 JSON object", bytes(data[:80])) from None
+    if not isinstance(message, dict) or message.get("kind") not in KINDS:
+        raise ProtocolError("UDP-1", f"a message is an object whose kind is one of {KINDS}", _short(message))
+    kind = message["kind"]
+    if set(message) != _FIELDS[kind]:
+        raise ProtocolError("UDP-1", f"a {kind} message has exactly the fields {sorted(_FIELDS[kind])}",
+                            sorted(message))
+    _whole(message["seq"], "seq")
+    if not _real(message["t"]):
+        raise ProtocolError("UDP-1", "t must be a finite number", message["t"])
+    if kind == "poses":
+        _whole(message["trial"], "trial")
+        _outcome(message["previous"], allow_none=True)
+        _poses(message["poses"])
+    elif kind == "actions":
+        _whole(message["ack"], "ack")
+        acts = message["actions"]
+        if not isinstance(acts, dict) or set(acts) != set(_LEARNERS) or not all(
+                type(a) is int and 0 <= a < 7 for a in acts.values()):
+            raise ProtocolError("UDP-1", "actions maps learner_0 and learner_1 to an action in range(7)", acts)
+    else:
+        _whole(message["trials"], "trials")
+        _outcome(message["previous"], allow_none=True)
+    return data if return_bytes else message
+
+
+def _no_constant(name: str):
+    raise ValueError(name)
+
+
+def _short(value: Any) -> Any:
+    return value if len(repr(value)) <= 120 else repr(value)[:117] + "..."
+
+
+def _real(v: Any) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _whole(v: Any, name: str) -> None:
+    if type(v) is not int or v < 0:
+        raise ProtocolError("UDP-1", f"{name} must be a whole number >= 0", v)
+
+
+def _outcome(v: Any, allow_none: bool) -> None:
+    if not (v in OUTCOME_NAMES or (allow_none and v is None)):
+        raise ProtocolError("UDP-1", f"previous must be null or one of {OUTCOME_NAMES}", v)
+
+
+def _poses(poses: Any) -> None:
+    if not isinstance(poses, dict) or set(poses) != set(BODIES):
+        raise ProtocolError("UDP-1", f"poses maps exactly {BODIES} to a pose or null", _short(poses))
+    for body, p in poses.items():
+        if p is None:
+            continue
+        n = 2 if body == "ball" else 3
+        if not isinstance(p, list) or len(p) != n or not all(_real(v) for v in p):
+            raise ProtocolError("UDP-1", f"the pose of {body} is null or {n} finite numbers", _short(p))
+
+
+def poses_message(seq: int, t: float, trial: int, previous: str | None, measured) -> dict:
+    """A ``poses`` message of a :class:`~xol.sim.vision.measure.MeasuredPoses` (UDP-1)."""
+    poses = {body: None if p is None else [round(float(v), 6) for v in p] for body, p in zip(BODIES, measured)}
+    return {"kind": "poses", "seq": seq, "t": t, "trial": trial, "previous": previous, "poses": poses}
+
+
+def actions_message(seq: int, t: float, ack: int, actions: dict) -> dict:
+    """An ``actions`` message (UDP-1)."""
+    return {"kind": "actions", "seq": seq, "t": t, "ack": ack,
+            "actions": {name: int(actions[name]) for name in _LEARNERS}}
+
+
+def end_message(seq: int, t: float, trials: int, previous: str | None) -> dict:
+    """An ``end`` message (UDP-1)."""
+    return {"kind": "end", "seq": seq, "t": t, "trials": trials, "previous": previous}
