@@ -1,0 +1,48 @@
+"""Every in-scope MUST clause has a vector; every spec file has a scope decision (CONF-11)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from xol import clauses
+
+from .helpers import SUITE
+
+SCOPE = json.loads((Path(__file__).resolve().parents[2] / "conformance" / "scope.json").read_text(encoding="utf-8"))
+
+
+def _index():
+    return clauses.load()
+
+
+@pytest.mark.spec("CONF-11")
+def test_every_spec_file_has_a_scope_decision_with_a_reason():
+    files = {c["file"] for c in _index().values()}
+    decided = set(SCOPE["in_scope"]) | set(SCOPE["out_of_scope"])
+    assert not files - decided, f"add these spec files to conformance/scope.json: {sorted(files - decided)}"
+    assert not set(SCOPE["in_scope"]) & set(SCOPE["out_of_scope"])
+    assert all(reason.strip() for reason in SCOPE["out_of_scope"].values())
+
+
+@pytest.mark.spec("CONF-11")
+def test_every_in_scope_must_clause_has_a_vector_or_a_stated_exemption():
+    cited = {c for _, v in SUITE.vectors for c in v["clauses"]}
+    missing = sorted(
+        cid for cid, c in _index().items()
+        if c["level"] == "MUST" and c["file"] in SCOPE["in_scope"] and cid not in cited and cid not in SCOPE["exempt"]
+    )
+    assert not missing, f"MUST clauses with no vector and no exemption in conformance/scope.json: {missing}"
+
+
+@pytest.mark.spec("CONF-11")
+def test_exemptions_are_live_in_scope_must_clauses_with_reasons():
+    index = _index()
+    cited = {c for _, v in SUITE.vectors for c in v["clauses"]}
+    for cid, reason in SCOPE["exempt"].items():
+        assert cid in index, f"{cid} is exempt but not a clause"
+        assert index[cid]["file"] in SCOPE["in_scope"] and index[cid]["level"] == "MUST", cid
+        assert cid not in cited, f"{cid} is exempt but has vectors: drop the exemption"
+        assert reason.strip(), cid

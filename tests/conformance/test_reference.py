@@ -1,0 +1,48 @@
+"""The example adapters: the reference passes everything, the JavaScript one its four families (CONF-10)."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+from xol.conformance import report
+from xol.conformance.protocol import SubprocessTransport
+from xol.conformance.runner import js_example, run_demo, run_suite
+
+from .helpers import SUITE, reference_process
+
+JS_FAMILIES = {"detours", "rational_rules", "prj", "prj_episode"}
+NODE = shutil.which("node")
+
+
+@pytest.mark.spec("CONF-10", "VEC-15", "PROTO-1")
+def test_the_reference_process_passes_every_vector():
+    run = run_suite(reference_process(), suite=SUITE)
+    bad = [f"{r.vector_id} {r.path}: {r.message}" for r in run.results if r.status != "pass"]
+    assert not bad
+    assert len(run.results) == len(SUITE.vectors)
+    assert report.exit_code(run, strict=True) == 0
+
+
+@pytest.mark.spec("CONF-10", "VEC-8")
+@pytest.mark.skipif(NODE is None, reason="node is not installed")
+def test_the_javascript_example_passes_its_families_and_skips_the_rest_with_a_reason():
+    run = run_suite(SubprocessTransport([NODE, str(js_example())]), suite=SUITE)
+    assert run.implementation["language"] == "javascript"
+    for r in run.results:
+        if r.family in JS_FAMILIES:
+            assert r.status == "pass", f"{r.vector_id} {r.path}: {r.message}"
+        else:
+            assert r.status == "skip" and "JavaScript example" in r.message, r.vector_id
+    assert report.exit_code(run) == 0
+    assert report.exit_code(run, strict=True) == 1
+
+
+@pytest.mark.spec("CONF-3", "CONF-10")
+def test_run_demo_prints_the_tables(capsys):
+    assert run_demo() == 0
+    out = capsys.readouterr().out
+    assert "reference adapter" in out and "all " in out
+    if NODE:
+        assert "JavaScript example" in out and "PARTIAL" in out
