@@ -14,7 +14,8 @@ from collections import Counter
 from collections.abc import Iterable, Sequence
 
 from .errors import SpecError
-from .rules import Rule
+from .prj import _rule_set
+from .rules import Rule, check_episode
 
 __all__ = [
     "penalty_level",
@@ -82,10 +83,18 @@ def check_gamma(gamma: float) -> float:
 def is_penalty_rule(level: float, gamma: float) -> bool:
     """The gamma cut: a penalty rule iff ``PL > gamma``, strictly (PL-3).
 
+    Raises
+    ------
+    SpecError
+        PL-1 if ``level`` is not a finite real in [0, 1]; PL-4 for a bad gamma.
+
     >>> is_penalty_rule(0.8, 0.8), is_penalty_rule(0.81, 0.8)
     (False, True)
     """
-    return float(level) > check_gamma(gamma)
+    g = check_gamma(gamma)
+    if isinstance(level, bool) or not isinstance(level, numbers.Real) or not (math.isfinite(level) and 0 <= level <= 1):
+        raise SpecError("PL-1", "a penalty level must be a real number in [0, 1]", level)
+    return level > g
 
 
 def np_increments(episode: Sequence[Rule], judged: Iterable[Rule], counting: str = "selections") -> Counter:
@@ -97,15 +106,21 @@ def np_increments(episode: Sequence[Rule], judged: Iterable[Rule], counting: str
     """
     if counting not in NP_COUNTING:
         raise SpecError("PL-7", f"counting must be one of {NP_COUNTING}", counting)
-    judged = set(judged)
-    selected = Counter(r for r in episode if r in judged)
+    rules = check_episode(episode)
+    judged = _rule_set(judged, "PL-6")
+    if not judged <= set(rules):
+        raise SpecError("PL-6", "judged rules must be rules of the episode", sorted(judged - set(rules), key=repr))
+    selected = Counter(r for r in rules if r in judged)
     if counting == "once":
         return Counter({r: 1 for r in selected})
     return selected
 
 
 def penalty_level_spec(n_penalty: int, n_selected: int) -> float:
-    """Spec form of :func:`penalty_level`: Eq. (1) with PL-1's zero case."""
+    """Spec form of :func:`penalty_level`: Eq. (1) with PL-1's zero case, PL-2's checks."""
+    for v in (n_penalty, n_selected):
+        if isinstance(v, bool) or not isinstance(v, numbers.Integral):
+            raise SpecError("PL-2", "counts must be whole numbers", v)
     if not (0 <= n_penalty <= n_selected):
         raise SpecError("PL-2", "need 0 <= Np <= N", (n_penalty, n_selected))
     if n_selected == 0:

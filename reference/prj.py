@@ -49,16 +49,17 @@ def check_transitions(transitions: Mapping[Rule, Collection[Hashable]]) -> Mappi
         raise SpecError("PRJ-1", "transitions must map rules to collections of states", transitions)
     for rule, successors in transitions.items():
         check_rule(rule)
-        if isinstance(successors, (str, bytes)) or not isinstance(successors, Iterable):
-            raise SpecError("PRJ-1", f"the successors of {rule!r} must be a collection of states", successors)
+        if isinstance(successors, (str, bytes)) or not isinstance(successors, Collection):
+            raise SpecError("PRJ-1", f"the successors of {rule!r} must be a collection of states (not an iterator)", successors)
         for s in successors:
             check_hashable(s, "RULE-2", "a state")
     return transitions
 
 
 def _rule_set(rules: Iterable[Rule], clause: str) -> frozenset:
-    if isinstance(rules, (str, bytes)) or not isinstance(rules, Iterable):
-        raise SpecError(clause, "expected a collection of rules", rules)
+    """Read a collection of rules once, checking each (RULE-1, RULE-2)."""
+    if isinstance(rules, (str, bytes)) or not isinstance(rules, Collection):
+        raise SpecError(clause, "expected a collection of rules (a set, list or tuple)", rules)
     rules = tuple(rules)
     for r in rules:
         check_rule(r)
@@ -126,18 +127,18 @@ def prj(
     live: dict[Hashable, int] = defaultdict(int)
     leads_to: dict[Hashable, list[Rule]] = defaultdict(list)
     for r, successors in transitions.items():
-        if not isinstance(r, tuple) or len(r) != 2:
-            check_rule(r)  # raises RULE-1; a mapping's keys are hashable already
-        if isinstance(successors, (str, bytes)) or not isinstance(successors, Iterable):
-            raise SpecError("PRJ-1", f"the successors of {r!r} must be a collection of states", successors)
+        if not isinstance(r, tuple) or len(r) != 2 or r[0] != r[0] or r[1] != r[1]:
+            check_rule(r)  # raises RULE-1/RULE-2; a mapping's keys are hashable already
+        if isinstance(successors, (str, bytes)) or not isinstance(successors, Collection):
+            raise SpecError("PRJ-1", f"the successors of {r!r} must be a collection of states (not an iterator)", successors)
         live[r[0]] += r not in irr
-        try:
-            for s2 in successors:
-                leads_to[s2].append(r)
-        except TypeError:  # an unhashable successor state
-            for s2 in successors:
+        for s2 in successors:
+            if s2 != s2:  # NaN: never equal to itself, so never found again (RULE-2)
                 check_hashable(s2, "RULE-2", "a state")
-            raise
+            try:
+                leads_to[s2].append(r)
+            except TypeError:
+                check_hashable(s2, "RULE-2", "a state")  # raises: unhashable
     for r in (base | irr).difference(transitions):  # known, but lead nowhere (PRJ-3)
         live[r[0]] += r not in irr
 

@@ -103,8 +103,8 @@ def prj_episode_spec(
 ) -> frozenset:
     """Spec form of :func:`prj_episode`: iterate PRJE-1..PRJE-3 to a fixpoint."""
     rules = check_episode(episode)
-    known = set(known_rules) | set(penalty_rules) | set(irrational) | set(rules)
-    prior, irr = frozenset(penalty_rules), frozenset(irrational)
+    prior, irr = _rule_set(penalty_rules, "PRJE-3"), _rule_set(irrational, "PRJE-3")
+    known = _rule_set(known_rules, "PRJE-3") | prior | irr | set(rules)
     n = len(rules)
     judged: frozenset = frozenset()
     while True:

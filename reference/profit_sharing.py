@@ -88,6 +88,11 @@ def satisfies_rationality(credits: Sequence[float], n_competing: int) -> bool:
     One backward pass keeps the running suffix sum, in exact rational
     arithmetic on the given floats (PS-3, interpretation I-6).
 
+    Credits may be floats or exact rationals (``fractions.Fraction``);
+    PS-4's guarantee is about exact credits: float credits at the bound
+    ``1/(L+1)`` can fail for long episodes, because rounding is larger than
+    the margin (interpretation I-6).
+
     Examples
     --------
     >>> satisfies_rationality(ps_credits(5, 1.0, 1 / 3), 2)
@@ -98,13 +103,20 @@ def satisfies_rationality(credits: Sequence[float], n_competing: int) -> bool:
     L = _competing(n_competing)
     # Exact rational arithmetic on the given floats: the answer does not
     # depend on summation order, so every implementation can agree on it.
-    f = [Fraction(_finite(c, "PS-3", "a credit")) for c in reversed(list(credits))]
+    f = [_exact(c) for c in reversed(list(credits))]
     suffix = Fraction(0)
     for i in range(len(f) - 1, 0, -1):
         suffix += f[i]
         if not L * suffix < f[i - 1]:
             return False
     return True
+
+
+def _exact(credit: object) -> Fraction:
+    """A credit as an exact rational: a Fraction or int as is, a float exactly."""
+    if isinstance(credit, numbers.Rational) and not isinstance(credit, bool):
+        return Fraction(credit)
+    return Fraction(_finite(credit, "PS-3", "a credit"))
 
 
 def _competing(n_competing: int) -> int:
@@ -155,5 +167,5 @@ def ps_credits_spec(length: int, reward: float, ratio: float) -> list[float]:
 def satisfies_rationality_spec(credits: Sequence[float], n_competing: int) -> bool:
     """Spec form of :func:`satisfies_rationality`: PS-3 term by term, O(W^2)."""
     L = _competing(n_competing)
-    f = [Fraction(c) for c in reversed(list(credits))]
+    f = [Fraction(c) for c in reversed(list(credits))]  # exact, as PS-3 is stated
     return all(L * sum(f[j] for j in range(i, len(f))) < f[i - 1] for i in range(1, len(f)))

@@ -102,11 +102,15 @@ def classify_outcomes(episodes: Iterable[tuple[Sequence[Rule], str]]) -> Classif
     True
     """
     result = Classification()
-    for episode, outcome in episodes:
-        if outcome not in OUTCOMES:
+    for pair in episodes:
+        if not isinstance(pair, tuple) or len(pair) != 2:
+            raise SpecError("EPI-1", "expected (episode, outcome) pairs", pair)
+        episode, outcome = pair
+        rules = check_episode(episode)  # checked whatever the outcome
+        if not isinstance(outcome, str) or outcome not in OUTCOMES:
             raise SpecError("EPI-1", f"an outcome must be one of {OUTCOMES}", outcome)
-        if outcome == "reward":
-            result = result.add(episode)
+        if outcome == "reward":  # RAT-5: a penalty-ended episode classifies nothing
+            result = result.add(rules)
     return result
 
 

@@ -24,11 +24,17 @@ OUTCOMES = ("reward", "penalty")
 
 
 def check_hashable(value: Any, clause: str, what: str) -> None:
-    """Raise :class:`SpecError` under ``clause`` unless ``value`` is hashable."""
+    """Raise :class:`SpecError` under ``clause`` unless ``value`` is hashable and equal to itself.
+
+    A value that is not equal to itself (a float NaN) cannot be found again
+    as a dict key by equality, so it cannot serve as a state (RULE-2).
+    """
     try:
         hash(value)
     except TypeError:
         raise SpecError(clause, f"{what} must be hashable", value) from None
+    if value != value:
+        raise SpecError(clause, f"{what} must be equal to itself (NaN is not)", value)
 
 
 def check_rule(rule: Any) -> Rule:
@@ -53,11 +59,13 @@ def check_episode(episode: Iterable[Any]) -> tuple[Rule, ...]:
     Raises
     ------
     SpecError
-        ``EPI-2`` if the episode is empty (or not a sequence), and the rule
-        clauses for a malformed rule.
+        ``EPI-1`` if it is not a sequence (a set, dict or generator is
+        refused: its order is not the selection order), ``EPI-2`` if it is
+        empty, and the rule clauses for a malformed rule.
     """
-    if isinstance(episode, (str, bytes)) or not isinstance(episode, Iterable):
-        raise SpecError("EPI-1", "an episode must be a sequence of rules", episode)
+    if isinstance(episode, (str, bytes)) or not isinstance(episode, Sequence):
+        # a set or a generator has no order that survives across processes
+        raise SpecError("EPI-1", "an episode must be a sequence (list or tuple) of rules", episode)
     rules = tuple(episode)
     if not rules:
         raise SpecError("EPI-2", "an episode must not be empty", list(rules))

@@ -63,6 +63,28 @@ def _weight(value: object) -> float:
     return w
 
 
+def _level(value: object) -> object:
+    """A penalty level as given (compared exactly, SEL-5): real, finite, in [0, 1]."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise SpecError("SEL-5", "a penalty level must be a finite real number", value)
+    if not 0 <= value <= 1:
+        raise SpecError("SEL-5", "a penalty level must lie in [0, 1] (PL-1)", value)
+    return value
+
+
+def _mapping(values: object, clause: str, what: str) -> Mapping:
+    if not isinstance(values, Mapping):
+        raise SpecError(clause, f"{what} must be a mapping from actions", values)
+    return values
+
+
+def _action_subset(actions: object, clause: str, what: str) -> frozenset:
+    """A collection of actions, read once; a string or an iterator is refused."""
+    if isinstance(actions, (str, bytes)) or not isinstance(actions, Collection):
+        raise SpecError(clause, f"{what} must be a collection of actions (a set, list or tuple)", actions)
+    return frozenset(actions)
+
+
 def uniform(actions: Sequence[Hashable]) -> dict:
     """Probability ``1/len(actions)`` each."""
     acts = check_actions(actions)
@@ -78,7 +100,7 @@ def roulette(weights: Mapping[Hashable, float]) -> dict:
     >>> roulette({"a": 1.0, "b": 3.0})
     {'a': 0.25, 'b': 0.75}
     """
-    ws = {a: _weight(w) for a, w in weights.items()}
+    ws = {a: _weight(w) for a, w in _mapping(weights, "SEL-3", "weights").items()}
     check_actions(list(ws))
     total = math.fsum(ws.values())
     if total == 0.0:
@@ -89,10 +111,17 @@ def roulette(weights: Mapping[Hashable, float]) -> dict:
 def least(values: Mapping[Hashable, float]) -> dict:
     """Uniform over the actions of least value, by exact comparison (SEL-5).
 
+    The values are compared as given (a ``Fraction(1, 3)`` and the float
+    ``1/3`` differ), and must be finite reals.
+
     >>> least({"a": 0.5, "b": 0.0, "c": 0.0})
     {'a': 0.0, 'b': 0.5, 'c': 0.5}
     """
+    values = _mapping(values, "SEL-5", "values")
     check_actions(list(values))
+    for v in values.values():
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+            raise SpecError("SEL-5", "a value must be a finite real number", v)
     lowest = min(values.values())
     ties = [a for a, v in values.items() if v == lowest]
     p = 1.0 / len(ties)
@@ -148,6 +177,10 @@ def penalty_avoiding_policy(
     acts = check_actions(actions)
     if mode not in ("ps", "rpm"):
         raise SpecError("SEL-4", "mode must be 'ps' or 'rpm'", mode)
+    rational = _action_subset(rational, "SEL-2", "rational")
+    penalty = _action_subset(penalty, "SEL-2", "penalty")
+    weights = _mapping(weights, "SEL-3", "weights")
+    levels = _mapping(levels, "SEL-5", "levels")
     candidates = [a for a in acts if a in rational and a not in penalty]  # SEL-2
     if candidates:
         if mode == "rpm":
@@ -155,7 +188,7 @@ def penalty_avoiding_policy(
         else:
             chosen = roulette({a: weights.get(a, 0.0) for a in candidates})  # SEL-3
     else:
-        chosen = least({a: float(levels.get(a, 0.0)) for a in acts})  # SEL-5
+        chosen = least({a: _level(levels.get(a, 0.0)) for a in acts})  # SEL-5
     return {a: chosen.get(a, 0.0) for a in acts}
 
 
@@ -164,10 +197,25 @@ def sample(distribution: Mapping[Hashable, float], rng: np.random.Generator) -> 
 
     The action returned is the first whose cumulative probability exceeds
     ``u``, skipping zero-probability actions; if rounding leaves ``u`` past the
-    end, the last action of positive probability is returned.
+    end, the last action of positive probability is returned.  The walk
+    follows the mapping's own order: pass the policy of
+    :func:`penalty_avoiding_policy` (action-set order), never a dict built
+    from a set.
+
+    Raises
+    ------
+    SpecError
+        SEL-7 if ``rng`` is not a Generator, or the distribution has a
+        negative or non-finite probability or does not sum to 1.
     """
     if not isinstance(rng, np.random.Generator):
         raise SpecError("SEL-7", "randomness must come from a numpy.random.Generator", rng)
+    distribution = _mapping(distribution, "SEL-7", "a distribution")
+    for p in distribution.values():
+        if isinstance(p, bool) or not isinstance(p, numbers.Real) or not math.isfinite(p) or p < 0:
+            raise SpecError("SEL-7", "probabilities must be finite and non-negative", dict(distribution))
+    if abs(math.fsum(distribution.values()) - 1.0) > 1e-9:
+        raise SpecError("SEL-7", "probabilities must sum to 1 (within 1e-9)", dict(distribution))
     u = rng.random()
     cumulative = 0.0
     last = None
@@ -184,16 +232,21 @@ def sample(distribution: Mapping[Hashable, float], rng: np.random.Generator) -> 
 
 
 def penalty_avoiding_policy_spec(actions, rational, penalty, weights, levels, *, mode="ps") -> dict:
-    """Spec form of :func:`penalty_avoiding_policy`, written from SEL-2..SEL-5."""
+    """Spec form of :func:`penalty_avoiding_policy`, written from SEL-2..SEL-5.
+
+    Sums run in action-set order with :func:`math.fsum`, so the result does
+    not depend on the iteration order of any set.
+    """
     acts = list(actions)
-    cand = {a for a in acts if a in rational and a not in penalty}
+    rational, penalty = frozenset(rational), frozenset(penalty)
+    cand = [a for a in acts if a in rational and a not in penalty]
     if cand:
         if mode == "rpm":
             return {a: (1 / len(cand) if a in cand else 0.0) for a in acts}
-        total = sum(weights.get(a, 0.0) for a in cand)
+        total = math.fsum(weights.get(a, 0.0) for a in cand)
         if total == 0:
             return {a: (1 / len(cand) if a in cand else 0.0) for a in acts}
         return {a: (weights.get(a, 0.0) / total if a in cand else 0.0) for a in acts}
     pl = {a: levels.get(a, 0.0) for a in acts}
-    best = {a for a in acts if all(pl[a] <= pl[b] for b in acts)}
+    best = [a for a in acts if all(pl[a] <= pl[b] for b in acts)]
     return {a: (1 / len(best) if a in best else 0.0) for a in acts}

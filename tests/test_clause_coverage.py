@@ -40,7 +40,6 @@ def test_every_must_clause_is_cited_by_a_test():
     assert not missing, f"MUST clauses cited by no test: {missing}"
 
 
-@pytest.mark.spec("ERR-1")
 def test_parser_rejects_a_clause_without_its_word():
     with pytest.raises(ValueError, match="does not use the word MUST"):
         clauses.parse("(X-1)=\n**X-1** (MUST). It should be so.\n", "t.md")

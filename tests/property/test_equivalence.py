@@ -61,6 +61,20 @@ def test_penalty_level(a, b):
     assert xol.penalty_level(np_, n) == spec_forms.penalty_level(np_, n)
 
 
+def _outcome(f, *args):
+    try:
+        return ("ok", f(*args))
+    except xol.SpecError as e:
+        return ("error", e.clause)
+
+
+@pytest.mark.spec("PL-2")
+@given(st.one_of(st.integers(-3, 8), st.floats(-1, 8), st.booleans()), st.one_of(st.integers(-3, 8), st.floats(-1, 8), st.booleans()))
+def test_penalty_level_on_any_input(np_, n):
+    # both forms accept the same inputs and reject the rest under PL-2
+    assert _outcome(xol.penalty_level, np_, n) == _outcome(spec_forms.penalty_level, np_, n)
+
+
 @pytest.mark.spec("PS-1")
 @given(st.integers(1, 60), S.rewards, S.ratios)
 def test_ps_credits(length, reward, ratio):

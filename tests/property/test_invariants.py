@@ -44,17 +44,44 @@ def _closure_step(T, penalized, irrational, P):
 
 @pytest.mark.spec("PRJ-2")
 @given(S.prj_inputs())
-def test_prj_is_a_fixpoint_and_the_least(args):
+def test_prj_is_a_fixpoint(args):
     T, pen, irr = args
     j = xol.prj(T, pen, irr)
     assert _closure_step(T, pen, irr, j.rules) == j.rules
     known = set(T) | set(pen) | set(irr)
     assert j.states == penalty_states(known, j.rules, frozenset(irr))
-    # least: no fixpoint lies strictly inside it, so removing any non-base
-    # rule yields a set that is not closed
-    for r in j.rules - frozenset(pen):
-        smaller = j.rules - {r}
-        assert _closure_step(T, pen, irr, smaller) != smaller
+
+
+small_prj_inputs = st.tuples(
+    st.dictionaries(st.tuples(st.sampled_from("xyz"), st.sampled_from("ab")), st.frozensets(st.sampled_from("xyzw"), max_size=2), max_size=6),
+    st.frozensets(st.tuples(st.sampled_from("xyz"), st.sampled_from("ab")), max_size=2),
+    st.frozensets(st.tuples(st.sampled_from("xyz"), st.sampled_from("ab")), max_size=2),
+)
+
+
+@pytest.mark.spec("PRJ-2")
+@given(small_prj_inputs)
+def test_prj_is_the_least_fixpoint_by_brute_force(args):
+    # Enumerate every set of known rules; among the closed ones (fixpoints of
+    # PEN-1/PEN-2), PRJ's answer must be contained in all, and be one of them.
+    T, pen, irr = args
+    known = sorted(set(T) | pen | irr)
+    fixpoints = []
+    for mask in range(1 << len(known)):
+        P = frozenset(r for i, r in enumerate(known) if mask >> i & 1)
+        if _closure_step(T, pen, irr, P) == P:
+            fixpoints.append(P)
+    j = xol.prj(T, pen, irr)
+    assert j.rules in fixpoints
+    assert all(j.rules <= F for F in fixpoints)
+
+
+@pytest.mark.spec("PRJ-2")
+def test_least_not_greatest_on_a_cycle():
+    # x <-> y with no penalty: {xa, ya} is closed too, but the least is empty
+    T = {("x", "a"): {"y"}, ("y", "a"): {"x"}}
+    assert _closure_step(T, set(), set(), frozenset(T)) == frozenset(T)
+    assert xol.prj(T, set()).rules == frozenset()
 
 
 @pytest.mark.spec("PRJ-5")
@@ -74,7 +101,15 @@ def test_more_irrational_never_fewer_penalty_rules(args, data):
     assert xol.prj(T, pen, irr).rules <= xol.prj(T, pen, more).rules
 
 
-@pytest.mark.spec("PRJE-5", "PRJE-2")
+@pytest.mark.spec("PRJE-5")
+def test_prj_episode_takes_no_transitions_beyond_the_episode():
+    # PRJE-5 is structural: the only graph PRJ[episode] sees is the episode.
+    import inspect
+
+    assert list(inspect.signature(xol.prj_episode).parameters) == ["episode", "known_rules", "penalty_rules", "irrational"]
+
+
+@pytest.mark.spec("PRJE-2")
 @given(S.prj_episode_inputs())
 def test_prj_episode_subset_of_prj_on_the_episode_graph(args):
     ep, known, _, irr = args
@@ -132,6 +167,17 @@ def test_classification_is_monotone_and_disjoint(eps):
         assert not (c.rational & c.irrational)
         assert c.rational | c.irrational == {r for e in eps[:i] for r in e}
         prev = c
+
+
+@pytest.mark.spec("PS-4")
+@given(st.integers(0, 12), st.integers(1, 60), st.fractions(min_value=1, max_value=1000))
+def test_bound_holds_exactly(L, W, R):
+    # PS-4 is about exact credits: R * (1/(L+1))**k in rationals
+    from fractions import Fraction
+
+    r = Fraction(1, L + 1)
+    credits = [R * r ** (W - 1 - i) for i in range(W)]
+    assert xol.satisfies_rationality(credits, L)
 
 
 @pytest.mark.spec("PS-4")

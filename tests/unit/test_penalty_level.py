@@ -55,7 +55,7 @@ def test_once_variant():
         xol.np_increments(ep, judged={xa}, counting="twice")
 
 
-@pytest.mark.spec("PL-5", "PL-6", "PL-1")
+@pytest.mark.spec("PL-6", "PL-1")
 def test_counting_keeps_pl_in_unit_interval():
     # Simulate the bookkeeping of PL-5/PL-6 over a few episodes by hand:
     # N per selection; Np by selections of judged rules.
@@ -68,3 +68,20 @@ def test_counting_keeps_pl_in_unit_interval():
     assert xol.penalty_level(Np[xa], N[xa]) == 0.75
     assert xol.penalty_level(Np[ya], N[ya]) == 1.0
     assert xol.penalty_level(Np[za], N[za]) == 1.0
+
+
+@pytest.mark.spec("PL-6", "ERR-1")
+def test_np_increments_checks_its_input():
+    with pytest.raises(xol.SpecError, match=r"\[EPI-2\]"):
+        xol.np_increments([], set())
+    with pytest.raises(xol.SpecError, match=r"\[EPI-1\]"):
+        xol.np_increments("xa", set())
+    with pytest.raises(xol.SpecError, match=r"\[PL-6\]"):
+        xol.np_increments([xa], {za})  # za was not in the episode
+
+
+@pytest.mark.spec("PL-1", "ERR-1")
+@pytest.mark.parametrize("level", [float("nan"), "0.9", 7, -0.1, True])
+def test_cut_rejects_bad_levels(level):
+    with pytest.raises(xol.SpecError, match=r"\[PL-1\]"):
+        xol.is_penalty_rule(level, 0.5)

@@ -62,3 +62,13 @@ def test_bad_reward_or_ratio(args):
 def test_zero_length_is_an_empty_episode():
     with pytest.raises(xol.SpecError, match=r"\[EPI-2\]"):
         xol.ps_credits(0, 1.0, 0.5)
+
+
+@pytest.mark.spec("PS-4")
+@pytest.mark.parametrize("L", [2, 4, 6, 9])
+def test_bound_holds_for_exact_credits(L):
+    from fractions import Fraction
+
+    r = Fraction(1, L + 1)
+    for W in (1, 2, 10, 30, 60):
+        assert xol.satisfies_rationality([r ** (W - 1 - i) for i in range(W)], L)

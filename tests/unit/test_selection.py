@@ -84,3 +84,43 @@ def test_bad_action_sets(acts):
 def test_bad_weights(w):
     with pytest.raises(xol.SpecError, match=r"\[SEL-3\]"):
         xol.roulette({"a": w, "b": 1.0})
+
+
+@pytest.mark.spec("SEL-5", "ERR-1")
+@pytest.mark.parametrize("level", [float("nan"), "0.5", -3, True, 1.5])
+def test_bad_levels(level):
+    with pytest.raises(xol.SpecError, match=r"\[SEL-5\]"):
+        xol.penalty_avoiding_policy(ACTS, set(), set(), {}, {"a": level})
+
+
+@pytest.mark.spec("SEL-5")
+def test_levels_compared_exactly():
+    from fractions import Fraction
+
+    d = xol.penalty_avoiding_policy(["a", "b"], set(), set(), {}, {"a": Fraction(1, 3), "b": 1 / 3})
+    # the float 1/3 is a little less than one third
+    assert d == {"a": 0.0, "b": 1.0}
+
+
+@pytest.mark.spec("SEL-2", "ERR-1")
+@pytest.mark.parametrize("bad", ["ab", iter(["a"])])
+def test_action_subsets_must_be_collections(bad):
+    with pytest.raises(xol.SpecError, match=r"\[SEL-2\]"):
+        xol.penalty_avoiding_policy(["a", "b", "ab"], bad, set(), {}, {})
+
+
+@pytest.mark.spec("SEL-7", "ERR-1")
+@pytest.mark.parametrize("dist", [{"a": 0.1, "b": 0.1}, {"a": float("nan"), "b": 1.0}, {"a": -0.5, "b": 1.5}, [("a", 1.0)], {"a": "1"}])
+def test_sampling_rejects_bad_distributions(dist):
+    with pytest.raises(xol.SpecError, match=r"\[SEL-7\]"):
+        xol.sample(dist, np.random.default_rng(0))
+
+
+@pytest.mark.spec("SEL-3", "SEL-5", "ERR-1")
+def test_roulette_and_least_need_mappings():
+    with pytest.raises(xol.SpecError, match=r"\[SEL-3\]"):
+        xol.roulette([("a", 1.0)])
+    with pytest.raises(xol.SpecError, match=r"\[SEL-5\]"):
+        xol.least([("a", 1.0)])
+    with pytest.raises(xol.SpecError, match=r"\[SEL-5\]"):
+        xol.least({"a": float("nan"), "b": 0.5})
