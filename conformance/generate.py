@@ -80,10 +80,10 @@ LETTER_STATES = ("x", "y", "z", "w", "v")
 LETTER_ACTIONS = ("a", "b", "c")
 
 
-def _pools(rng: np.random.Generator) -> tuple[list, list]:
-    """A few states and actions: letters, or (one draw in four) integers."""
-    n_s = int(rng.integers(1, 6))
-    n_a = int(rng.integers(1, 4))
+def _pools(rng: np.random.Generator, n_states=(1, 5), n_actions=(1, 3)) -> tuple[list, list]:
+    """A few states and actions (counts in the given ranges): letters, or (one draw in four) integers."""
+    n_s = int(rng.integers(n_states[0], n_states[1] + 1))
+    n_a = int(rng.integers(n_actions[0], n_actions[1] + 1))
     if rng.random() < 0.25:
         return list(range(n_s)), list(range(10, 10 + n_a))
     return list(LETTER_STATES[:n_s]), list(LETTER_ACTIONS[:n_a])
@@ -147,12 +147,18 @@ def _transitions_json(T: dict) -> list:
 
 def _prj(rng) -> Iterator[tuple]:
     for k in range(40):
-        states, actions = _pools(rng)
+        states, actions = _pools(rng, (3, 5), (1, 2))
         extra = ["t"] if isinstance(states[0], str) else [99]  # a state with no known rule (PEN-3)
-        rules = _subset(rng, _all_rules(states, actions), 0.7) or [(states[0], actions[0])]
-        T = {r: set(_subset(rng, states + extra, 0.3)) for r in rules if rng.random() < 0.85}
-        penalized = _subset(rng, rules, 0.2)
-        irrational = [r for r in _subset(rng, rules, 0.2) if r not in penalized]
+        rules = _subset(rng, _all_rules(states, actions), 0.6) or [(states[0], actions[0])]
+        # One or two successors per rule, mostly known states, so that penalties propagate.
+        T = {}
+        for r in rules:
+            if rng.random() < 0.9:
+                pool = states + extra
+                T[r] = {pool[rng.integers(len(pool))] for _ in range(int(rng.integers(1, 3)))}
+        n_pen = int(rng.integers(1, 3)) if k % 5 else 0
+        penalized = sorted({rules[rng.integers(len(rules))] for _ in range(n_pen)}, key=repr)
+        irrational = [r for r in _subset(rng, rules, 0.25) if r not in penalized]
         yield (
             f"random-{k:03d}",
             ["PRJ-1", "PRJ-2", "PRJ-3", "PEN-1", "PEN-2", "PEN-3", "PEN-4"],

@@ -36,7 +36,7 @@ from .encoding import (
     encode_set,
 )
 
-__all__ = ["OPERATIONS", "FAMILY_OF", "evaluate", "CORE_FAMILIES"]
+__all__ = ["OPERATIONS", "CORE_FAMILIES", "evaluate", "reference_core", "sample_walk"]
 
 Op = Callable[[Any, dict], dict]
 
@@ -177,7 +177,6 @@ CORE_FAMILIES = (
     "ps_credits",
 )
 
-FAMILY_OF = {op: fam for fam, op in OPERATIONS}
 
 
 def evaluate(family: str, operation: str, input_: dict, core: Any = None) -> dict:
