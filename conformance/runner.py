@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import shutil
 import sys
 import time
@@ -250,10 +251,16 @@ def _problem_result(p: Problem) -> Result:
 
 
 def _factory(spec: str):
+    """The factory named ``module:attribute``, importable from the current directory too."""
     module_name, _, attr = spec.partition(":")
     if not module_name or not attr:
-        raise SystemExit(f"xol conform: --python needs module:factory, got {spec!r}")
-    return getattr(importlib.import_module(module_name), attr)
+        raise SystemExit(f"xol conform: --python needs MODULE:FACTORY, got {spec!r}")
+    if os.getcwd() not in sys.path:
+        sys.path.insert(0, os.getcwd())  # as `python -m` would
+    try:
+        return getattr(importlib.import_module(module_name), attr)
+    except (ImportError, AttributeError) as exc:
+        raise SystemExit(f"xol conform: cannot load {spec!r}: {exc}") from None
 
 
 def main(argv: list[str] | None = None) -> int:
