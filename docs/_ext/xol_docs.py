@@ -179,6 +179,145 @@ class ClauseTable(Directive):
         return [table]
 
 
+def interpretations(path: Path) -> list[tuple[str, list[str]]]:
+    """The ``### ID. Title`` entries of a spec file's ``## Interpretations``, with their text."""
+    entries: list[tuple[str, list[str]]] = []
+    inside = False
+    fence = False
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.lstrip().startswith("```"):
+            fence = not fence
+        if not fence and line.startswith("## "):
+            inside = line.strip() == "## Interpretations"
+            continue
+        if not inside:
+            continue
+        if not fence and line.startswith("### "):
+            entries.append((line[4:].strip(), []))
+        elif entries:
+            entries[-1][1].append(line)
+    return entries
+
+
+class Interpretations(Directive):
+    """``{xol-interpretations}``: every spec file's Interpretations, each linked to its entry.
+
+    The text is the spec's own, so this page cannot drift from it; each
+    title links to the heading on the spec page (a wrong link fails the build).
+    """
+
+    def run(self):
+        from myst_parser.slugs import github_slugify
+        from docutils.statemachine import StringList
+
+        env = self.state.document.settings.env
+        here = Path(env.doc2path(env.docname)).parent
+        lines: list[str] = []
+        for path in spec_files():
+            entries = interpretations(path)
+            if not entries:
+                continue
+            page = SPEC_PAGES / path.name
+            rel = os.path.relpath(page, here).replace(os.sep, "/")
+            lines += [f"### `spec/{path.name}`", ""]
+            for title, body in entries:
+                plain = re.sub(r"[`*]", "", title)
+                lines += [f"**[{title}]({rel}#{github_slugify(plain)})**", ""]
+                lines += [*body, ""]
+        container = nodes.container()
+        self.state.nested_parse(StringList(lines, source="spec interpretations"), self.content_offset, container)
+        return container.children
+
+
+VECTOR_DIR = ROOT / "conformance" / "vectors"
+
+
+def compact_json(value, indent: int = 0, width: int = 88) -> str:
+    """JSON with an object's members one per line, and anything short on one line."""
+    import json
+
+    flat = json.dumps(value, ensure_ascii=False)
+    if len(flat) + indent <= width or not isinstance(value, (dict, list)) or not value:
+        return flat
+    pad = " " * (indent + 1)
+    if isinstance(value, dict):
+        items = [f"{pad}{json.dumps(k)}: {compact_json(v, indent + 1 + len(json.dumps(k)) + 2, width)}" for k, v in value.items()]
+        return "{\n" + ",\n".join(items) + "\n" + " " * indent + "}"
+    items = [pad + compact_json(v, indent + 1, width) for v in value]
+    return "[\n" + ",\n".join(items) + "\n" + " " * indent + "]"
+
+
+def vector_files() -> dict[str, list[Path]]:
+    """``{family: [vector files]}`` of the shipped suite."""
+    out: dict[str, list[Path]] = {}
+    if VECTOR_DIR.exists():
+        for path in sorted(VECTOR_DIR.glob("*/*.json")):
+            out.setdefault(path.parent.name, []).append(path)
+    return out
+
+
+class VectorExample(Directive):
+    """``{xol-vector-example} FAMILY [VECTOR-ID]``: one vector of the suite, as JSON."""
+
+    required_arguments = 1
+    optional_arguments = 1
+
+    def run(self):
+        import json
+
+        family = self.arguments[0]
+        wanted = self.arguments[1] if len(self.arguments) > 1 else None
+        for path in vector_files().get(family, []):
+            for vector in json.loads(path.read_text(encoding="utf-8")).get("vectors", []):
+                if wanted is None or vector.get("id") == wanted:
+                    text = compact_json(vector)
+                    block = nodes.literal_block(text, text)
+                    block["language"] = "json"
+                    caption = f"conformance/vectors/{family}/{path.name}: {vector.get('id')}"
+                    return [nodes.paragraph(text=caption), block]
+        raise self.error(f"no vector {wanted or '(any)'} in family {family!r}")
+
+
+class VectorFamilies(Directive):
+    """``{xol-vector-families}``: a table of the suite's families, files and counts."""
+
+    def run(self):
+        import json
+
+        rows = []
+        for family, paths in vector_files().items():
+            operations: dict[str, int] = {}
+            count = 0
+            for path in paths:
+                for v in json.loads(path.read_text(encoding="utf-8")).get("vectors", []):
+                    count += 1
+                    operations[v.get("operation", "?")] = operations.get(v.get("operation", "?"), 0) + 1
+            files = ", ".join(p.name for p in paths)
+            ops = ", ".join(f"{k} ({n})" for k, n in operations.items())
+            rows.append((family, files, ops, str(count)))
+        table = nodes.table()
+        group = nodes.tgroup(cols=4)
+        table += group
+        for width in (20, 30, 40, 8):
+            group += nodes.colspec(colwidth=width)
+        head = nodes.thead()
+        group += head
+        row = nodes.row()
+        for title in ("family", "files", "operations (vectors)", "vectors"):
+            row += nodes.entry("", nodes.paragraph(text=title))
+        head += row
+        body = nodes.tbody()
+        group += body
+        for cells in rows:
+            row = nodes.row()
+            for i, cell in enumerate(cells):
+                para = nodes.paragraph()
+                para += nodes.literal(text=cell) if i == 0 else nodes.Text(cell)
+                row += nodes.entry("", para)
+            body += row
+        return [table]
+
+
 def _clause_key(cid: str):
     prefix, _, number = cid.rpartition("-")
     digits = "".join(ch for ch in number if ch.isdigit())
@@ -307,4 +446,7 @@ def setup(app):
     app.add_directive("xol-cli-help", CliHelp)
     app.add_directive("xol-if-module", IfModule)
     app.add_directive("xol-clause-table", ClauseTable)
+    app.add_directive("xol-interpretations", Interpretations)
+    app.add_directive("xol-vector-example", VectorExample)
+    app.add_directive("xol-vector-families", VectorFamilies)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}

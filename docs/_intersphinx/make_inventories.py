@@ -57,6 +57,8 @@ ENTRIES: dict[str, tuple[str, str, list[tuple[str, str, str, str]]]] = {
         ("json", "py:module", "library/json.html#module-json", "-"),
         ("fractions.Fraction", "py:class", "library/fractions.html#$", "-"),
         ("enum.Enum", "py:class", "library/enum.html#$", "-"),
+        ("math.fsum", "py:function", "library/math.html#$", "-"),
+        ("math.isclose", "py:function", "library/math.html#$", "-"),
         ("tracemalloc", "py:module", "library/tracemalloc.html#module-tracemalloc", "-"),
         ("subprocess", "py:module", "library/subprocess.html#module-subprocess", "-"),
         ("http.server", "py:module", "library/http.server.html#module-http.server", "-"),

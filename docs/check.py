@@ -1,0 +1,240 @@
+"""``make docs-check``: open the built site in headless Chromium and check it works.
+
+Run after ``make docs`` (the Makefile does both): ``python -m docs.check``.
+
+1. The site in ``docs/_build/html`` is served over HTTP on 127.0.0.1 from a
+   thread (a ``file://`` URL would block the search page's script requests).
+2. **The pages render.**  Every page of the site is loaded in Chromium and
+   its DOM, after the page's scripts ran, is checked: it has furo's main
+   article, a first heading equal to the page's title, and no Python
+   traceback or unrendered MyST directive text.
+3. **The search works.**  ``search.html?q=<word>`` is loaded for a few
+   words; Sphinx's search is JavaScript that fetches ``searchindex.js``, so
+   the DOM is dumped after a virtual-time budget and must list results
+   (``ul.search > li``) that include the page the word is about.
+4. **A screenshot** of the front page, 1280×900, is saved to
+   ``docs/_build/front.png``.
+
+Chromium comes from the Debian packages (``apt-get install -y chromium``).
+If it is missing this script prints that command and exits with status 2;
+it never installs anything itself, since installing system packages is the
+machine owner's decision, not a docs check's.
+
+Chromium runs with a fresh profile and with background networking,
+component updates, sync and QUIC off: this machine's network is closed,
+and those connections would otherwise be refused noisily or delay the run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import html
+import http.server
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parent
+SITE = DOCS / "_build" / "html"
+SCREENSHOT = DOCS / "_build" / "front.png"
+
+APT = "apt-get install -y chromium"
+CANDIDATES = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
+FLAGS = (
+    "--headless",
+    "--no-sandbox",  # root in a container has no user namespace sandbox
+    "--disable-gpu",
+    "--disable-dev-shm-usage",
+    "--disable-quic",
+    "--no-first-run",
+    "--no-default-browser-check",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-extensions",
+    "--hide-scrollbars",
+    "--mute-audio",
+)
+
+#: query -> a page that must be among its results
+SEARCHES = {
+    "detour": "explanation/rationality-detours.html",
+    "fixpoint": "explanation/prj-fixpoint.html",
+    "conformance": "howto/conformance.html",
+}
+
+
+def find_chromium() -> str | None:
+    """The path of a Chromium (or Chrome) executable, or None."""
+    for name in CANDIDATES:
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, format, *args):  # noqa: A002 - the base class's name
+        pass
+
+
+def serve(root: Path) -> tuple[http.server.ThreadingHTTPServer, str]:
+    """Serve ``root`` on 127.0.0.1 at a free port from a daemon thread."""
+    handler = functools.partial(_QuietHandler, directory=str(root))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    return server, f"http://127.0.0.1:{server.server_address[1]}/"
+
+
+class Browser:
+    """Headless Chromium, one process per page, each with a fresh profile."""
+
+    def __init__(self, executable: str, workdir: Path):
+        self.executable = executable
+        self.workdir = workdir
+        self.runs = 0
+
+    def _run(self, *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
+        self.runs += 1
+        profile = self.workdir / f"profile-{self.runs}"
+        cmd = [self.executable, *FLAGS, f"--user-data-dir={profile}", *args]
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+        shutil.rmtree(profile, ignore_errors=True)
+        return proc
+
+    def dom(self, url: str, budget_ms: int = 5000) -> str:
+        """The DOM after the page's scripts ran for ``budget_ms`` of virtual time."""
+        proc = self._run(f"--virtual-time-budget={budget_ms}", "--dump-dom", url)
+        if proc.returncode != 0 or not proc.stdout.strip():
+            raise RuntimeError(f"chromium could not load {url} (status {proc.returncode}): {proc.stderr[-500:]}")
+        return proc.stdout
+
+    def screenshot(self, url: str, path: Path, size: str = "1280,900") -> None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        proc = self._run(f"--window-size={size}", "--virtual-time-budget=3000", f"--screenshot={path}", url)
+        if proc.returncode != 0 or not path.exists():
+            raise RuntimeError(f"chromium could not take a screenshot of {url}: {proc.stderr[-500:]}")
+
+
+_TITLE = re.compile(r"<title>(.*?)</title>", re.S)
+_H1 = re.compile(r"<h1[^>]*>(.*?)</h1>", re.S)
+_TAG = re.compile(r"<[^>]+>")
+
+
+def _text(fragment: str) -> str:
+    return " ".join(html.unescape(_TAG.sub("", fragment)).replace("¶", "").replace("#", "").split())
+
+
+def check_page(dom: str) -> list[str]:
+    """What is wrong with a rendered page; empty if it rendered."""
+    problems = []
+    if 'id="furo-main-content"' not in dom:
+        problems.append("no main article")
+    h1 = _H1.search(dom)
+    if not h1 or not _text(h1.group(1)):
+        problems.append("no first heading")
+    else:
+        title = _TITLE.search(dom)
+        page_title = _text(title.group(1)).rsplit(" - ", 1)[0] if title else ""
+        if page_title and _text(h1.group(1)) != page_title and not page_title.startswith("xol"):
+            problems.append(f"heading {_text(h1.group(1))!r} is not the title {page_title!r}")
+    body = dom.split('id="furo-main-content"', 1)[-1]
+    for sign in ("Traceback (most recent call last)", "```{", ":::{"):
+        if sign in body:
+            problems.append(f"unrendered text {sign!r}")
+    return problems
+
+
+_RESULT = re.compile(r'<li class="kind-[a-z]+"><a href="([^"]+)"')
+
+
+def search_results(dom: str) -> list[str]:
+    """The result links of a rendered search page, in order."""
+    results = dom.split('<ul role="list" class="search">', 1)
+    if len(results) < 2:
+        results = dom.split('class="search"', 1)
+    return _RESULT.findall(results[1]) if len(results) == 2 else []
+
+
+def pages(site: Path) -> list[str]:
+    """Every HTML page of the site but Sphinx's generated ones, relative paths."""
+    skip = {"search.html", "genindex.html", "py-modindex.html"}
+    out = []
+    for p in sorted(site.rglob("*.html")):
+        rel = p.relative_to(site).as_posix()
+        if rel in skip or rel.startswith(("_modules/", "_static/", "_sources/")):
+            continue
+        out.append(rel)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m docs.check", description=__doc__.splitlines()[0])
+    parser.add_argument("--site", type=Path, default=SITE, help="the built HTML site (default docs/_build/html)")
+    parser.add_argument("--screenshot", type=Path, default=SCREENSHOT, help="where to save the front page")
+    args = parser.parse_args(argv)
+
+    exe = find_chromium()
+    if exe is None:
+        print("docs.check: Chromium was not found. Install it from the Debian packages:", file=sys.stderr)
+        print(f"    {APT}", file=sys.stderr)
+        print("(as root, or with sudo), then run `make docs-check` again.", file=sys.stderr)
+        return 2
+    if not (args.site / "index.html").exists():
+        print(f"docs.check: no site at {args.site}; run `make docs` first", file=sys.stderr)
+        return 2
+
+    started = time.monotonic()
+    server, base = serve(args.site)
+    failures: list[str] = []
+    try:
+        with tempfile.TemporaryDirectory(prefix="xol-docs-check-") as tmp:
+            browser = Browser(exe, Path(tmp))
+            site_pages = pages(args.site)
+            for rel in site_pages:
+                try:
+                    problems = check_page(browser.dom(base + rel, budget_ms=2000))
+                except (RuntimeError, subprocess.TimeoutExpired) as exc:
+                    problems = [str(exc)]
+                if problems:
+                    failures.append(f"{rel}: " + "; ".join(problems))
+            print(f"pages: {len(site_pages) - sum(1 for f in failures)} of {len(site_pages)} rendered")
+
+            for query, expected in SEARCHES.items():
+                if not (args.site / expected).exists():
+                    failures.append(f"search {query!r}: the expected page {expected} is not in the site")
+                    continue
+                try:
+                    found = search_results(browser.dom(f"{base}search.html?q={query}", budget_ms=10000))
+                except (RuntimeError, subprocess.TimeoutExpired) as exc:
+                    failures.append(f"search {query!r}: {exc}")
+                    continue
+                hit = any(link.split("#", 1)[0] == expected for link in found)
+                print(f"search {query!r}: {len(found)} results{'' if hit else f', {expected} missing'}")
+                if not found or not hit:
+                    failures.append(f"search {query!r}: {len(found)} results, {expected} among them: {hit}")
+
+            browser.screenshot(base + "index.html", args.screenshot)
+            print(f"screenshot of the front page: {args.screenshot}")
+    finally:
+        server.shutdown()
+        server.server_close()
+
+    print(f"checked in {time.monotonic() - started:.1f} s with {exe}")
+    if failures:
+        print("docs.check FAILED:", file=sys.stderr)
+        for f in failures:
+            print(f"  {f}", file=sys.stderr)
+        return 1
+    print("docs.check: ok")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
