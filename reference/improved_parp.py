@@ -140,11 +140,15 @@ class ImprovedPARP(Agent):
     def _policy_fast(self, row: int) -> dict:
         # The same arithmetic as penalty_avoiding_policy (fsum, w / total, exact
         # min), without its argument checks: this is the per-decision hot path.
-        n, npen = self.n[row].tolist(), self.n_penalty[row].tolist()
-        levels = [0.0 if k == 0 else p / k for p, k in zip(npen, n)]
-        gamma = self.gamma
+        npen = self.n_penalty[row].tolist()
         cls = self.cls[row].tolist()
-        cand = [i for i, c in enumerate(cls) if c == RATIONAL and not levels[i] > gamma]  # SEL-2
+        if any(npen):
+            levels = [0.0 if k == 0 else p / k for p, k in zip(npen, self.n[row].tolist())]
+            gamma = self.gamma
+            cand = [i for i, c in enumerate(cls) if c == RATIONAL and not levels[i] > gamma]  # SEL-2
+        else:  # every PL is 0: no penalty rule here
+            levels = None
+            cand = [i for i, c in enumerate(cls) if c == RATIONAL]
         if cand:
             w = self.weights[row].tolist()
             total = math.fsum([w[i] for i in cand]) if self.config.selection == "ps" else 0.0
@@ -156,6 +160,8 @@ class ImprovedPARP(Agent):
             else:
                 for i in cand:  # SEL-3
                     probs[i] = w[i] / total
+        elif levels is None:  # SEL-5 with every level 0: uniform
+            return self._uniform
         else:  # SEL-5: least PL over the whole action set, ties uniform
             lowest = min(levels)
             ties = [v == lowest for v in levels]

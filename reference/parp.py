@@ -168,8 +168,12 @@ class PARP(Agent):
     def penalty_level(self, row: int, ai: int) -> float:
         """The Wilson upper bound of ``P(penalty or penalty state next)`` for a rule (PARP-4)."""
         n = int(self.n_consequences[row, ai])
-        k = int(self.n_penalized[row, ai]) + sum(c for s2, c in self.transitions.get((row, ai), {}).items() if s2 in self.penalty_states)
-        return wilson_upper(k, n, self.z)
+        succ = self.transitions.get((row, ai), {})
+        if len(succ) <= len(self.penalty_states):
+            into = sum(c for s2, c in succ.items() if s2 in self.penalty_states)
+        else:  # the same sum, walked over the smaller side
+            into = sum(succ.get(s2, 0) for s2 in self.penalty_states)
+        return wilson_upper(int(self.n_penalized[row, ai]) + into, n, self.z)
 
     # --- the policy (PARP-3, PARP-4) ----------------------------------------------
 

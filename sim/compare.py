@@ -62,7 +62,7 @@ MEMORY_AGENTS = ("PARP", "Improved PARP", "PAPS")
 
 PRESETS = {
     "default": dict(sizes=[10, 100, 1000, 10000], seeds=5, trials=300, max_steps=200,
-                    memory_sizes=[10, 20, 40, 80, 160, 320], memory_seeds=2),
+                    memory_sizes=[10, 20, 40, 80, 160, 320], memory_seeds=1),
     "quick": dict(sizes=[10, 100], seeds=2, trials=40, max_steps=100, memory_sizes=[8, 16, 32], memory_seeds=1),
 }
 
