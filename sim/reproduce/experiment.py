@@ -323,7 +323,7 @@ ALL_METHODS = tuple(METHODS)
 PRESETS: dict[str, Experiment] = {
     "full": Experiment("full", ALL_METHODS, PAPER_GAMMAS, tuple(range(PAPER_SEEDS)), JobConfig(trials=1000)),
     "quick": Experiment(
-        "quick", ("improved_parp", "paps", "q_learning", "random"), (0.5, 0.8, 1.0), tuple(range(3)),
+        "quick", ("improved_parp", "paps", "q_learning", "random"), (0.5, 0.8, 1.0), tuple(range(4)),
         JobConfig(trials=400, soccer=(("decision_period", 10),)),
     ),
     "test": Experiment(

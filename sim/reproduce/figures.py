@@ -58,7 +58,9 @@ def caption(rates: Rates) -> str:
     """The caption of every figure: seeds, band, departures."""
     exp = rates.exp
     deps = departures(exp)
-    text = (f"Mean over {len(exp.seeds)} seeds per line; {BAND}. One point per {exp.job.block} trials; "
+    done = len({job.seed for job in rates.results})
+    seeds = f"{done} seeds" if done == len(exp.seeds) else f"the {done} of {len(exp.seeds)} seeds finished"
+    text = (f"Mean over {seeds} per line; {BAND}. One point per {exp.job.block} trials; "
             "the point at 0 trials is the random walk's first block. ")
     text += "Departures from the paper: " + "; ".join(deps) + "." if deps else "The paper's settings."
     return text
@@ -73,7 +75,7 @@ def write_figures(rates: Rates, folder: Path | str) -> list[Path]:
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    cap = "\n".join(textwrap.wrap(caption(rates), 110))
+    cap = "\n".join(textwrap.wrap(caption(rates).replace("`", ""), 150))
     n_cap = cap.count("\n") + 1
     written = []
     x = rates.x()
@@ -81,7 +83,8 @@ def write_figures(rates: Rates, folder: Path | str) -> list[Path]:
         arms = _arms(rates, which)
         if not arms:
             continue
-        fig_h = 4.2 + 0.17 * n_cap
+        cap_h = 0.12 * n_cap + 0.1  # inches of caption under the axes
+        fig_h = 4.2 + cap_h
         fig, ax = plt.subplots(figsize=(7.5, fig_h))
         start = _initial_point(rates, rate)
         cmap = plt.get_cmap("viridis" if which == "iparp" else "tab10")
@@ -106,8 +109,7 @@ def write_figures(rates: Rates, folder: Path | str) -> list[Path]:
         ax.set_title(title)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="best")
-        bottom = (0.5 + 0.17 * n_cap) / fig_h
-        fig.subplots_adjust(bottom=bottom + 0.08, top=0.92)
+        fig.subplots_adjust(bottom=(cap_h + 0.55) / fig_h, top=1 - 0.35 / fig_h, left=0.09, right=0.98)
         fig.text(0.01, 0.01, cap, fontsize=6.5, va="bottom", ha="left", family="sans-serif")
         path = folder / name
         tmp = folder / f".tmp-{name}"

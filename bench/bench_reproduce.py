@@ -1,0 +1,41 @@
+"""Speed of ``xol reproduce`` (spec/reproduce.md, REP-16): decisions per second per core over a sweep, and the speed-up from 1 to 2 workers.
+
+``python -m bench reproduce``.  The same small sweep (4 jobs) runs on a
+pool of 1 worker and of 2 workers into fresh folders; figures are printed,
+never asserted.  On a machine shared with other work the wall times (and
+so the speed-up) are what that machine gave at the time.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+
+from xol.sim.reproduce import Experiment, JobConfig, run_experiment
+from xol.sim.reproduce.analysis import throughput
+from xol.sim.reproduce.store import finished_jobs
+
+#: Improved PARP (gamma 0.8) and Q-learning, 2 seeds, 200 trials at a decision every 30 ms.
+SWEEP = Experiment("bench", ("improved_parp", "q_learning"), (0.8,), (0, 1),
+                   JobConfig(trials=200, soccer=(("decision_period", 10),)))
+
+
+def sweep_seconds(workers: int, exp: Experiment = SWEEP) -> tuple[float, dict]:
+    """Wall seconds of ``exp`` on a pool of ``workers``, and the sweep's throughput (decisions per CPU second)."""
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        run_experiment(exp, out, executor="pool", workers=workers, progress=False, outputs=False)
+        wall = time.perf_counter() - t0
+        return wall, throughput(finished_jobs(out, exp))
+
+
+def main() -> None:
+    w1, tp = sweep_seconds(1)
+    print(f"sweep of {tp['jobs']} jobs, {tp['decisions']:,} decisions: "
+          f"{tp['decisions_per_cpu_s']:,.0f} decisions/s per core ({tp['steps_per_cpu_s']:,.0f} physics steps/s)")
+    w2, _ = sweep_seconds(2)
+    print(f"wall time: 1 worker {w1:.1f} s, 2 workers {w2:.1f} s: speed-up {w1 / w2:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
