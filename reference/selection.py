@@ -234,7 +234,7 @@ def sample(distribution: Mapping[Hashable, float], rng: np.random.Generator) -> 
 def penalty_avoiding_policy_spec(actions, rational, penalty, weights, levels, *, mode="ps") -> dict:
     """Spec form of :func:`penalty_avoiding_policy`, written from SEL-2..SEL-5.
 
-    Sums run in action-set order with :func:`math.fsum`, so the result does
+    Sums run in action-set order with ``math.fsum``, so the result does
     not depend on the iteration order of any set.
     """
     acts = list(actions)
