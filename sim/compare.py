@@ -269,12 +269,14 @@ def main(argv: list[str] | None = None) -> int:
     summary = sorted(_average(learn, ["n_states", "agent"], fields), key=lambda r: (r["n_states"], order[r["agent"]]))
     mem_avg = sorted(_average(mem, ["n_states", "agent"], ["entries", "bytes", "traced_bytes", "steps"]),
                      key=lambda r: (r["agent"], r["n_states"]))
-    fits: dict = {"dense": {}, "sparse": {}, "dense_traced": {}}
+    fits: dict = {"dense": {}, "dense_larger_half": {}, "dense_traced": {}, "sparse": {}}
     for name in MEMORY_AGENTS:
         rs = [r for r in mem_avg if r["agent"] == name]
         if len(rs) >= 2:
             fits["dense"][name] = fit_exponent([r["n_states"] for r in rs], [r["bytes"] for r in rs])
             fits["dense_traced"][name] = fit_exponent([r["n_states"] for r in rs], [r["traced_bytes"] for r in rs])
+            big = rs[len(rs) // 2:] if len(rs) >= 4 else rs  # the larger half: fixed overheads fade
+            fits["dense_larger_half"][name] = fit_exponent([r["n_states"] for r in big], [r["bytes"] for r in big])
     for name in ("PARP", "Improved PARP"):
         rs = [r for r in summary if r["agent"] == name]
         if len(rs) >= 2:
