@@ -68,3 +68,22 @@ def test_a_rerun_skips_finished_jobs(tmp_path):
     second = run_experiment(exp.replace(seeds=(0, 1)), tmp_path, executor="serial", progress=False, outputs=False)
     assert (first["ran"], second["ran"], second["skipped"]) == (1, 1, 1)
     assert (tmp_path / "jobs" / "random-s0000.json").stat().st_mtime_ns == mtime
+
+
+@pytest.mark.slow
+@pytest.mark.spec("REP-13", "REP-11")
+def test_ctrl_c_stops_cleanly_and_keeps_finished_jobs(tmp_path):
+    out = tmp_path / "interrupted"
+    proc = subprocess.Popen(cli(out, "--workers", "1"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None and not list((out / "jobs").glob("*.json")):
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run finished before it could be interrupted"
+    proc.send_signal(signal.SIGINT)  # the parent only; the workers ignore SIGINT
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert "--resume" in err
+    kept = job_files(out)
+    assert 1 <= len(kept) < 6
+    assert not list(out.rglob(TMP_PREFIX + "*"))
