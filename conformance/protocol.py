@@ -154,8 +154,11 @@ class SubprocessTransport:
         except queue.Empty:
             self.kill()
             raise TransportFault("timeout", f"no reply within {timeout:g} s") from None
-        if line is None:
-            self.proc.wait(timeout=5)
+        if line is None:  # stdout closed: it exited, or will be made to
+            try:
+                self.proc.wait(timeout=1)
+            except subprocess.TimeoutExpired:
+                self.kill()
             raise TransportFault("crashed", self._crash_detail())
         return _decode_reply(line)
 

@@ -10,7 +10,7 @@ import pytest
 
 from xol.conformance import report
 from xol.conformance.runner import MAX_CONSECUTIVE_FAULTS, main, run_suite
-from xol.conformance.vectors import VECTOR_DIR, dump
+from xol.conformance.vectors import VECTOR_DIR, Suite, dump
 
 from .faulty import make
 from .helpers import ROOT, SUITE, by_id, faulty_process, in_process
@@ -150,3 +150,19 @@ def test_malformed_vector_files_are_reported_and_the_rest_runs(tmp_path):
 
 def test_the_repository_root_is_importable_for_the_faulty_adapters():
     assert (ROOT / "tests" / "conformance" / "faulty.py").exists()
+
+
+@pytest.mark.spec("CONF-6")
+def test_an_implementation_that_closes_stdout_but_keeps_running_is_a_crash():
+    from xol.conformance.protocol import SubprocessTransport
+
+    script = (
+        "import json, os, sys, time\n"
+        "sys.stdin.readline()\n"
+        "print(json.dumps({'version': 1, 'implementation': {'name': 'n', 'language': 'py'}}), flush=True)\n"
+        "sys.stdin.readline(); os.close(1); time.sleep(600)\n"
+    )
+    one = Suite([fv for fv in SUITE.vectors if fv[1]["id"] == "rational_rules/single-rule"])
+    run = run_suite(SubprocessTransport([sys.executable, "-c", script]), suite=one)
+    assert [(r.vector_id, r.status) for r in run.results] == [("rational_rules/single-rule", "error")]
+    assert "crashed" in run.results[0].message
