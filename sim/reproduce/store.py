@@ -25,7 +25,7 @@ from typing import Any
 
 from .experiment import JOB_FORMAT, Experiment, Job
 
-__all__ = ["write_json_atomic", "job_path", "load_result", "is_finished", "finished_jobs",
+__all__ = ["write_json_atomic", "write_text_atomic", "job_path", "load_result", "is_finished", "finished_jobs",
            "remove_partial", "TMP_PREFIX"]
 
 #: Prefix of the temporary files of :func:`write_json_atomic`; never a result.
@@ -35,34 +35,19 @@ TMP_PREFIX = ".tmp-"
 def write_json_atomic(path: Path | str, data: Any) -> Path:
     """Write ``data`` as JSON to ``path`` atomically: temp file, fsync, ``os.replace`` (REP-10).
 
-    The folder is fsynced after the rename so the new name survives a crash.
+    The whole text is made before the temporary file is opened, so data
+    that cannot be written as JSON leaves nothing behind.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=TMP_PREFIX + path.name + ".", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(data, fh, indent=1, sort_keys=True)
-            fh.write("\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    dir_fd = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
-    return path
+    return write_text_atomic(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
 def write_text_atomic(path: Path | str, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically, as :func:`write_json_atomic`."""
+    """Write ``text`` to ``path`` atomically (REP-10).
+
+    To a temporary file in the same folder, flushed and fsynced, renamed
+    over ``path`` with :func:`os.replace`; then the folder is fsynced so the
+    new name survives a crash.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=TMP_PREFIX + path.name + ".", dir=path.parent)
@@ -78,6 +63,11 @@ def write_text_atomic(path: Path | str, text: str) -> Path:
         except FileNotFoundError:
             pass
         raise
+    dir_fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
     return path
 
 

@@ -24,6 +24,18 @@ def cli(out: Path, *extra: str) -> list[str]:
     return [sys.executable, "-m", "xol.cli", "reproduce", *ARGS, "--out", str(out), *extra]
 
 
+def start_and_wait(out: Path, n_jobs: int, **popen) -> subprocess.Popen:
+    """Start the CLI on one worker and return once ``n_jobs`` results are written (the run still going)."""
+    proc = subprocess.Popen(cli(out, "--workers", "1"), stdout=subprocess.DEVNULL, **popen)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if len(list((out / "jobs").glob("*.json"))) >= n_jobs:
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run finished before it could be stopped"
+    return proc
+
+
 def job_files(out: Path) -> dict[str, dict]:
     return {p.name: strip_timing(json.loads(p.read_text())) for p in sorted((out / "jobs").glob("*.json"))}
 
@@ -32,14 +44,7 @@ def job_files(out: Path) -> dict[str, dict]:
 @pytest.mark.spec("REP-11", "REP-10")
 def test_kill_9_then_resume_matches_an_uninterrupted_run(tmp_path):
     killed = tmp_path / "killed"
-    proc = subprocess.Popen(cli(killed, "--workers", "1"), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if len(list((killed / "jobs").glob("*.json"))) >= 2:
-            break
-        time.sleep(0.05)
-    assert proc.poll() is None, "the run finished before it could be killed"
+    proc = start_and_wait(killed, 2, stderr=subprocess.DEVNULL, start_new_session=True)
     os.killpg(proc.pid, signal.SIGKILL)  # the CLI and its pool workers, mid-run
     proc.wait()
     before = job_files(killed)
@@ -74,12 +79,7 @@ def test_a_rerun_skips_finished_jobs(tmp_path):
 @pytest.mark.spec("REP-13", "REP-11")
 def test_ctrl_c_stops_cleanly_and_keeps_finished_jobs(tmp_path):
     out = tmp_path / "interrupted"
-    proc = subprocess.Popen(cli(out, "--workers", "1"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            text=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None and not list((out / "jobs").glob("*.json")):
-        time.sleep(0.05)
-    assert proc.poll() is None, "the run finished before it could be interrupted"
+    proc = start_and_wait(out, 1, stderr=subprocess.PIPE, text=True)
     proc.send_signal(signal.SIGINT)  # the parent only; the workers ignore SIGINT
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130
