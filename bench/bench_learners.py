@@ -26,10 +26,10 @@ DECISIONS = 300_000
 
 
 def _world_only(world, steps: int) -> float:
-    """Seconds for ``steps`` world steps with action 0 and the same trial resets."""
+    """CPU seconds for ``steps`` world steps with action 0 and the same trial resets."""
     rng = np.random.default_rng(0)
     obs, step, outcome = world.observation, world.step, world.outcome
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     done, s, t = 0, world.start, 0
     while done < steps:
         _ = obs[s]
@@ -38,26 +38,30 @@ def _world_only(world, steps: int) -> float:
         t += 1
         if outcome(s) is not None or t >= 200:
             s, t = world.start, 0
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 def decisions_per_second(name: str, world, decisions: int) -> tuple[float, int]:
-    """Decisions per second of one learner, learning included, and the trials run."""
+    """Decisions per CPU second of one learner, learning and world included, and the trials run.
+
+    CPU time (``time.process_time``) of this one process: the machine may be
+    shared, and the target is "on one core".
+    """
     agent = AGENTS[name](world.n_actions, 0, world.n_observations, 0.2)
     rng = np.random.default_rng(1)
     done = trials = 0
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     while done < decisions:
         done += run_trial(world, agent, rng, 200)[1]
         trials += 1
-    return done / (time.perf_counter() - t0), trials
+    return done / (time.process_time() - t0), trials
 
 
 def main() -> None:
     world = sparse_world(N, 0)
     world_s = _world_only(world, DECISIONS)
     print(f"world alone: {DECISIONS / world_s:,.0f} steps/s ({world_s / DECISIONS * 1e6:.2f} us/step)")
-    print(f"decisions/s, learning and world included, N={N}, M=4, one process:")
+    print(f"decisions per CPU second, learning and world included, N={N}, M=4, one process:")
     for name in AGENTS:
         rate, trials = decisions_per_second(name, world, DECISIONS if name == "Improved PARP" else DECISIONS // 3)
         agent_us = 1e6 / rate - world_s / DECISIONS * 1e6

@@ -187,15 +187,14 @@ class StateIndex:
             if isinstance(s, numbers.Integral) and not isinstance(s, bool) and 0 <= s < self._identity:
                 return int(s)
             raise ObservationError("AG-8", f"observation outside the declared space 0..{self._identity - 1}", s)
-        r = self._rows.get(s)
+        try:
+            r = self._rows.get(s)
+        except TypeError:
+            raise ObservationError("RULE-2", "an observation must be hashable", s) from None
         if r is not None:
             return r
         if self.declared:
             raise ObservationError("AG-8", "observation outside the declared space", s)
-        try:
-            hash(s)
-        except TypeError:
-            raise ObservationError("RULE-2", "an observation must be hashable", s) from None
         if not create:
             return None
         self._rows[s] = r = len(self._obs)
@@ -290,7 +289,8 @@ class Agent:
     #: Short name used in tables and plots.
     name: ClassVar[str] = "agent"
     #: The per-rule tables, ``{attribute: (dtype, fill)}``: each is a
-    #: ``(rows, M)`` numpy array grown with the observation index.
+    #: ``(rows, M)`` numpy array grown with the observation index; a ``str``
+    #: fill names the config field that holds the initial value.
     TABLES: ClassVar[dict[str, tuple[Any, Any]]] = {}
 
     def __init__(self, actions: Any, config: AgentConfig | None = None, seed: Any = None, *, observations: Any = None):
@@ -332,10 +332,30 @@ class Agent:
         return dict(self._distribution(row))
 
     def act(self, observation: Hashable) -> Hashable:
-        """Sample an action from :meth:`policy` with the agent's generator and record it (AG-3, SEL-7)."""
+        """Sample an action from :meth:`policy` with the agent's generator and record it (AG-3, SEL-7).
+
+        The draw is :func:`xol.sample`'s walk (one ``rng.random()``, first
+        action whose cumulative probability exceeds it, zeros skipped, the
+        last positive one if rounding runs past the end) without its checks
+        of the distribution, which the agent built itself; the tests check
+        that ``act`` returns what ``xol.sample(policy(obs), rng)`` returns.
+        """
         row = self._row(observation)
-        a = sample(self._distribution(row), self.rng)
+        u = self.rng.random()
+        cumulative, a = 0.0, None
+        for b, p in self._distribution(row).items():
+            if p > 0.0:
+                cumulative += p
+                a = b
+                if u < cumulative:
+                    break
         self._take(row, self._action_index[a])
+        return a
+
+    def act_spec(self, observation: Hashable) -> Hashable:
+        """Spec form of :meth:`act`: literally ``sample(policy(observation), rng)``, then :meth:`take` (AG-3)."""
+        a = sample(self.policy(observation), self.rng)
+        self.take(observation, a)
         return a
 
     def take(self, observation: Hashable, action: Hashable) -> None:
@@ -430,7 +450,7 @@ class Agent:
     def _grow(self, capacity: int) -> None:
         """Resize the tables of ``TABLES`` to ``capacity`` rows (new rows blank)."""
         for name, (dtype, fill) in self.TABLES.items():
-            fill = getattr(self, "_fill_" + name, fill)
+            fill = getattr(self.config, fill) if isinstance(fill, str) else fill
             setattr(self, name, grow_array(getattr(self, name, None), capacity, self.n_actions, dtype, fill))
 
     def _tables(self) -> list[tuple[str, Any]]:

@@ -113,9 +113,6 @@ class ImprovedPARP(Agent):
 
     # --- the policy (IPARP-3, IPARP-4, SEL-2..SEL-5) -----------------------------
 
-    def _distribution(self, row: int) -> dict:
-        return self._policy_fast(row)
-
     def policy_spec(self, observation: Hashable) -> dict:
         """Spec form of the policy: the core :func:`penalty_avoiding_policy` on this state's tables.
 
@@ -168,6 +165,8 @@ class ImprovedPARP(Agent):
             p = 1.0 / sum(ties)
             probs = [p if t else 0.0 for t in ties]
         return dict(zip(self.actions, probs))
+
+    _distribution = _policy_fast
 
     # --- learning (IPARP-2, IPARP-5, IPARP-6) -------------------------------------
 

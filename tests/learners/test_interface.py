@@ -54,6 +54,11 @@ def test_act_samples_policy_with_the_agents_generator_then_takes(cls):
             a1.end_episode("penalty" if t % 10 == 4 else "reward")
             a2.end_episode("penalty" if t % 10 == 4 else "reward")
     assert a1.memory() == a2.memory()
+    a3, a4 = cls(ACTS, seed=9), cls(ACTS, seed=9)
+    for t in range(40):
+        assert a3.act(t % 3) == a4.act_spec(t % 3)
+        if t % 6 == 5:
+            a3.end_episode("reward"); a4.end_episode("reward")
 
 
 @pytest.mark.spec("AG-4")

@@ -117,6 +117,17 @@ def test_policy_sums_to_one_and_act_only_returns_positive_probability(hist, seed
             assert p[ag.act(s)] > 0
 
 
+@pytest.mark.spec("AG-3", "SEL-7")
+@settings(max_examples=25)
+@given(history, st.integers(0, 2**32 - 1))
+def test_act_is_sample_of_policy_then_take(hist, seed):
+    for cls in LEARNERS:
+        fast, spec = (run(cls(S.ACTIONS, seed=seed), hist) for _ in range(2))
+        for s in S.STATES:
+            assert fast.act(s) == spec.act_spec(s)
+        assert fast.episode == spec.episode and fast.memory() == spec.memory()
+
+
 @pytest.mark.spec("IPARP-5", "PAPS-5")
 @settings(max_examples=20)
 @given(st.lists(st.tuples(st.integers(0, 9), st.integers(0, 2)), min_size=1, max_size=200), st.integers(0, 3))
