@@ -63,9 +63,10 @@ class CameraConfig:
         several times cheaper to draw than normal variates.  Default 0.
     lighting : float
         Largest relative change of brightness: each frame's gain is
-        ``1 + lighting * U(-1, 1)`` and a linear gradient of strength
-        ``lighting * U(0, 1)`` in a uniform direction spans the image from
-        ``-strength`` to ``+strength`` (VIS-2).  In [0, 0.5).  Default 0.
+        ``1 + lighting * U(-1, 1)``, times a linear gradient
+        ``1 + s * (cos φ * x + sin φ * y)`` over image coordinates ``x, y``
+        scaled to [-1, 1], with ``φ`` uniform and ``s = lighting * U(0, 1)``
+        (so at most ``±√2 s`` in a corner) (VIS-2).  In [0, 0.5).  Default 0.
     marker_radius : float
         Radius of each marker disc, as a fraction of the robot radius.
     marker_offset : float

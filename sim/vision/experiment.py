@@ -1,0 +1,121 @@
+"""A small Fig. 16 rerun: Improved PARP (γ = 0.8), Q-learning and random, each with true-state and camera observations (VIS-12; paper §5.4).
+
+``python -m xol.sim.vision.experiment --trials 200 --block 50 --seeds 4``
+runs every (method, seed, perception) job, two at a time, and prints the
+success rate per block; ``--out FILE`` writes one JSON line per job as it ends and
+``--markdown FILE`` as a table.  This is the vision package's own check that
+learning survives the camera; the paper-scale rerun is ``xol reproduce
+--camera``.
+
+Every job with one seed meets the same trials: trial ``k`` resets the
+simulator with seed ``SeedSequence(seed).generate_state(trials)[k]``, in
+both perceptions, and learner ``i`` draws from ``default_rng([seed, 1 + i])``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+__all__ = ["run_job", "main"]
+
+
+def run_job(method: str, seed: int, camera: bool, trials: int, decision_period: int, noise: str) -> dict:
+    """One learning run: two learners of ``method`` for ``trials`` trials; the outcome of each trial."""
+    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS, SoccerPassEnv, make_config
+
+    from .camera_loop import make_camera_env
+    from .learners import make_learner, step_outcome
+
+    start = time.perf_counter()
+    config = make_config(decision_period=decision_period)
+    env = make_camera_env(config, noise, seed) if camera else SoccerPassEnv(config)
+    learners = [make_learner(method, None, [seed, 1 + i], N_OBSERVATIONS) for i in range(2)]
+    outcomes, differ, decisions = [], 0, 0
+    for trial_seed in np.random.SeedSequence(seed).generate_state(trials).tolist():
+        obs, infos = env.reset(seed=trial_seed)
+        for learner in learners:
+            learner.reset_episode()
+        while env.agents:
+            actions = {name: learner.act(obs[name]) for name, learner in zip(LEARNERS, learners)}
+            obs, _, _, _, infos = env.step(actions)
+            decisions += 1
+            if camera and any(i["observation_tuple"] != i["true_observation_tuple"] for i in infos.values()):
+                differ += 1
+        outcomes.append(env.outcome)
+        step_outcome(learners, env.outcome)
+    result = {"method": method, "seed": seed, "camera": camera, "outcomes": outcomes, "decisions": decisions,
+              "seconds": round(time.perf_counter() - start, 1)}
+    if camera:
+        result["observations_differing"] = differ
+        result["missing"] = dict(env.missing_counts)
+    return result
+
+
+def success_rates(outcomes: list[str], block: int) -> list[float]:
+    """Percentage of successes in each block of ``block`` trials."""
+    return [100.0 * outcomes[i:i + block].count("success") / block for i in range(0, len(outcomes), block)]
+
+
+def markdown(results: list[dict], block: int, header: str) -> str:
+    """Mean success rate (%) over seeds per block, true state beside camera, per method."""
+    lines = [header, "", "| method | perception | " + " | ".join(
+        f"trials {i * block + 1}-{(i + 1) * block}" for i in range(len(results[0]["outcomes"]) // block))
+        + " | seeds (last block) |", "|---|---|" + "---|" * (len(results[0]["outcomes"]) // block + 1)]
+    for method in dict.fromkeys(r["method"] for r in results):
+        for camera in (False, True):
+            runs = [r for r in results if r["method"] == method and r["camera"] == camera]
+            if not runs:
+                continue
+            rates = np.array([success_rates(r["outcomes"], block) for r in runs])
+            mean = " | ".join(f"{v:.1f}" for v in rates.mean(axis=0))
+            last = ", ".join(f"{v:.0f}" for v in rates[:, -1])
+            lines.append(f"| {method} | {'camera' if camera else 'true state'} | {mean} | {last} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m xol.sim.vision.experiment", description=__doc__.split("\n")[0])
+    parser.add_argument("--trials", type=int, default=200)
+    parser.add_argument("--block", type=int, default=50)
+    parser.add_argument("--seeds", type=int, default=4)
+    parser.add_argument("--decision-period", type=int, default=10)
+    parser.add_argument("--noise", default="low")
+    parser.add_argument("--methods", default="improved_parp,q_learning,random")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out")
+    parser.add_argument("--markdown")
+    args = parser.parse_args(argv)
+    # seed-major, so that a run cut short still has every method for its first seeds
+    jobs = [(m, s, c, args.trials, args.decision_period, args.noise)
+            for s in range(1, args.seeds + 1) for c in (False, True) for m in args.methods.split(",")]
+    out = open(args.out, "w", encoding="utf-8") if args.out else None
+    with ProcessPoolExecutor(args.workers) as pool:
+        results = []
+        for r in pool.map(run_job, *zip(*jobs)):
+            print(f"{r['method']:14s} seed {r['seed']} {'camera' if r['camera'] else 'true  '} "
+                  f"{success_rates(r['outcomes'], args.block)} ({r['seconds']} s)", flush=True)
+            results.append(r)
+            if out is not None:  # one JSON line per job, as it finishes
+                out.write(json.dumps({"args": vars(args), **r}) + "\n")
+                out.flush()
+    header = (f"Success rate (%) of the pass, mean over {args.seeds} seeds, per block of {args.block} trials; "
+              f"decision period {args.decision_period} steps ({3 * args.decision_period} ms), camera noise "
+              f"{args.noise!r}.  Generated by `python -m xol.sim.vision.experiment`.")
+    text = markdown(results, args.block, header)
+    print(text)
+    if out is not None:
+        out.close()
+    if args.markdown:
+        with open(args.markdown, "w", encoding="utf-8") as f:
+            f.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

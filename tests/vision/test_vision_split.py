@@ -1,0 +1,74 @@
+"""The §5.3 split as processes on loopback, with a lossy relay between vision and host (UDP-3..UDP-8, VIS-11)."""
+
+import pytest
+
+from xol.sim.vision.split import RelayPlan, run_split
+
+pytestmark = pytest.mark.xdist_group("vision-udp")
+
+
+@pytest.fixture(scope="module")
+def lossy():
+    """One run of 2 trials with 10 % loss, 10 % swaps, 5 % duplicates and 5 % malformed datagrams."""
+    relay = {"seed": 3, "drop": 0.1, "swap": 0.1, "duplicate": 0.05, "garbage": 0.05}
+    return run_split(2, method="improved_parp", seed=1, soccer={"decision_period": 40}, noise="low",
+                     relay=relay, wait=0.03, deadline=40.0)
+
+
+@pytest.mark.spec("UDP-6", "UDP-7", "UDP-8")
+def test_the_lossy_run_completes(lossy):
+    vision, host, relay = lossy["vision"], lossy["host"], lossy["relay"]
+    assert vision is not None and host is not None and relay is not None
+    assert vision["complete"] and host["ended"]
+    assert len(vision["outcomes"]) == 2
+    assert host["outcomes"] == vision["outcomes"]  # every outcome reached the host despite the loss
+    assert vision["unanswered"] > 0 and vision["answered"] > 0
+
+
+@pytest.mark.spec("UDP-4", "UDP-5", "UDP-7")
+def test_the_host_counts_what_the_relay_injected(lossy):
+    host, relay = lossy["host"]["counts"], lossy["relay"]
+    last = max(relay["forwarded"])
+    dropped = [s for s in relay["dropped"] if s < last]  # a drop after the last delivery cannot be seen
+    assert len(relay["dropped"]) > 0 and len(relay["swapped"]) > 0 and len(relay["duplicated"]) > 0
+    assert host["lost"] == len(dropped)
+    assert host["late"] == len(relay["swapped"])
+    assert host["duplicate"] == len(relay["duplicated"])
+    assert host["malformed"] == len(relay["garbage"]) > 0
+    assert host["received"] == len(relay["forwarded"]) + len(relay["garbage"]) + 1  # + the end datagram
+    assert host["highest"] == last
+
+
+@pytest.mark.spec("UDP-3", "UDP-6")
+def test_the_host_answers_every_frame_it_acts_on(lossy):
+    vision, host = lossy["vision"], lossy["host"]
+    assert host["acted"] == host["counts"]["accepted"]
+    assert vision["answered"] <= host["acted"]
+    assert vision["frames"] == vision["answered"] + vision["unanswered"]
+
+
+@pytest.mark.spec("UDP-6", "UDP-8")
+def test_a_clean_run_answers_every_frame():
+    report = run_split(1, method="random", seed=0, soccer={"decision_period": 100}, wait=0.5, deadline=30.0)
+    vision, counts = report["vision"], report["host"]["counts"]
+    assert vision["complete"] and vision["unanswered"] == 0 and vision["stale"] == 0
+    assert (counts["lost"], counts["late"], counts["duplicate"], counts["malformed"]) == (0, 0, 0, 0)
+    assert counts["accepted"] == vision["frames"]
+
+
+@pytest.mark.spec("UDP-7")
+def test_the_relay_plan_is_seeded_and_swaps_pairs():
+    def run(seed):
+        plan = RelayPlan(seed, drop=0.1, swap=0.1, duplicate=0.05)
+        out = []
+        for seq in range(200):
+            out += [s for _, s in plan.on_poses(b"x", seq, plan_held)]
+        return out, plan.log
+
+    plan_held = []
+    a, log = run(4)
+    plan_held = []
+    assert run(4)[0] == a
+    assert len(log["dropped"]) > 0 and len(log["swapped"]) > 0
+    late = [s for i, s in enumerate(a) if s < max(a[:i], default=-1)]
+    assert sorted(late) == sorted(log["swapped"])
