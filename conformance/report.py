@@ -78,7 +78,7 @@ def exit_code(run, strict: bool = False) -> int:
 
 
 def write_json(run, path: str | Path) -> None:
-    """The run as JSON: implementation, per-family counts, one entry per vector."""
+    """The run as JSON (``schemas/report.json``): implementation, per-family counts, one entry per vector."""
     doc = {
         "format": REPORT_FORMAT,
         "version": 1,

@@ -10,7 +10,7 @@ import pytest
 
 from xol.conformance import report
 from xol.conformance.runner import MAX_CONSECUTIVE_FAULTS, main, run_suite
-from xol.conformance.vectors import VECTOR_DIR, Suite, dump
+from xol.conformance.vectors import VECTOR_DIR, Suite, dump, validator
 
 from .faulty import make
 from .helpers import ROOT, SUITE, by_id, faulty_process, in_process
@@ -26,6 +26,7 @@ def test_impl_command_with_selected_families_and_both_reports(tmp_path, capsys):
     assert code == 0
     assert "prj " in out and "detours " in out and "classify" not in out
     doc = json.loads(js.read_text())
+    assert not list(validator("urn:xol:conformance:report").iter_errors(doc))
     assert set(doc["families"]) == {"detours", "prj"} and doc["exit_code"] == 0
     assert doc["implementation"]["name"] == "xol-reference"
     suites = ET.parse(junit).getroot().findall("testsuite")
