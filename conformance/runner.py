@@ -32,6 +32,12 @@ __all__ = ["Result", "Run", "run_suite", "main", "run_demo", "MAX_CONSECUTIVE_FA
 DEFAULT_TIMEOUT = 10.0
 MAX_CONSECUTIVE_FAULTS = 5
 STATUSES = ("pass", "fail", "error", "skip")
+#: How each kind of transport fault is reported.
+FAULTS = {
+    "crashed": "the implementation crashed",
+    "timeout": "the implementation hung (timeout)",
+    "garbage": "the implementation wrote garbage",
+}
 
 
 @dataclass
@@ -103,7 +109,7 @@ class Session:
             self._handshake()
         except TransportFault as exc:
             self._fault(str(exc))
-            raise _Fail("error", f"the implementation {exc.kind} during the handshake: {exc.detail}") from None
+            raise _Fail("error", f"{FAULTS[exc.kind]} during the handshake: {exc.detail}") from None
 
     def request(self, message: dict) -> dict:
         """Send one request (with a fresh ``seq``) and return its valid reply."""
@@ -113,7 +119,7 @@ class Session:
             reply = self.transport.request({**message, "seq": self.seq}, self.timeout)
         except TransportFault as exc:
             self._fault(str(exc))
-            raise _Fail("error", f"the implementation {exc.kind}: {exc.detail}") from None
+            raise _Fail("error", f"{FAULTS[exc.kind]}: {exc.detail}") from None
         fault = reply_fault(reply, "reply")
         if fault is None and reply["seq"] != self.seq:
             fault = ("$.seq", f"expected seq {self.seq}, got {reply['seq']}")

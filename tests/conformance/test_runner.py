@@ -106,7 +106,7 @@ def test_an_implementation_that_always_hangs_is_given_up_and_the_run_ends():
     run = run_suite(in_process(make("hang")), families=["rational_rules"], suite=SUITE, timeout=0.2)
     statuses = [r.status for r in run.results]
     assert statuses == ["error"] * len(statuses)
-    assert sum(r.message.startswith("the implementation timeout") for r in run.results) == MAX_CONSECUTIVE_FAULTS
+    assert sum(r.message.startswith("the implementation hung (timeout)") for r in run.results) == MAX_CONSECUTIVE_FAULTS
     assert "not run" in run.results[-1].message
 
 
