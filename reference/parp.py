@@ -36,7 +36,6 @@ import numpy as np
 from .agent import (
     IRRATIONAL,
     RATIONAL,
-    UNCLASSIFIED,
     Agent,
     CreditConfig,
     Outcome,
