@@ -278,6 +278,13 @@ class _NoIrrationalFlag(xol.ImprovedPARP):
         self.cls[self.cls == IRRATIONAL] = 0
 
 
+class _ProfitSharingLearnsFromPenalty(xol.ProfitSharing):
+    """Profit Sharing that reinforces penalty-ended episodes as if rewarded (PSL-3)."""
+
+    def _learn(self, outcome, kind):
+        super()._learn(Outcome.REWARD, kind)
+
+
 MUTANTS: list[Mutant] = [
     Mutant("detour_first_occurrence", "the detour walk jumps to the first occurrence instead of the last",
            core_mutant(detour_free_path=_path_first_occurrence)),
@@ -318,6 +325,8 @@ MUTANTS: list[Mutant] = [
            learner_mutant("ImprovedPARP", _UnclassifiedAsIrrational)),
     Mutant("n_once_per_episode", "N counted once per episode instead of per selection",
            learner_mutant("ImprovedPARP", _PenaltyCountsSelectionsOnce)),
+    Mutant("ps_learns_from_penalty", "Profit Sharing reinforced by penalty-ended episodes too",
+           learner_mutant("ProfitSharing", _ProfitSharingLearnsFromPenalty)),
     Mutant("no_irrational_flag", "Improved PARP forgets which rules are irrational",
            learner_mutant("ImprovedPARP", _NoIrrationalFlag)),
 ]
