@@ -107,13 +107,13 @@ def main(argv: list[str] | None = None) -> int:
         executor = "ray" if args.ray else ("serial" if args.serial else "pool")
         t0 = time.perf_counter()
         try:
-            run_experiment(exp, out, executor=executor, workers=args.workers, ray_address=args.ray,
-                           progress=not args.no_progress)
+            run = run_experiment(exp, out, executor=executor, workers=args.workers, ray_address=args.ray,
+                                 progress=not args.no_progress, outputs=False)
         except KeyboardInterrupt:
             print(f"\ninterrupted: finished jobs are kept in {out}/jobs; continue with "
                   f"`xol reproduce --resume --out {out}`", file=sys.stderr)
             return 130
-        made = write_outputs(exp, out)
+        made = write_outputs(exp, out, run)
         if exp.job.camera:
             _camera_beside_true(exp, out, executor, args)
         _print_summary(made["rates"], made, out, time.perf_counter() - t0)

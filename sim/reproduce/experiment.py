@@ -241,7 +241,10 @@ def method_label(method: str, gamma: float | None) -> str:
     """Display name of a (method, gamma) pair."""
     names = {"improved_parp": "Improved PARP", "paps": "PAPS", "parp": "PARP",
              "q_learning": "Q-learning", "random": "random"}
-    return names[method] + ("" if gamma is None else f" γ={gamma:g}")
+    if gamma is None:
+        return names[method]
+    g = f"{gamma:g}"
+    return f"{names[method]} γ={g if '.' in g else g + '.0'}"
 
 
 @dataclass(frozen=True)
@@ -383,6 +386,6 @@ def departures(exp: Experiment) -> list[str]:
         else:
             out.append(f"soccer setting {key} = {value!r} instead of the default")
     if exp.job.camera:
-        out.append("observations through the simulated camera and colour-threshold vision (§5) "
-                   "instead of the true state")
+        out.append("observations through the simulated camera and colour-threshold vision (§5; "
+                   "xol.sim.vision.make_camera_env at its defaults) instead of the true state")
     return out
