@@ -242,6 +242,8 @@ def run_suite(
                     _run_core(session, vector)
             except _Fail as f:
                 res.status, res.message, res.path = f.status, f.message, f.path
+            except Exception as exc:  # noqa: BLE001 - a reply the checks did not foresee
+                res.status, res.message = "error", f"the runner could not check the reply: {exc!r}"
             res.seconds = time.perf_counter() - t
             run.results.append(res)
     finally:
