@@ -117,3 +117,13 @@ def test_variants_are_optional_and_the_rest_required():
 
 def test_vector_dir_is_the_shipped_package_data():
     assert (VECTOR_DIR / "prj" / "generated.json").exists()
+
+
+@pytest.mark.spec("VEC-11")
+def test_generate_writes_the_shipped_files_and_list_counts_them(tmp_path, capsys):
+    assert vectors_main(["generate", "--dir", str(tmp_path)]) == 0
+    for path in tmp_path.rglob("*.json"):
+        assert path.read_bytes() == (VECTOR_DIR / path.relative_to(tmp_path)).read_bytes(), path.name
+    assert vectors_main(["list"]) == 0
+    out = capsys.readouterr().out
+    assert "learner_improved_parp" in out and "prj" in out
