@@ -200,11 +200,13 @@ def _plot(path: Path, mem: list[dict], learn: list[dict], fits: dict) -> None:
             slope = fits["sparse"].get(name, float("nan"))
             ax.loglog([r["n_states"] for r in rs], [r["bytes"] for r in rs], marker=marker, linestyle="--",
                       alpha=0.6, label=f"{name}, sparse (slope {slope:.2f})")
-    ns = np.array(sorted({r["n_states"] for r in mem + learn}), float)
-    if ns.size:
-        ref = min(r["bytes"] for r in mem + learn)
-        ax.loglog(ns, ref * (ns / ns[0]) ** 2, ":", color="grey", label="∝ N²")
-        ax.loglog(ns, ref * (ns / ns[0]), "-.", color="grey", label="∝ N")
+    # Reference slopes through the smallest dense point of each learner.
+    for name, power, style in (("PARP", 2, ":"), ("Improved PARP", 1, "-.")):
+        rs = sorted((r for r in mem if r["agent"] == name), key=lambda r: r["n_states"])
+        if rs:
+            ns = np.array([rs[0]["n_states"], max(r["n_states"] for r in mem + learn)], float)
+            ax.loglog(ns, rs[0]["bytes"] * (ns / ns[0]) ** power, style, color="grey",
+                      label=f"∝ N{'²' if power == 2 else ''} from {name}")
     ax.set_xlabel("N (states)")
     ax.set_ylabel("learned state (bytes, agents' own accounting)")
     ax.set_title("Memory: PARP O(MN²) against Improved PARP O(MN)")
