@@ -1,10 +1,15 @@
 """The real-robot perception of paper §5 against the simulator: a camera view, colour-threshold vision and the host/vision split over UDP (spec/vision.md).
 
->>> from xol.sim.soccer import SoccerConfig
+>>> import numpy as np
+>>> from xol.sim.soccer import SoccerPassEnv
 >>> from xol.sim.vision import Camera, Vision, camera_config
->>> camera = Camera(SoccerConfig(), camera_config("none"))
->>> camera.render  # doctest: +ELLIPSIS
-<bound method Camera.render of ...>
+>>> env = SoccerPassEnv()
+>>> _ = env.reset(seed=0)
+>>> camera = Camera(env.config, camera_config("low"))        # 640 x 480, pixel noise and lighting
+>>> frame = camera.render(env.poses(), np.random.default_rng(0))
+>>> seen = Vision(camera).measure(frame)                     # MeasuredPoses, None where missing
+>>> frame.shape, seen.missing, [round(v, 2) for v in seen.learner_1]
+((480, 640, 3), (), [0.6, 0.0, 3.14])
 
 :func:`make_camera_env` builds, and :func:`camera_env` wraps, the soccer env
 whose learners observe through the camera; :mod:`xol.sim.vision.split` runs vision and host as separate
