@@ -138,6 +138,7 @@ intersphinx_mapping = {
     "gymnasium": ("https://gymnasium.farama.org/", str(DOCS / "_intersphinx" / "gymnasium.inv")),
     "pettingzoo": ("https://pettingzoo.farama.org/", str(DOCS / "_intersphinx" / "pettingzoo.inv")),
     "pymunk": ("https://www.pymunk.org/en/latest/", str(DOCS / "_intersphinx" / "pymunk.inv")),
+    "scipy": ("https://docs.scipy.org/doc/scipy/", str(DOCS / "_intersphinx" / "scipy.inv")),
 }
 intersphinx_disabled_reftypes = ["std:doc"]
 intersphinx_timeout = 1
@@ -145,11 +146,10 @@ intersphinx_timeout = 1
 # References that cannot resolve, each with its reason.  Keep this list short:
 # it is never used to hide a broken reference to xol's own API.
 nitpick_ignore = [
-    # Named in docstrings of xol.conformance but not documented objects:
-    # `reference_core` is not in the `__all__` of xol.conformance.operations,
-    # and autodoc does not document the plain int constant of the runner.
+    # Named in a docstring of xol.conformance.adapter but not a documented
+    # object: `reference_core` is not in the `__all__` of
+    # xol.conformance.operations.
     ("py:func", "reference_core"),
-    ("py:data", "MAX_CONSECUTIVE_FAULTS"),
 ]
 nitpick_ignore_regex: list[tuple[str, str]] = []
 

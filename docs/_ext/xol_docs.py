@@ -229,6 +229,43 @@ class Interpretations(Directive):
         return container.children
 
 
+class PackageAPI(Directive):
+    """``{xol-package-api} PACKAGE``: ``automodule`` for the package and each of its modules.
+
+    The modules are found by walking the installed package, so a module
+    added to it is documented without an edit here.  ``:first:`` lists
+    modules to put first, in that order; ``:exclude:`` modules to leave out.
+    A package that does not import yields a note instead (it has not landed).
+    """
+
+    required_arguments = 1
+    option_spec = {"first": directives.unchanged, "exclude": directives.unchanged}
+
+    def run(self):
+        import pkgutil
+
+        from docutils.statemachine import StringList
+
+        name = self.arguments[0]
+        try:
+            package = importlib.import_module(name)
+        except Exception:
+            return [_note(f"{name} has not landed yet; its API will be listed here when it does.")]
+        found = [name]
+        for info in pkgutil.iter_modules(getattr(package, "__path__", []), prefix=name + "."):
+            found.append(info.name)
+        exclude = set((self.options.get("exclude") or "").split())
+        first = [m for m in (self.options.get("first") or "").split() if m in found]
+        order = [name] + first + sorted(m for m in found if m not in first and m != name)
+        lines: list[str] = []
+        for module in order:
+            if module not in exclude:
+                lines += ["```{eval-rst}", f".. automodule:: {module}", "```", ""]
+        container = nodes.container()
+        self.state.nested_parse(StringList(lines, source=f"API of {name}"), self.content_offset, container)
+        return container.children
+
+
 VECTOR_DIR = ROOT / "conformance" / "vectors"
 
 
@@ -348,8 +385,49 @@ def _plain_text_fixes(line: str) -> str:
     return "".join(parts)
 
 
+_BORDER = re.compile(r"^(\s*)=+( +=+)+\s*$")
+
+
+def _fix_simple_tables(lines: list[str]) -> None:
+    """Widen a simple table's column borders over text that runs into a gap.
+
+    In plain text ``robot 1  ``learner_0``  yellow`` reads fine under a border
+    one character too short; reST calls it "Text in column margin".  Each
+    gap position that a row's text reaches is taken into the column on its
+    left, as long as one space of gap remains; otherwise nothing changes.
+    """
+    borders = [i for i, line in enumerate(lines) if _BORDER.match(line)]
+    if len(borders) < 2:
+        return
+    first, last = borders[0], borders[-1]
+    border = lines[first]
+    columns = [(m.start(), m.end()) for m in re.finditer(r"=+", border)]
+    rows = [lines[i] for i in range(first + 1, last) if i not in borders]
+    new = list(border)
+    for (start, end), (next_start, _) in zip(columns, columns[1:]):
+        reach = end
+        for row in rows:
+            k = end
+            while k < next_start and k < len(row) and row[k] != " ":
+                k += 1
+            reach = max(reach, k)
+        if reach > end and reach < next_start:
+            for k in range(end, reach):
+                new[k] = "="
+    fixed = "".join(new)
+    if fixed != border:
+        for i in borders:
+            if lines[i] == border:
+                lines[i] = fixed
+
+
+#: The module autodoc is documenting (its docstring is processed before its members).
+_CURRENT_MODULE: dict[str, str | None] = {"name": None}
+
+
 def tidy_docstring(app, what, name, obj, options, lines):
     """``autodoc-process-docstring``: the plain-text habits above, made reST."""
+    _fix_simple_tables(lines)
     for i, line in enumerate(lines):
         if "*" in line or "|" in line:
             lines[i] = _plain_text_fixes(line)
@@ -359,6 +437,66 @@ def tidy_docstring(app, what, name, obj, options, lines):
             if title and under and set(under) == {"-"} and len(under) >= len(title) >= 3:
                 lines[i] = f".. rubric:: {title}"
                 lines[i + 1] = ""
+    if what == "module":
+        _CURRENT_MODULE["name"] = name
+        _document_constants(obj, lines)
+
+
+def skip_reexports(app, what, name, obj, skip, options):
+    """``autodoc-skip-member``: a package's re-exports are documented where they are defined.
+
+    ``xol.sim.soccer`` lists ``SoccerConfig`` in its ``__all__``, and autodoc
+    would document it again as ``xol.sim.soccer.SoccerConfig``, beside
+    ``xol.sim.soccer.config.SoccerConfig``; each object is documented once,
+    in the module that defines it.
+    """
+    current = _CURRENT_MODULE["name"]
+    if what != "module" or current is None:
+        return None
+    if inspect.isclass(obj) or inspect.isroutine(obj):
+        defined = getattr(obj, "__module__", None)
+        if defined and defined != current and defined.startswith("xol"):
+            return True
+    return None
+
+
+def _document_constants(module, lines: list[str]) -> None:
+    """Document the plain constants of a module's ``__all__`` that autodoc skips.
+
+    autodoc documents module-level data only when it has a ``#:`` comment:
+    a constant such as ``PRESETS`` or ``MAX_CONSECUTIVE_FAULTS`` without one
+    looks imported (its value's class comes from ``builtins``) and is left
+    out, so references to it would not resolve.  Each such name is added as
+    a ``py:data`` entry with its value, shortened.
+    """
+    names = getattr(module, "__all__", None)
+    if not names:
+        return
+    try:
+        from sphinx.pycode import ModuleAnalyzer
+
+        documented = {attr for (_, attr) in ModuleAnalyzer.for_module(module.__name__).find_attr_docs()}
+    except Exception:
+        documented = set()
+    import sys
+
+    prefix = module.__name__ + "."
+    submodules = [m for n, m in list(sys.modules.items()) if n.startswith(prefix) and m is not None]
+    extra: list[str] = []
+    for name in names:
+        if name in documented or not hasattr(module, name):
+            continue
+        value = getattr(module, name)
+        if any(getattr(sub, name, None) is value for sub in submodules):
+            continue  # a package's re-export, documented in its submodule
+        if inspect.ismodule(value) or inspect.isclass(value) or inspect.isroutine(value):
+            continue
+        shown = repr(value)
+        if len(shown) > 70 or "\n" in shown:
+            shown = type(value).__name__ + " …"
+        extra += ["", f".. py:data:: {name}", f"   :value: {shown}", ""]
+    if extra:
+        lines.extend(extra)
 
 
 def _full_name(obj, owner, attr: str) -> str | None:
@@ -383,6 +521,21 @@ def _lookup(base, dotted: str):
             return None
         owner, obj = obj, getattr(obj, attr)
     return _full_name(obj, owner, dotted.rsplit(".", 1)[-1])
+
+
+_MISSING = object()
+
+
+def _value_in(modname: str | None, dotted: str):
+    if not modname:
+        return _MISSING
+    try:
+        obj = importlib.import_module(modname)
+        for attr in dotted.split("."):
+            obj = getattr(obj, attr)
+    except Exception:
+        return _MISSING
+    return obj
 
 
 def resolve_python_name(app, env, node, contnode):
@@ -421,6 +574,7 @@ def resolve_python_name(app, env, node, contnode):
             bases.append(importlib.import_module(package))
         except Exception:
             pass
+    domain = env.get_domain("py")
     for dotted in (target, target.split(".", 1)[1] if target.startswith("xol.") else None):
         if not dotted:
             continue
@@ -431,22 +585,34 @@ def resolve_python_name(app, env, node, contnode):
                 full = None
             if full is None or full == target:
                 continue
-            domain = env.get_domain("py")
             for reftype in (node["reftype"], "obj"):
                 found = domain.resolve_xref(env, node["refdoc"], app.builder, reftype, full, node, contnode)
                 if found is not None:
                     return found
+    # Module data imported from another module (``MAX_DATAGRAM`` in a module
+    # that imports it from ``protocol``): the one documented object of that
+    # name whose value is the very object the current module sees.
+    value = _value_in(modname, target)
+    if value is not _MISSING:
+        short = target.rsplit(".", 1)[-1]
+        matches = [name for name, obj in domain.objects.items()
+                   if name.endswith("." + short) and obj.objtype == "data"
+                   and _value_in(name.rsplit(".", 1)[0], short) is value]
+        if len(matches) == 1:
+            return domain.resolve_xref(env, node["refdoc"], app.builder, "data", matches[0], node, contnode)
     return None
 
 
 def setup(app):
     write_spec_pages()
     app.connect("autodoc-process-docstring", tidy_docstring)
+    app.connect("autodoc-skip-member", skip_reexports)
     app.connect("missing-reference", resolve_python_name)
     app.add_directive("xol-cli-help", CliHelp)
     app.add_directive("xol-if-module", IfModule)
     app.add_directive("xol-clause-table", ClauseTable)
     app.add_directive("xol-interpretations", Interpretations)
     app.add_directive("xol-vector-example", VectorExample)
+    app.add_directive("xol-package-api", PackageAPI)
     app.add_directive("xol-vector-families", VectorFamilies)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}

@@ -58,6 +58,11 @@ ENTRIES: dict[str, tuple[str, str, list[tuple[str, str, str, str]]]] = {
         ("fractions.Fraction", "py:class", "library/fractions.html#$", "-"),
         ("enum.Enum", "py:class", "library/enum.html#$", "-"),
         ("math.fsum", "py:function", "library/math.html#$", "-"),
+        ("os.replace", "py:function", "library/os.html#$", "-"),
+        ("concurrent.futures.ProcessPoolExecutor", "py:class", "library/concurrent.futures.html#$", "-"),
+        ("concurrent.futures", "py:module", "library/concurrent.futures.html#module-concurrent.futures", "-"),
+        ("socket", "py:module", "library/socket.html#module-socket", "-"),
+        ("threading.Thread", "py:class", "library/threading.html#$", "-"),
         ("math.isclose", "py:function", "library/math.html#$", "-"),
         ("tracemalloc", "py:module", "library/tracemalloc.html#module-tracemalloc", "-"),
         ("subprocess", "py:module", "library/subprocess.html#module-subprocess", "-"),
@@ -120,6 +125,10 @@ ENTRIES: dict[str, tuple[str, str, list[tuple[str, str, str, str]]]] = {
     "pettingzoo": ("PettingZoo", "1", [
         ("pettingzoo.utils.env.ParallelEnv", "py:class", "api/parallel/#$", "-"),
         ("pettingzoo.ParallelEnv", "py:class", "api/parallel/#pettingzoo.utils.env.ParallelEnv", "-"),
+    ]),
+    "scipy": ("SciPy", "1", [
+        ("scipy.ndimage.label", "py:function", "reference/generated/scipy.ndimage.label.html#$", "-"),
+        ("scipy.stats.t", "py:data", "reference/generated/scipy.stats.t.html#$", "-"),
     ]),
     "pymunk": ("Pymunk", "7", [
         ("pymunk", "py:module", "pymunk.html#module-pymunk", "-"),
