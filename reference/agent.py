@@ -311,6 +311,8 @@ class Agent:
         self.rng = make_rng(seed)
         self.index = StateIndex(observations)
         self._trace: list[tuple[int, int]] = []
+        #: The penalty kind given to the last :meth:`end_episode` (None for a reward or no kind).
+        self.last_kind: Hashable | None = None
         self._capacity = 0
         self._uniform = uniform(self.actions)
         self._ensure(max(self.index.capacity, 0))
