@@ -8,6 +8,12 @@ seeds:
     states, ``M = 4``) for N from 10 to 10^4 states: success rate, penalty
     rate (penalties and timeouts) over the last fifth of the trials, trials
     to reach 90 % of the final success rate, and memory.
+*§2.2*
+    the world of the paper's argument against PAPS
+    (:func:`~xol.sim.worlds.ps_minus_world`): a rule with a 10 % risk of an
+    immediate penalty beside one with a 90 % risk at the end of a chain.
+    PAPS's least-PS[-] selection comes to prefer the risky rule; the penalty
+    level does not.
 *memory*
     the dense family (``branching = N``, one reward and one penalty state,
     ``M = 2``), each learner run for ``3 M N^2`` steps so that PARP's store
@@ -42,9 +48,10 @@ from pathlib import Path
 import numpy as np
 
 import xol
-from xol.sim.worlds import World, generate_world, run_trial
+from xol.sim.worlds import World, generate_world, ps_minus_world, run_trial
 
-__all__ = ["main", "AGENTS", "learning_task", "memory_task", "traced_bytes", "fit_exponent", "trials_to_90"]
+__all__ = ["main", "AGENTS", "learning_task", "ps_minus_task", "memory_task", "traced_bytes", "fit_exponent",
+           "trials_to_90"]
 
 #: name -> factory(n_actions, seed, observations, gamma)
 AGENTS: dict[str, Callable] = {
@@ -60,9 +67,10 @@ AGENTS: dict[str, Callable] = {
 MEMORY_AGENTS = ("PARP", "Improved PARP", "PAPS")
 
 PRESETS = {
-    "default": dict(sizes=[10, 100, 1000, 10000], seeds=5, trials=300, max_steps=200,
+    "default": dict(sizes=[10, 100, 1000, 10000], seeds=5, trials=300, max_steps=200, ps_minus_trials=1000,
                     memory_sizes=[10, 20, 40, 80, 160, 320], memory_seeds=1),
-    "quick": dict(sizes=[10, 100], seeds=2, trials=40, max_steps=100, memory_sizes=[8, 16, 32], memory_seeds=1),
+    "quick": dict(sizes=[10, 100], seeds=2, trials=40, max_steps=100, ps_minus_trials=400, memory_sizes=[8, 16, 32],
+                  memory_seeds=1),
 }
 
 
@@ -128,6 +136,22 @@ def learning_task(args: tuple) -> list[dict]:
             "steps": sum(s for _, s in results), "seconds": seconds,
             "entries": mem["entries"], "bytes": mem["bytes"], "traced_bytes": traced_bytes(agent),
         })
+    return rows
+
+
+def ps_minus_task(args: tuple) -> list[dict]:
+    """Every agent on the §2.2 world; rates over the last half of the trials."""
+    seed, trials, gamma, agents = args
+    world = ps_minus_world()
+    rows = []
+    for name in agents:
+        agent = AGENTS[name](world.n_actions, seed, world.n_observations, gamma)
+        rng = np.random.default_rng([seed, 3])
+        outcomes = [run_trial(world, agent, rng, 50)[0] for _ in range(trials)]
+        tail = outcomes[trials // 2:]
+        risky = agent.policy(world.start)[1]
+        rows.append({"agent": name, "seed": seed, "trials": trials, "success_rate": tail.count("reward") / len(tail),
+                     "penalty_rate": 1 - tail.count("reward") / len(tail), "p_risky_rule": risky})
     return rows
 
 
@@ -261,6 +285,8 @@ def main(argv: list[str] | None = None) -> int:
     tasks = [(n, s, cfg["trials"], cfg["max_steps"], a.gamma, agents) for n in cfg["sizes"] for s in range(cfg["seeds"])]
     tasks.sort(key=lambda t: -t[0])  # the big worlds first, for the pool
     learn = _run(learning_task, tasks, a.jobs, "learning")
+    ps_rows = _run(ps_minus_task, [(s, cfg["ps_minus_trials"], a.gamma, agents) for s in range(cfg["seeds"])],
+                   a.jobs, "§2.2 world")
     mtasks = [(n, s, a.gamma) for n in sorted(cfg["memory_sizes"], reverse=True) for s in range(cfg["memory_seeds"])]
     mem = _run(memory_task, mtasks, a.jobs, "memory")
 
@@ -270,6 +296,8 @@ def main(argv: list[str] | None = None) -> int:
     summary = sorted(_average(learn, ["n_states", "agent"], fields), key=lambda r: (r["n_states"], order[r["agent"]]))
     mem_avg = sorted(_average(mem, ["n_states", "agent"], ["entries", "bytes", "traced_bytes", "steps"]),
                      key=lambda r: (r["agent"], r["n_states"]))
+    ps_avg = sorted(_average(ps_rows, ["agent"], ["success_rate", "penalty_rate", "p_risky_rule"]),
+                    key=lambda r: order[r["agent"]])
     fits: dict = {"dense": {}, "dense_larger_half": {}, "dense_traced": {}, "sparse": {}}
     for name in MEMORY_AGENTS:
         rs = [r for r in mem_avg if r["agent"] == name]
@@ -286,19 +314,26 @@ def main(argv: list[str] | None = None) -> int:
     _write_csv(out / "learning.csv", learn)
     _write_csv(out / "summary.csv", summary)
     _write_csv(out / "memory.csv", mem_avg)
+    _write_csv(out / "ps_minus.csv", ps_avg)
     (out / "fits.json").write_text(json.dumps({"config": {**cfg, "gamma": a.gamma, "agents": agents},
                                                "exponents": fits}, indent=1) + "\n")
     table = _table(summary)
     mtable = "\n".join(["| N | agent | steps | entries | bytes | traced bytes |", "|---|---|---|---|---|---|"] + [
         f"| {r['n_states']} | {r['agent']} | {r['steps']:.0f} | {r['entries']:.0f} | {r['bytes']:.0f} | "
         f"{r['traced_bytes']:.0f} |" for r in mem_avg])
+    ptable = "\n".join(["| agent | success | penalty | P(risky rule at x) |", "|---|---|---|---|"] + [
+        f"| {r['agent']} | {r['success_rate']:.2f} | {r['penalty_rate']:.2f} | {r['p_risky_rule']:.2f} |"
+        for r in ps_avg])
     fit_lines = "\n".join(f"- {fam}: " + ", ".join(f"{k} {v:.2f}" for k, v in d.items()) for fam, d in fits.items())
     (out / "summary.md").write_text(f"# xol compare\n\n## Learning (sparse worlds)\n\n{table}\n\n"
+                                    f"## The §2.2 world (10 % risk now, or 90 % after a chain of 6)\n\n{ptable}\n\n"
                                     f"## Memory (dense worlds, 3MN² steps)\n\n{mtable}\n\n"
                                     f"## Fitted exponents of bytes against N\n\n{fit_lines}\n")
     if mem_avg or summary:
         _plot(out / "memory.png", mem_avg, summary, fits)
     print(table)
+    print()
+    print(ptable)
     print()
     print(mtable)
     print()

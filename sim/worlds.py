@@ -33,8 +33,8 @@ import numpy as np
 from xol.agent import Agent
 from xol.errors import ConfigError
 
-__all__ = ["World", "WorldConfig", "generate_world", "WorldEnv", "run_trial", "KINDS", "FREE", "REWARD", "PENALTY",
-           "TRAP"]
+__all__ = ["World", "WorldConfig", "generate_world", "ps_minus_world", "WorldEnv", "run_trial", "KINDS", "FREE",
+           "REWARD", "PENALTY", "TRAP"]
 
 FREE, REWARD, PENALTY, TRAP = "free", "reward", "penalty", "trap"
 #: The kinds of state (WLD-2).
@@ -254,6 +254,34 @@ def generate_world(config: WorldConfig | None = None, seed: int | None = None, *
         for i, s in enumerate(order):
             observation[s] = i if i < k else int(rng.integers(k))
     return World(config=cfg, P=tuple(P), kind=tuple(kind), observation=tuple(observation), start=0, seed=seed)
+
+
+def ps_minus_world(chain: int = 6, short_risk: float = 0.1, long_risk: float = 0.9) -> World:
+    """The world of the paper's §2.2 argument against PAPS's PS[-] selection (WLD-13).
+
+    From the start ``x`` (state 0), action 0 ends the trial at once: a
+    penalty with probability ``short_risk``, else a reward.  Action 1 enters
+    a chain of ``chain`` states (1 .. chain) that every action walks along;
+    the last ends in a penalty with probability ``long_risk``, else a reward.
+    Both rules at ``x`` come to be judged penalty rules; PS[-] reinforces
+    action 1 by only ``ratio**chain`` per penalty, so PAPS's least-PS[-] rule
+    is the risky one, while the penalty level says action 0 is the safe one.
+    State ``chain + 1`` is the reward state and ``chain + 2`` the penalty state.
+
+    >>> w = ps_minus_world(chain=2)
+    >>> w.P[0][0], w.P[0][1], [(round(p, 2), s2) for p, s2 in w.P[2][1]]
+    (((0.9, 3), (0.1, 4)), ((1.0, 1),), [(0.1, 3), (0.9, 4)])
+    """
+    n = chain + 3
+    reward, penalty = chain + 1, chain + 2
+    P = [((((1 - short_risk), reward), (short_risk, penalty)), ((1.0, 1),))]
+    for i in range(1, chain + 1):
+        moves = ((1.0, i + 1),) if i < chain else ((1 - long_risk, reward), (long_risk, penalty))
+        P.append((moves, moves))
+    P += [(), ()]
+    kind = (FREE,) * (chain + 1) + (REWARD, PENALTY)
+    return World(config=WorldConfig(n_states=n, n_actions=2, branching=2), P=tuple(P), kind=kind,
+                 observation=tuple(range(n)), start=0)
 
 
 class WorldEnv(gym.Env):

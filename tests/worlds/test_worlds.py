@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xol
-from xol.sim.worlds import PENALTY, REWARD, TRAP, WorldConfig, WorldEnv, generate_world, run_trial
+from xol.sim.worlds import PENALTY, REWARD, TRAP, WorldConfig, WorldEnv, generate_world, ps_minus_world, run_trial
 
 configs = st.builds(
     lambda n, m, b, r, p, t, k: dict(n_states=n, n_actions=m, branching=min(b, n), n_reward=r, n_penalty=p,
@@ -115,3 +115,16 @@ def test_run_trial_outcomes_and_timeout():
     while run_trial(w, ip, rng, 1)[0] != "timeout":
         pass
     assert ip.last_kind == "timeout" and ip.episode == () and ip.n_penalty.sum() >= 1
+
+
+@pytest.mark.spec("WLD-13")
+def test_ps_minus_world():
+    w = ps_minus_world(chain=4, short_risk=0.2, long_risk=0.7)
+    reward, penalty = 5, 6
+    assert w.kind[reward] == REWARD and w.kind[penalty] == PENALTY and w.start == 0
+    assert dict((s2, p) for p, s2 in w.P[0][0]) == {reward: 0.8, penalty: 0.2}
+    assert w.P[0][1] == ((1.0, 1),)
+    for i in range(1, 4):
+        assert w.P[i][0] == w.P[i][1] == ((1.0, i + 1),)
+    assert dict((s2, round(p, 12)) for p, s2 in w.P[4][1]) == {reward: 0.3, penalty: 0.7}
+    check_env(WorldEnv(w), skip_render_check=True)
