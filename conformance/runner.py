@@ -303,12 +303,14 @@ def js_example() -> Path:
     return Path(__file__).resolve().parent / "examples" / "xol_adapter.js"
 
 
-def run_demo() -> int:
+def run_demo(suite: Suite | None = None) -> int:
     """Run the suite against the reference adapter (and the JS one if ``node`` exists); print the tables.
 
-    Returns 0 if every required vector passed for each implementation run.
+    ``make demo`` calls this.  Returns 0 if every required vector passed for
+    each implementation run.
     """
     code = 0
+    suite = load_suite() if suite is None else suite
     runs = [("reference adapter (python -m xol.conformance.adapter)", [sys.executable, "-m", "xol.conformance.adapter"])]
     node = shutil.which("node")
     if node:
@@ -317,7 +319,7 @@ def run_demo() -> int:
         print("node not found: the JavaScript example adapter is not run")
     for title, argv in runs:
         print(f"\n== conformance: {title} ==")
-        run = run_suite(SubprocessTransport(argv))
+        run = run_suite(SubprocessTransport(argv), suite=suite)
         print(_report.format_table(run))
         code = code or _report.exit_code(run)
     return code

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import sys
+from functools import lru_cache
 from pathlib import Path
 
 from .vectors import VECTOR_DIR, dump, load_suite
@@ -19,8 +20,9 @@ from .vectors import VECTOR_DIR, dump, load_suite
 __all__ = ["generated_files", "write_generated", "stale_files", "main"]
 
 
+@lru_cache(maxsize=1)
 def generated_files() -> dict[str, str]:
-    """``{relative path: text}`` of every generated vector file."""
+    """``{relative path: text}`` of every generated vector file (deterministic, so cached)."""
     from .generate import core_vector_files
     from .learner_families import learner_vector_files
 

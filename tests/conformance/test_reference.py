@@ -41,7 +41,7 @@ def test_the_javascript_example_passes_its_families_and_skips_the_rest_with_a_re
 
 @pytest.mark.spec("CONF-3", "CONF-10")
 def test_run_demo_prints_the_tables(capsys):
-    assert run_demo() == 0
+    assert run_demo(SUITE) == 0
     out = capsys.readouterr().out
     assert "reference adapter" in out and "all " in out
     if NODE:
