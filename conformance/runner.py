@@ -179,8 +179,13 @@ def _run_learner(session: Session, vector: dict) -> None:
             _unwrap(session.request({"cmd": "end_episode", "agent": agent, "outcome": event["outcome"], "kind": event.get("kind")}))
             continue
         want = steps[k]
-        got = _unwrap(session.request({"cmd": "policy", "agent": agent, "observation": event["observation"]}))
+        ask = {"cmd": "policy", "agent": agent, "observation": event["observation"]}
+        got = _unwrap(session.request(ask))
         dist = got.get("distribution")
+        # Asked twice: the policy must not change the agent (AG-2, PROTO-8).
+        again = _unwrap(session.request(ask)).get("distribution")
+        if again != dist:
+            raise _Fail("fail", f"{where}: asking for the policy again gave {again!r} after {dist!r}", "$.result.distribution")
         diff = first_difference(want["distribution"], dist, vector["compare"], "$.result.distribution")
         if diff:
             raise _Fail("fail", f"{where}: {diff[1]}", diff[0])

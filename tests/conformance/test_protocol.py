@@ -124,11 +124,12 @@ def test_learner_runs_create_then_policy_take_pairs_sampled_by_the_runner():
     i = 1
     for event in trace:
         if "observation" in event:
-            (policy, reply), (take, _) = msgs[i], msgs[i + 1]
-            assert policy["cmd"] == "policy" and take["cmd"] == "take"
+            (policy, reply), (again, reply2), (take, _) = msgs[i], msgs[i + 1], msgs[i + 2]
+            assert policy["cmd"] == again["cmd"] == "policy" and take["cmd"] == "take"
+            assert reply2["result"] == reply["result"]
             dist = dict(zip(create["actions"], reply["result"]["distribution"]))
             assert take["action"] == sample_walk(dist, event["u"])
-            i += 2
+            i += 3
         else:
             assert msgs[i][0]["cmd"] == "end_episode" and msgs[i][0]["outcome"] == event["outcome"]
             i += 1
@@ -143,6 +144,29 @@ def test_policy_does_not_change_the_reference_agent():
     first = a.handle({"cmd": "policy", "seq": 3, "agent": "g", "observation": 0})
     again = a.handle({"cmd": "policy", "seq": 4, "agent": "g", "observation": 0})
     assert first["result"] == again["result"]
+
+
+class ImpurePolicy(ReferenceAdapter):
+    """An adapter whose policy drifts each time it is asked (it changes the agent)."""
+
+    def __init__(self):
+        super().__init__(name="impure")
+        self.asked = 0
+
+    def handle(self, message):
+        reply = super().handle(message)
+        if message["cmd"] == "policy" and "result" in reply:
+            self.asked += 1
+            dist = reply["result"]["distribution"]
+            if self.asked % 2 == 0 and len(dist) > 1 and dist[0] > 0:
+                dist[0], dist[1] = dist[0] - 1e-3, dist[1] + 1e-3
+        return reply
+
+
+@pytest.mark.spec("AG-2", "PROTO-8")
+def test_a_policy_that_changes_when_asked_again_fails():
+    run = run_suite(in_process(ImpurePolicy), families=["learner_random"], suite=SUITE)
+    assert run.results and all(r.status == "fail" and "asking for the policy again" in r.message for r in run.results)
 
 
 @pytest.mark.spec("PROTO-7")
