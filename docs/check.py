@@ -38,6 +38,7 @@ import sys
 import tempfile
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
@@ -99,10 +100,12 @@ class Browser:
         self.executable = executable
         self.workdir = workdir
         self.runs = 0
+        self._lock = threading.Lock()
 
-    def _run(self, *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
-        self.runs += 1
-        profile = self.workdir / f"profile-{self.runs}"
+    def _run(self, *args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+        with self._lock:
+            self.runs += 1
+            profile = self.workdir / f"profile-{self.runs}"
         cmd = [self.executable, *FLAGS, f"--user-data-dir={profile}", *args]
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
         shutil.rmtree(profile, ignore_errors=True)
@@ -125,6 +128,7 @@ class Browser:
 _TITLE = re.compile(r"<title>(.*?)</title>", re.S)
 _H1 = re.compile(r"<h1[^>]*>(.*?)</h1>", re.S)
 _TAG = re.compile(r"<[^>]+>")
+_PRE = re.compile(r"<pre\b.*?</pre>", re.S)
 
 
 def _text(fragment: str) -> str:
@@ -145,6 +149,8 @@ def check_page(dom: str) -> list[str]:
         if page_title and _text(h1.group(1)) != page_title and not page_title.startswith("xol"):
             problems.append(f"heading {_text(h1.group(1))!r} is not the title {page_title!r}")
     body = dom.split('id="furo-main-content"', 1)[-1]
+    # Code blocks may show tracebacks and fences on purpose; prose must not.
+    body = _PRE.sub("", body)
     for sign in ("Traceback (most recent call last)", "```{", ":::{"):
         if sign in body:
             problems.append(f"unrendered text {sign!r}")
@@ -178,6 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m docs.check", description=__doc__.splitlines()[0])
     parser.add_argument("--site", type=Path, default=SITE, help="the built HTML site (default docs/_build/html)")
     parser.add_argument("--screenshot", type=Path, default=SCREENSHOT, help="where to save the front page")
+    parser.add_argument("--jobs", type=int, default=3, help="browsers run at once (default 3)")
     args = parser.parse_args(argv)
 
     exe = find_chromium()
@@ -197,14 +204,19 @@ def main(argv: list[str] | None = None) -> int:
         with tempfile.TemporaryDirectory(prefix="xol-docs-check-") as tmp:
             browser = Browser(exe, Path(tmp))
             site_pages = pages(args.site)
-            for rel in site_pages:
+
+            def render(rel: str) -> list[str]:
                 try:
-                    problems = check_page(browser.dom(base + rel, budget_ms=2000))
+                    return check_page(browser.dom(base + rel, budget_ms=1500))
                 except (RuntimeError, subprocess.TimeoutExpired) as exc:
-                    problems = [str(exc)]
-                if problems:
-                    failures.append(f"{rel}: " + "; ".join(problems))
-            print(f"pages: {len(site_pages) - sum(1 for f in failures)} of {len(site_pages)} rendered")
+                    return [str(exc)]
+
+            # A few browsers at a time: each page is its own process.
+            with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+                for rel, problems in zip(site_pages, pool.map(render, site_pages)):
+                    if problems:
+                        failures.append(f"{rel}: " + "; ".join(problems))
+            print(f"pages: {len(site_pages) - len(failures)} of {len(site_pages)} rendered")
 
             for query, expected in SEARCHES.items():
                 if not (args.site / expected).exists():
