@@ -228,9 +228,9 @@ def _selection(rng) -> Iterator[tuple]:
         actions = list(LETTER_ACTIONS + ("d",))[:n_a] if k % 4 else list(range(n_a))
         rational = _subset(rng, actions, 0.5)
         penalty = _subset(rng, actions, 0.3)
-        weights = [[a, float(rng.choice([0.0, 0.5, 1.0, 2.0, float(rng.random())]))] for a in actions if rng.random() < 0.8]
+        weights = {a: float(rng.choice([0.0, 0.5, 1.0, 2.0, float(rng.random())])) for a in actions if rng.random() < 0.8}
         denom = int(rng.integers(1, 6))
-        levels = [[a, int(rng.integers(0, denom + 1)) / denom] for a in actions if rng.random() < 0.7]
+        levels = {a: int(rng.integers(0, denom + 1)) / denom for a in actions if rng.random() < 0.7}
         mode = "rpm" if k % 8 == 7 else "ps"
         candidates = [a for a in rational if a not in penalty]
         clauses = ["SEL-1", "SEL-6"] + (["SEL-2", "SEL-3"] if candidates else ["SEL-2", "SEL-5", "PL-1"])
@@ -245,8 +245,8 @@ def _selection(rng) -> Iterator[tuple]:
                 "actions": actions,
                 "rational": encode_set(rational),
                 "penalty": encode_set(penalty),
-                "weights": sorted(weights, key=lambda p: repr(p[0])),
-                "levels": sorted(levels, key=lambda p: repr(p[0])),
+                "weights": encode_map(weights),
+                "levels": encode_map(levels),
                 "mode": mode,
             },
         )
