@@ -146,7 +146,7 @@ class RelayPlan:
                  garbage: float = 0.0) -> None:
         self.rng = np.random.default_rng(seed)
         self.drop, self.swap, self.duplicate, self.garbage = drop, swap, duplicate, garbage
-        self.held: bytes | None = None
+        self.held: tuple[bytes, int] | None = None
         self.log = {"dropped": [], "swapped": [], "duplicated": [], "forwarded": [], "garbage": []}
 
     def junk(self) -> bytes | None:
@@ -159,24 +159,30 @@ class RelayPlan:
         self.log["garbage"].append(len(data))
         return data
 
-    def on_poses(self, data: bytes, seq: int, held_seq: list) -> list[tuple[bytes, int]]:
-        """The datagrams to forward now, in order, for one incoming ``poses`` datagram ``seq``."""
+    def on_poses(self, data: bytes, seq: int) -> list[tuple[bytes, int]]:
+        """The ``(datagram, seq)`` to forward now, in order, for one incoming ``poses`` datagram ``seq``."""
         if self.rng.random() < self.drop:
             self.log["dropped"].append(seq)
             return []
         if self.held is not None:
-            out = [(data, seq), (self.held, held_seq[0])]
-            self.log["swapped"].append(held_seq[0])
+            out = [(data, seq), self.held]
+            self.log["swapped"].append(self.held[1])
             self.held = None
             return out
         u = self.rng.random()
         if u < self.swap:
-            self.held, held_seq[:] = data, [seq]
+            self.held = (data, seq)
             return []
         if u < self.swap + self.duplicate:
             self.log["duplicated"].append(seq)
             return [(data, seq), (data, seq)]
         return [(data, seq)]
+
+    def flush(self) -> list[tuple[bytes, int]]:
+        """The held datagram, if any, to forward in order before the ``end``."""
+        out = [self.held] if self.held is not None else []
+        self.held = None
+        return out
 
 
 def relay_main(conn, spec: dict) -> None:
@@ -196,27 +202,24 @@ def relay_main(conn, spec: dict) -> None:
         return
     _, host = conn.recv()
     deadline = time.monotonic() + spec.get("deadline", 60.0)
-    held_seq: list = []
     ended = False
     while not ended and time.monotonic() < deadline:
         for data in drain(sock):
             message = decode(data)
             if message["kind"] == "poses":
-                out = plan.on_poses(data, message["seq"], held_seq)
+                out = plan.on_poses(data, message["seq"])
                 junk = plan.junk()
                 if junk is not None:
                     out.append((junk, -1))
             else:
-                out = []
-                if plan.held is not None:
-                    out.append((plan.held, held_seq[0]))
-                    plan.held = None
-                out.append((data, -1))
+                out = plan.flush() + [(data, -1)]
                 ended = True
             for d, s in out:
                 sock.sendto(d, host)
                 if s >= 0:
                     plan.log["forwarded"].append(s)
+            if ended:  # the vision sends end more than once; the host needs one
+                break
         if not ended:
             select.select([sock], [], [], 0.01)
     sock.close()

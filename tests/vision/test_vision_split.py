@@ -42,7 +42,7 @@ def test_the_host_counts_what_the_relay_injected(lossy):
 @pytest.mark.spec("UDP-3", "UDP-6")
 def test_the_host_answers_every_frame_it_acts_on(lossy):
     vision, host = lossy["vision"], lossy["host"]
-    assert host["acted"] == host["counts"]["accepted"]
+    assert host["acted"] == host["counts"]["accepted"] - host["counts"]["superseded"]
     assert vision["answered"] <= host["acted"]
     assert vision["frames"] == vision["answered"] + vision["unanswered"]
 
@@ -62,13 +62,12 @@ def test_the_relay_plan_is_seeded_and_swaps_pairs():
         plan = RelayPlan(seed, drop=0.1, swap=0.1, duplicate=0.05)
         out = []
         for seq in range(200):
-            out += [s for _, s in plan.on_poses(b"x", seq, plan_held)]
-        return out, plan.log
+            out += [s for _, s in plan.on_poses(b"x", seq)]
+        return out + [s for _, s in plan.flush()], plan.log
 
-    plan_held = []
     a, log = run(4)
-    plan_held = []
-    assert run(4)[0] == a
+    assert run(4)[0] == a and run(5)[0] != a
     assert len(log["dropped"]) > 0 and len(log["swapped"]) > 0
     late = [s for i, s in enumerate(a) if s < max(a[:i], default=-1)]
     assert sorted(late) == sorted(log["swapped"])
+    assert sorted(set(a) | set(log["dropped"])) == list(range(200))
