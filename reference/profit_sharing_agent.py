@@ -58,12 +58,7 @@ class ProfitSharing(Agent):
 
     Config = ProfitSharingConfig
     name = "PS"
-    TABLES = {"weights": (np.float64, 0.0)}
-
-    def __init__(self, actions, config=None, seed=None, *, observations=None):
-        config = config or ProfitSharingConfig()
-        self._fill_weights = float(config.initial_weight)
-        super().__init__(actions, config, seed, observations=observations)
+    TABLES = {"weights": (np.float64, "initial_weight")}
 
     def _distribution(self, row: int) -> dict:
         # PSL-1: roulette over every action's weight (all zero: uniform).

@@ -82,12 +82,7 @@ class QLearning(Agent):
 
     Config = QLearningConfig
     name = "Q-learning"
-    TABLES = {"q": (np.float64, 0.0)}
-
-    def __init__(self, actions, config=None, seed=None, *, observations=None):
-        config = config or QLearningConfig()
-        self._fill_q = float(config.initial_q)
-        super().__init__(actions, config, seed, observations=observations)
+    TABLES = {"q": (np.float64, "initial_q")}
 
     def _distribution(self, row: int) -> dict:
         q = self.q[row].tolist()
