@@ -92,3 +92,12 @@ def test_random_agent_never_learns():
             ag.end_episode("reward" if t % 8 == 3 else "penalty")
     assert all(ag.policy(s) == {a: 1 / 3 for a in ACTS} for s in range(3))
     assert ag.memory()["entries"] == 0
+
+
+@pytest.mark.spec("PSL-1", "QL-1")
+def test_initial_values_come_from_the_config():
+    ps = xol.ProfitSharing(ACTS, xol.ProfitSharingConfig(initial_weight=2.0), seed=0)
+    ps.take("x", "a"); ps.end_episode("reward")
+    assert ps.weights[ps.rule("x", "a")] == 3.0 and ps.policy("x")["a"] == 3 / 7
+    q = xol.QLearning(ACTS, xol.QLearningConfig(initial_q=0.5, epsilon=0.0), seed=0, observations=2)
+    assert (q.q == 0.5).all()
