@@ -101,3 +101,18 @@ def test_the_camera_env_holds_what_it_does_not_see(monkeypatch):
     _, _, _, _, infos = env.step({"learner_0": 1, "learner_1": 0})
     assert infos["learner_0"]["missing"] == ("learner_0", "learner_1", "opponent", "ball")
     assert env.latest.poses == before and env.missing_counts["ball"] == 1
+
+
+@pytest.mark.spec("VIS-12")
+def test_pettingzoo_parallel_api():
+    from pettingzoo.test import parallel_api_test
+
+    parallel_api_test(make_camera_env(decision_period=200, noise="low", seed=0), num_cycles=20)
+
+
+@pytest.mark.spec("VIS-12")
+def test_render_returns_the_camera_frame():
+    env = make_camera_env(decision_period=200, noise="none", render_mode="rgb_array")
+    env.reset(seed=0)
+    assert env.render() is env.frame and env.render().shape == (480, 640, 3)
+    assert make_camera_env(decision_period=200, noise="none").render() is None
