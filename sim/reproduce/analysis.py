@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .experiment import Experiment, method_label
+from .experiment import Experiment, gamma_text, method_label
 from .jobs import OUTCOME_KINDS
 
 __all__ = ["RATES", "Rates", "collect", "summary_csv", "blocks_csv", "late", "early", "paired",
@@ -269,12 +269,12 @@ def evaluate_claims(rates: Rates, best_gamma: float = 0.8) -> list[Claim]:
         rows = []
         for g in rates.exp.gammas:
             c = paired(late(ip(g)["success"]), late(paps["success"]))
-            rows.append((f"Improved PARP γ={g:g} − PAPS, late success (pp)", c, better(c)))
+            rows.append((f"Improved PARP γ={gamma_text(g)} − PAPS, late success (pp)", c, better(c)))
         if best:
             v = better(paired(late(best["success"]), late(paps["success"])))
             claim("C2", rows, v)
         else:
-            claim("C2", rows, "not tested", f"γ = {best_gamma:g} is not in the sweep")
+            claim("C2", rows, "not tested", f"γ = {gamma_text(best_gamma)} is not in the sweep")
     else:
         claim("C2", [], "not tested", "needs PAPS and Improved PARP in the sweep")
     # C3
@@ -283,27 +283,27 @@ def evaluate_claims(rates: Rates, best_gamma: float = 0.8) -> list[Claim]:
         rows = []
         for g in others:
             c = paired(late(best["success"]), late(ip(g)["success"]))
-            rows.append((f"γ={best_gamma:g} − γ={g:g}, late success (pp)", c, better(c)))
+            rows.append((f"γ={gamma_text(best_gamma)} − γ={gamma_text(g)}, late success (pp)", c, better(c)))
         from .experiment import PAPER_GAMMAS
 
         missing = [g for g in PAPER_GAMMAS if g != best_gamma and g not in rates.exp.gammas]
-        note = ("not in this run, so not tested: γ = " + ", ".join(f"{g:g}" for g in missing)) if missing else ""
+        note = ("not in this run, so not tested: γ = " + ", ".join(map(gamma_text, missing))) if missing else ""
         claim("C3", rows, combine([r[2] for r in rows]), note)
     else:
-        claim("C3", [], "not tested", f"needs γ = {best_gamma:g} and at least one other γ")
+        claim("C3", [], "not tested", f"needs γ = {gamma_text(best_gamma)} and at least one other γ")
     # C4
     if best and ql:
         c = paired(early(best["success"]), early(ql["success"]))
-        claim("C4", [(f"Improved PARP γ={best_gamma:g} − Q-learning, early success (pp)", c, better(c))], better(c))
+        claim("C4", [(f"Improved PARP γ={gamma_text(best_gamma)} − Q-learning, early success (pp)", c, better(c))], better(c))
     else:
         claim("C4", [], "not tested", "needs Improved PARP γ = 0.8 and Q-learning")
     # C5, C6
     if best and rnd:
         c = paired(late(rnd["timeout"]), late(best["timeout"]))
-        claim("C5", [(f"random walk − Improved PARP γ={best_gamma:g}, late TimeOut rate (pp)", c, better(c))],
+        claim("C5", [(f"random walk − Improved PARP γ={gamma_text(best_gamma)}, late TimeOut rate (pp)", c, better(c))],
               better(c))
         c = paired(late(rnd["miss"]), late(best["miss"]))
-        claim("C6", [(f"random walk − Improved PARP γ={best_gamma:g}, late miss rate (pp)", c, no_gain(c))],
+        claim("C6", [(f"random walk − Improved PARP γ={gamma_text(best_gamma)}, late miss rate (pp)", c, no_gain(c))],
               no_gain(c))
     else:
         for cid in ("C5", "C6"):

@@ -241,10 +241,13 @@ def method_label(method: str, gamma: float | None) -> str:
     """Display name of a (method, gamma) pair."""
     names = {"improved_parp": "Improved PARP", "paps": "PAPS", "parp": "PARP",
              "q_learning": "Q-learning", "random": "random"}
-    if gamma is None:
-        return names[method]
+    return names[method] if gamma is None else f"{names[method]} γ={gamma_text(gamma)}"
+
+
+def gamma_text(gamma: float) -> str:
+    """A gamma as the paper writes it: ``0.8``, ``1.0``."""
     g = f"{gamma:g}"
-    return f"{names[method]} γ={g if '.' in g else g + '.0'}"
+    return g if "." in g else g + ".0"
 
 
 @dataclass(frozen=True)
@@ -372,7 +375,7 @@ def departures(exp: Experiment) -> list[str]:
     if missing:
         out.append("methods left out: " + ", ".join(missing))
     if GAMMA_METHODS & set(exp.methods) and exp.gammas != paper.gammas:
-        out.append(f"gammas {', '.join(f'{g:g}' for g in exp.gammas)} instead of 0.5, 0.6, ..., 1.0")
+        out.append(f"gammas {', '.join(map(gamma_text, exp.gammas))} instead of 0.5, 0.6, ..., 1.0")
     if len(exp.seeds) != PAPER_SEEDS:
         out.append(f"{len(exp.seeds)} seeds instead of {PAPER_SEEDS}")
     if exp.job.block != 100:
