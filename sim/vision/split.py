@@ -56,18 +56,21 @@ def vision_main(conn, spec: dict) -> None:
     (a level of ``NOISE_LEVELS``), ``wait`` (seconds per frame for an
     answer), ``deadline``.  Sends ``("port", port)``, waits for
     ``("go", (host, port))`` of the poses' destination, and sends its report
-    at the end.
+    at the end.  Trial ``k`` resets the simulator with seed
+    ``seed * 1000 + k``; the camera draws from ``default_rng([seed,
+    CAMERA_STREAM])``.  After the last trial it sends ``end`` three times.
     """
     from xol.sim.soccer import LEARNERS, SoccerPassEnv, make_config
 
     from .camera import Camera, camera_config
+    from .camera_loop import CAMERA_STREAM
     from .measure import Vision
 
     config = make_config(**spec.get("soccer", {}))
     env = SoccerPassEnv(config)
     camera = Camera(config, camera_config(spec.get("noise", "none")))
     vision = Vision(camera)
-    rng = np.random.default_rng([spec["seed"], 8])
+    rng = np.random.default_rng([spec["seed"], CAMERA_STREAM])
     sock = _socket()
     conn.send(("port", sock.getsockname()[1]))
     deadline = time.monotonic() + spec.get("deadline", 60.0)
