@@ -19,7 +19,8 @@ relay (optional)
 
 :func:`run_split` starts them, connects their ports and collects their
 reports; every wait has a timeout and a process still alive at the end is
-terminated, so a run never hangs.
+terminated, so a run never hangs.  ``python -m xol.sim.vision.split --loss 0.1``
+runs it once from the command line and prints the reports.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ from xol.errors import ProtocolError
 from .host import drain, host_main
 from .protocol import decode, encode, end_message, poses_message
 
-__all__ = ["run_split", "vision_main", "relay_main", "RelayPlan"]
+__all__ = ["run_split", "vision_main", "relay_main", "RelayPlan", "main"]
 
 _LOOPBACK = "127.0.0.1"
 
@@ -299,3 +300,34 @@ def run_split(trials: int = 2, *, method: str = "random", gamma: float | None = 
             if proc.is_alive():
                 proc.terminate()
                 proc.join(timeout=5.0)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m xol.sim.vision.split``: run the split once and print the three reports as JSON."""
+    import argparse
+    import json
+
+    parser = argparse.ArgumentParser(prog="python -m xol.sim.vision.split", description=main.__doc__)
+    parser.add_argument("--trials", type=int, default=2)
+    parser.add_argument("--method", default="improved_parp")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--decision-period", type=int, default=40)
+    parser.add_argument("--noise", default="low")
+    parser.add_argument("--loss", type=float, default=0.0, help="drop, swap, duplicate and garble this share")
+    args = parser.parse_args(argv)
+    relay = None
+    if args.loss > 0:
+        relay = {"seed": args.seed, "drop": args.loss, "swap": args.loss, "duplicate": args.loss,
+                 "garbage": args.loss}
+    reports = run_split(args.trials, method=args.method, seed=args.seed, noise=args.noise, relay=relay,
+                        soccer={"decision_period": args.decision_period})
+    if reports.get("relay"):
+        reports["relay"] = {k: len(v) for k, v in reports["relay"].items()}
+    print(json.dumps(reports, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.exit(main())
