@@ -8,6 +8,7 @@ so the speed-up) are what that machine gave at the time.
 
 from __future__ import annotations
 
+import os
 import tempfile
 import time
 
@@ -30,11 +31,16 @@ def sweep_seconds(workers: int, exp: Experiment = SWEEP) -> tuple[float, dict]:
 
 
 def main() -> None:
+    load = os.getloadavg()[0]
     w1, tp = sweep_seconds(1)
     print(f"sweep of {tp['jobs']} jobs, {tp['decisions']:,} decisions: "
           f"{tp['decisions_per_cpu_s']:,.0f} decisions/s per core ({tp['steps_per_cpu_s']:,.0f} physics steps/s)")
-    w2, _ = sweep_seconds(2)
+    w2, tp2 = sweep_seconds(2)
     print(f"wall time: 1 worker {w1:.1f} s, 2 workers {w2:.1f} s: speed-up {w1 / w2:.2f}x")
+    # How much of a core each worker got: near 1 on an idle machine; far below it, the
+    # speed-up measures the machine's other work, not the executor.
+    print(f"CPU share per worker: {tp['cpu_s'] / w1:.2f} (1 worker), {tp2['cpu_s'] / (2 * w2):.2f} (2 workers); "
+          f"load average before {load:.1f}, after {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
 
 
 if __name__ == "__main__":
