@@ -42,7 +42,6 @@ def test_orientation_sign(camera, vision, config):
     """A robot facing +y (up in the field) has its outside marker up in the image (smaller v); θ is +90°."""
     poses = Poses((0.0, 0.0, math.pi / 2), (0.8, 0.5, 0.0), (-0.8, -0.5, math.pi), (0.5, -0.7))
     frame = camera.render(poses)
-    blobs = {b.colour: b for b in find_blobs(frame, 10) if b.colour in ("yellow", "light_green")}
     near = [b for b in find_blobs(frame, 10) if math.dist(camera.to_field(b.u, b.v), (0.0, 0.0)) < config.robot_radius]
     centre = next(b for b in near if b.colour == "yellow")
     outside = next(b for b in near if b.colour == "light_green")
@@ -51,8 +50,8 @@ def test_orientation_sign(camera, vision, config):
     assert math.degrees(math.atan2(outside.v - centre.v, outside.u - centre.u)) == pytest.approx(-90, abs=2)
     seen = vision.measure(frame)
     assert math.degrees(seen.learner_0[2]) == pytest.approx(90, abs=2)
-    assert math.degrees(seen.opponent[2]) == pytest.approx(180, abs=2) or math.degrees(seen.opponent[2]) == pytest.approx(-180, abs=2)
-    assert blobs
+    assert math.degrees(seen.learner_1[2]) == pytest.approx(0, abs=2)
+    assert angle_error_deg(seen.opponent[2], math.pi) < 2
 
 
 @pytest.mark.spec("VIS-8")
