@@ -56,7 +56,7 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
     ]
     deps = departures(exp)
     lines += [f"- {d}" for d in deps] if deps else ["None."]
-    if exp.name != "full":
+    if exp != PRESETS["full"]:
         lines += ["", f"`--full` uses the paper's settings ({len(PRESETS['full'].seeds)} seeds, every γ from 0.5 to "
                       "1.0, a decision every 3 ms)."]
     lines += ["", "## The paper's claims", "",
