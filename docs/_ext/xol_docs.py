@@ -603,17 +603,18 @@ def resolve_python_name(app, env, node, contnode):
     return None
 
 
-def mark_clauses(app, doctree):
-    """``doctree-read``: give each spec clause's paragraph the class ``xol-clause``.
+def mark_clauses(app, doctree, docname=None):
+    """``doctree-resolved``: give each spec clause's paragraph the class ``xol-clause``.
 
     A clause is a paragraph carrying the anchor of its target (``det-1``)
     that opens with its bold id (``**DET-1**``); the class lets the theme's
     CSS (``_static/xol.css``) set clauses apart from the prose around them.
     """
     for para in doctree.findall(nodes.paragraph):
-        if not para["ids"] or not para.children or not isinstance(para.children[0], nodes.strong):
+        if not para["ids"]:
             continue
-        if para.children[0].astext().lower() in para["ids"]:
+        first = next((c for c in para.children if not (isinstance(c, nodes.Text) and not c.strip())), None)
+        if isinstance(first, nodes.strong) and first.astext().lower() in para["ids"]:
             para["classes"].append("xol-clause")
 
 
@@ -621,7 +622,7 @@ def setup(app):
     write_spec_pages()
     app.connect("autodoc-process-docstring", tidy_docstring)
     app.connect("autodoc-skip-member", skip_reexports)
-    app.connect("doctree-read", mark_clauses)
+    app.connect("doctree-resolved", mark_clauses)
     app.connect("missing-reference", resolve_python_name)
     app.add_directive("xol-cli-help", CliHelp)
     app.add_directive("xol-if-module", IfModule)

@@ -57,7 +57,7 @@ def test_every_clause_has_an_anchor(site):
 def test_clause_anchor_is_the_clause(site):
     """The anchor sits on the clause's own paragraph, which opens with its bold id."""
     html = (site / "reference" / "spec" / "core.html").read_text(encoding="utf-8")
-    assert re.search(r'<p id="det-1"><strong>DET-1</strong> \(MUST\)', html)
+    assert re.search(r'<p class="xol-clause" id="det-1"><strong>DET-1</strong> \(MUST\)', html)
 
 
 def test_the_four_sections_are_in_the_site(site):
