@@ -76,8 +76,8 @@ def make_rng(seed: Any) -> np.random.Generator:
     """The agent's own generator: ``seed`` itself if a Generator, else ``default_rng(seed)`` (AG-7)."""
     if isinstance(seed, np.random.Generator):
         return seed
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, numbers.Integral)):
-        raise ConfigError("AG-7", "seed must be None, a whole number or a numpy.random.Generator", seed)
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
+        raise ConfigError("AG-7", "seed must be None, a whole number >= 0 or a numpy.random.Generator", seed)
     return np.random.default_rng(seed)
 
 
@@ -161,6 +161,8 @@ class StateIndex:
                 hash(s)
             except TypeError:
                 raise ConfigError("RULE-2", "an observation must be hashable", s) from None
+            if s != s:
+                raise ConfigError("RULE-2", "an observation must be equal to itself (not a NaN)", s)
             if s in self._rows:
                 raise ConfigError("AG-8", "the observation space has a duplicate", s)
             self._rows[s] = len(self._obs)
@@ -195,6 +197,8 @@ class StateIndex:
             return r
         if self.declared:
             raise ObservationError("AG-8", "observation outside the declared space", s)
+        if s != s:  # a NaN would be a new state at every step (RULE-2)
+            raise ObservationError("RULE-2", "an observation must be equal to itself (not a NaN)", s)
         if not create:
             return None
         self._rows[s] = r = len(self._obs)
@@ -299,6 +303,9 @@ class Agent:
                 raise SpecError("SEL-1", "the action set must not be empty", actions)
             actions = range(int(actions))
         self.actions: tuple = check_actions(actions)
+        for a in self.actions:
+            if a != a:  # RULE-2: a value not equal to itself, such as a NaN, is no action
+                raise SpecError("RULE-2", "an action must be equal to itself (not a NaN)", a)
         self.n_actions = len(self.actions)
         self._action_index = {a: i for i, a in enumerate(self.actions)}
         if config is None:
@@ -422,7 +429,10 @@ class Agent:
         row = self.index.row(observation, create=False)
         if row is None:
             raise ObservationError("AG-8", "the agent has not seen this observation", observation)
-        return row, self._action_index[action]
+        try:
+            return row, self._action_index[action]
+        except (KeyError, TypeError):
+            raise ObservationError("AG-4", "the action is not in the action set", action) from None
 
     # --- helpers -----------------------------------------------------------
 

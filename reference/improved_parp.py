@@ -33,7 +33,7 @@ from .agent import (
     classify_reward_episode,
     rules_where,
 )
-from .errors import ConfigError
+from .errors import ConfigError, SpecError
 from .penalty_level import NP_COUNTING, check_gamma, is_penalty_rule, np_increments, penalty_level
 from .prj_episode import prj_episode
 from .selection import penalty_avoiding_policy
@@ -66,7 +66,10 @@ class ImprovedPARPConfig(CreditConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        check_gamma(self.gamma)
+        try:
+            check_gamma(self.gamma)
+        except SpecError as e:  # AG-9: a configuration rejects its values with a ConfigError
+            raise ConfigError("PL-4", "gamma must be a real number in [0, 1]", self.gamma) from e
         if self.selection not in ("ps", "rpm"):
             raise ConfigError("IPARP-4", "selection must be 'ps' or 'rpm'", self.selection)
         if self.counting not in NP_COUNTING:

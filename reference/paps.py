@@ -90,7 +90,7 @@ class PAPS(Agent):
             classify_reward_episode(self.cls, trace)
             return
         rows = self._states_rows()
-        judged = prj_episode(  # PAPS-2: marks are permanent penalty status
+        judged = prj_episode(  # PAPS-1: marks are permanent penalty status
             trace,
             known_rules=rules_where(rows, self.known[rows]),
             penalty_rules=rules_where(rows, self.marked[rows]),

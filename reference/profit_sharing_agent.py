@@ -10,6 +10,7 @@ and §2.2 (PS, Miyazaki et al. 1994); spec ``spec/learners.md`` section
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Hashable
 from dataclasses import dataclass
 
@@ -39,7 +40,8 @@ class ProfitSharingConfig(CreditConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not (isinstance(self.initial_weight, (int, float)) and 0.0 <= float(self.initial_weight) < float("inf")):
+        w = self.initial_weight
+        if isinstance(w, bool) or not isinstance(w, numbers.Real) or not 0.0 <= float(w) < float("inf"):
             raise ConfigError("PSL-1", "initial_weight must be finite and non-negative", self.initial_weight)
 
 

@@ -12,6 +12,7 @@ and §5.4; spec ``spec/learners.md`` section *Q-learning* (QL-*).
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Hashable
 from dataclasses import dataclass
 
@@ -24,7 +25,7 @@ __all__ = ["QLearning", "QLearningConfig"]
 
 
 def _finite(value, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
         raise ConfigError("AG-9", f"{name} must be a finite real number", value)
     return float(value)
 
