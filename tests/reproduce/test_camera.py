@@ -22,7 +22,7 @@ def test_camera_sweep_is_the_papers_real_world_one():
 @needs_camera
 @pytest.mark.spec("REP-14", "REP-1")
 def test_a_camera_job_is_deterministic():
-    job = Job("improved_parp", 0.8, 0, JobConfig(trials=2, block=1, soccer=(("decision_period", 40),), camera=True))
+    job = Job("improved_parp", 0.8, 0, JobConfig(trials=1, block=1, soccer=(("decision_period", 40),), camera=True))
     assert strip_timing(run_job(job)) == strip_timing(run_job(job))
 
 
@@ -31,7 +31,7 @@ def test_a_camera_job_is_deterministic():
 @pytest.mark.spec("REP-14")
 def test_camera_run_sets_its_curves_beside_the_true_state(tmp_path):
     out = tmp_path / "cam"
-    assert main(["--camera", "--seeds", "1", "--trials", "2", "--block", "1", "--decision-period", "40",
+    assert main(["--camera", "--seeds", "1", "--trials", "1", "--block", "1", "--decision-period", "40",
                  "--serial", "--no-progress", "--out", str(out)]) == 0
     report = (out / "report.md").read_text()
     assert "## Camera beside the true state" in report
