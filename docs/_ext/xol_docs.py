@@ -83,8 +83,7 @@ def cli_help(command: str, *sub: str) -> str | None:
     if main is None:
         return None
     if "argparse" not in inspect.getsource(module):
-        doc = inspect.getdoc(main) or summary
-        return f"usage: xol {command}\n\n{doc}"
+        return ""  # no parser to ask: the page describes the command in words
     out = io.StringIO()
     old = os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = "88"  # argparse wraps to the terminal width
@@ -120,6 +119,8 @@ class CliHelp(Directive):
         if text is None:
             shown = " ".join(["xol", command, *sub])
             return [_note(f"`{shown}` is not available in this build: the module that provides it has not landed yet.")]
+        if not text:
+            return []
         block = nodes.literal_block(text, text)
         block["language"] = "text"
         return [block]
