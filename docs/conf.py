@@ -61,7 +61,7 @@ extensions = [
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
 # results/<preset>/report.md is included by results/<preset>.md, not a page of its own.
-exclude_patterns = ["_build", "_intersphinx", "_ext", "Thumbs.db", ".DS_Store", "**/README.md", "results/*/*.md"]
+exclude_patterns = ["_build", "_intersphinx", "_ext", "Thumbs.db", ".DS_Store", "README.md", "**/README.md", "results/*/*.md"]
 nitpicky = True
 # Results pages that include files produced by `xol reproduce` may be absent
 # on a fresh clone; they are handled by xol_docs, never by hiding warnings.
