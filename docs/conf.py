@@ -60,11 +60,8 @@ extensions = [
 
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
-# results/<preset>/report.md is included by results/<preset>.md, not a page of its own.
-exclude_patterns = ["_build", "_intersphinx", "_ext", "Thumbs.db", ".DS_Store", "README.md", "**/README.md", "results/*/*.md"]
+exclude_patterns = ["_build", "_intersphinx", "_ext", "Thumbs.db", ".DS_Store", "README.md", "**/README.md"]
 nitpicky = True
-# Results pages that include files produced by `xol reproduce` may be absent
-# on a fresh clone; they are handled by xol_docs, never by hiding warnings.
 suppress_warnings = [
     # spec/conformance.md shows a learner vector abridged with "..." in a json
     # fence; Pygments cannot lex it and falls back to plain text, which is
