@@ -49,11 +49,17 @@ def spec_files() -> list[Path]:
 def write_spec_pages(app=None) -> None:
     """Write ``reference/spec/<name>.md`` for every spec file that has no page yet."""
     SPEC_PAGES.mkdir(parents=True, exist_ok=True)
+    names = set()
     for path in spec_files():
+        names.add(path.name)
         page = SPEC_PAGES / path.name
         text = STUB.format(name=path.name)
         if not page.exists():
             page.write_text(text, encoding="utf-8")
+    # A generated page whose spec file is gone would include a missing file.
+    for page in SPEC_PAGES.glob("*.md"):
+        if page.name not in names and page.read_text(encoding="utf-8") == STUB.format(name=page.name):
+            page.unlink()
 
 
 def _importable(name: str) -> bool:
