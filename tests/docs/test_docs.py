@@ -68,3 +68,23 @@ def test_the_four_sections_are_in_the_site(site):
 def test_search_index_is_written(site):
     text = (site / "searchindex.js").read_text(encoding="utf-8")
     assert "detour" in text.lower()
+
+
+#: The verdicts that docs/reproduction/quick.md describes in its prose.
+QUICK_VERDICTS = {"C1": "not supported", "C2": "inconclusive", "C3": "inconclusive",
+                  "C4": "inconclusive", "C5": "inconclusive", "C6": "not supported"}
+
+
+def test_reproduction_page_describes_the_committed_example():
+    """The prose of the results page matches the example's report it includes.
+
+    The page summarises the verdicts and quotes the configuration digest of
+    sim/reproduce/example/report.md; when the example is regenerated, this
+    fails until the page is updated.
+    """
+    report = (ROOT / "sim" / "reproduce" / "example" / "report.md").read_text(encoding="utf-8")
+    page = (DOCS / "reproduction" / "quick.md").read_text(encoding="utf-8")
+    digest = re.search(r"digest: `([0-9a-f]+)`", report).group(1)
+    assert f"`{digest}`" in page, "update the digest quoted in docs/reproduction/quick.md"
+    verdicts = dict(re.findall(r"^\| (C\d)\. .*\| \*\*([a-z ]+)\*\* \|$", report, flags=re.M))
+    assert verdicts == QUICK_VERDICTS, "update the summary in docs/reproduction/quick.md"
