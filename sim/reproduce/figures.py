@@ -102,6 +102,11 @@ def write_figures(rates: Rates, folder: Path | str) -> list[Path]:
             colour = cmap(i / max(1, len(arms) - 1)) if which == "iparp" else cmap(i % 10)
             ax.plot(xs, ys, marker="o", ms=3, color=colour, label=method_label(*arm))
             ax.fill_between(x, mean - se, mean + se, color=colour, alpha=0.2, linewidth=0)
+            if which == "fig16" and arm[0] == "improved_parp" and len(a) <= 10:
+                # Fig. 16 shows Improved PARP's seeds one by one (SEED_1 ... SEED_4).
+                for k, row in enumerate(a):
+                    ax.plot(x, row, color=colour, lw=0.9, alpha=0.7, ls=":",
+                            label=f"{method_label(*arm)}, single seeds" if k == 0 else None)
         ax.set_xlabel("trials")
         ax.set_ylabel(f"{rate.replace('_', ' ')} rate (%)")
         ax.set_ylim(-2, 102)
