@@ -87,6 +87,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of ``xol reproduce`` (REP-7)."""
     args = build_parser().parse_args(argv)
     try:
+        if args.workers is not None and args.workers < 1:
+            raise ConfigError("REP-13", "--workers must be at least 1", args.workers)
         if args.camera and camera_hook() is None:
             print("xol reproduce --camera: not available: the camera pipeline (xol.sim.vision, its "
                   "make_camera_env) is not installed in this version", file=sys.stderr)

@@ -99,3 +99,9 @@ def test_unknown_executor(tmp_path):
     with pytest.raises(ConfigError) as e:
         run_experiment(exp, tmp_path, executor="slurm", progress=False)
     assert e.value.clause == "REP-13"
+
+
+@pytest.mark.spec("REP-13")
+def test_cli_rejects_zero_workers(tmp_path, capsys):
+    assert cli.main(["--preset", "test", "--workers", "0", "--out", str(tmp_path), "--no-progress"]) == 2
+    assert "[REP-13]" in capsys.readouterr().err
