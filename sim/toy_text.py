@@ -21,12 +21,24 @@ all                                                truncation ("timeout"), only 
 ===================  ============================  =============================
 
 The -1 per step of CliffWalking and Taxi is neither.  By default a
-truncated episode is discarded (:meth:`~xol.Agent.reset_episode`): with
-timeouts as penalties, a penalty-avoiding learner that has found no reward
-yet learns that bumping into a wall, which never leads to a hole, is the
-safest thing to do, and never reaches the goal.  A penalty that does
-not end the environment's episode still ends the agent's (EPI-3): its next
-action starts a new one.
+truncated episode is discarded (:meth:`~xol.Agent.reset_episode`), as WLD-10
+requires.  A penalty that does not end the environment's episode still ends
+the agent's (EPI-3): its next action starts a new one.
+
+Neither timeout mapping keeps Improved PARP (or PARP) off the walls of
+non-slippery FrozenLake before its first reward, and this follows from the
+spec, not from the adapter: a state first visited knows only the rule tried
+there, so when that rule falls into a hole the state is a penalty state
+(PEN-2 over known rules, PRJE-3) and PRJ[episode] judges the chain back to
+the start; a wall rule at ``s`` leads only back to ``s`` and is never judged
+by a hole (least fixpoint), so its PL stays 0 while the exits' is 1, and the
+least-PL choice (SEL-5) takes the wall for good.  With
+``timeout_penalty=True`` the wall rules' PL rises toward 1 but stays below
+it once they have one unjudged selection, while the exits, never selected
+again, stay at exactly 1.  PAPS, in contrast, is freed by timeout penalties:
+once every rule at the start is marked it takes the least PS[-], and a
+timeout gives its last wall rule the whole penalty.  The tests
+``test_frozen_lake_*`` in ``tests/worlds/test_toy_text.py`` show both.
 """
 
 from __future__ import annotations

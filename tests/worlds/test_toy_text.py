@@ -55,3 +55,73 @@ def test_learners_solve_deterministic_frozen_lake():
     results = [run_episode(env, "FrozenLake-v1", ag, seed=i) for i in range(200)]
     assert sum(r["success"] for r in results[-50:]) >= 45
     env.close()
+
+
+# --- The wall trap of non-slippery FrozenLake: a consequence of the spec -----------
+#
+# 4x4 map SFFF/FHFH/FFFH/HFFG, actions 0 left, 1 down, 2 right, 3 up.  From the
+# start 0, left and up bump into the wall (0 -> 0); right leads to 1, down to 4;
+# 1.down and 4.right fall into the hole 5.
+LEFT, DOWN, RIGHT, UP = range(4)
+
+
+def _two_holes(agent):
+    """0.left, 0.right, 1.down -> hole; then 0.down, 4.right -> hole."""
+    for s, a in [(0, LEFT), (0, RIGHT), (1, DOWN)]:
+        agent.take(s, a)
+    agent.end_episode("penalty", kind="hole")
+    for s, a in [(0, DOWN), (4, RIGHT)]:
+        agent.take(s, a)
+    agent.end_episode("penalty", kind="hole")
+
+
+def _bump(agent, steps=100):
+    for _ in range(steps):
+        assert agent.act(0) in (LEFT, UP)
+
+
+@pytest.mark.spec("PRJE-3", "PEN-2", "SEL-5", "PL-1", "PL-6", "WLD-10")
+def test_frozen_lake_wall_trap_is_the_spec_under_either_timeout_mapping():
+    # 1 and 4 each know one rule, which fell into the hole, so each is a penalty
+    # state (PEN-2 over known rules, PRJE-3) and both ways out of 0 are judged:
+    # PL(0.right) = PL(0.down) = 1/1.  0.left leads back to 0 only, and 0 is no
+    # penalty state while 0.left itself is not a penalty rule (least fixpoint),
+    # so it is never judged by a hole; 0.up was never selected (PL 0, PL-1).
+    ag = xol.ImprovedPARP(4, seed=0, observations=16)
+    _two_holes(ag)
+    levels = lambda: [ag.penalty_level(0, a) for a in range(4)]  # noqa: E731
+    assert levels() == [0.0, 1.0, 1.0, 0.0]
+    assert ag.policy(0) == {LEFT: 0.5, DOWN: 0.0, RIGHT: 0.0, UP: 0.5}  # SEL-5: least PL, compared exactly
+    # Default mapping: the timeout is discarded, nothing is learned, the exits'
+    # PL stays 1 because they are never selected again: the wall for good.
+    _bump(ag)
+    ag.reset_episode()
+    assert levels()[1:3] == [1.0, 1.0] and ag.policy(0) == {LEFT: 0.5, DOWN: 0.0, RIGHT: 0.0, UP: 0.5}
+    # timeout_penalty=True: each timeout judges the wall rule it ended on (and,
+    # once every rule at 0 is a penalty rule, every wall rule of the episode),
+    # with Np growing by its selections there (PL-6).  But 0.left was also
+    # selected in the first, unjudged, episode, and 0.up in the discarded one,
+    # so their PL = Np / N stays below 1, while the exits sit at exactly 1: the
+    # least level is still a wall, however many timeouts follow.
+    for _ in range(6):
+        _bump(ag)
+        ag.end_episode("penalty", kind="timeout")
+        lv = levels()
+        assert lv[1:3] == [1.0, 1.0] and max(lv[LEFT], lv[UP]) < 1.0
+        assert ag.policy(0)[DOWN] == ag.policy(0)[RIGHT] == 0.0
+
+
+@pytest.mark.spec("WLD-10", "PAPS-4")
+def test_frozen_lake_timeouts_as_penalties_free_paps_from_the_wall():
+    # PAPS marks for good and, once every rule at 0 is marked, takes the least
+    # PS[-]: a timeout gives its last wall rule the whole penalty (credit 1),
+    # while the exits got only ratio**k from holes k steps later.
+    ag = xol.PAPS(4, seed=0, observations=16)
+    _two_holes(ag)
+    assert ag.policy(0) == {LEFT: 0.5, DOWN: 0.0, RIGHT: 0.0, UP: 0.5}
+    for _ in range(4):
+        if ag.policy(0)[LEFT] + ag.policy(0)[UP] < 1.0:
+            break
+        _bump(ag, 20)
+        ag.end_episode("penalty", kind="timeout")
+    assert ag.policy(0)[DOWN] + ag.policy(0)[RIGHT] == 1.0
