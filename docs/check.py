@@ -6,8 +6,9 @@ Run after ``make docs`` (the Makefile does both): ``python -m docs.check``.
    thread (a ``file://`` URL would block the search page's script requests).
 2. **The pages render.**  Every page of the site is loaded in Chromium and
    its DOM, after the page's scripts ran, is checked: it has furo's main
-   article, a first heading equal to the page's title, and no Python
-   traceback or unrendered MyST directive text.
+   article, a first heading equal to the page's title, no Python traceback
+   or unrendered MyST directive text outside code blocks, and every image,
+   script and stylesheet it loads from the site exists.
 3. **The search works.**  ``search.html?q=<word>`` is loaded for a few
    words; Sphinx's search is JavaScript that fetches ``searchindex.js``, so
    the DOM is dumped after a virtual-time budget and must list results
@@ -157,6 +158,24 @@ def check_page(dom: str) -> list[str]:
     return problems
 
 
+_ASSET = re.compile(r'<(?:img|script|link)\b[^>]*?\b(?:src|href)="([^"#?]+)[^"]*"')
+
+
+def missing_assets(site: Path, rel: str, dom: str) -> list[str]:
+    """Images, scripts and stylesheets the page loads from the site that are not there."""
+    page_dir = (site / rel).parent
+    out = []
+    for ref in _ASSET.findall(dom):
+        if "://" in ref or ref.startswith(("data:", "mailto:")) or not ref.endswith(
+            (".png", ".jpg", ".gif", ".svg", ".css", ".js")
+        ):
+            continue
+        target = (page_dir / ref).resolve()
+        if not target.is_file():
+            out.append(f"missing {ref}")
+    return out
+
+
 _RESULT = re.compile(r'<li class="kind-[a-z]+"><a href="([^"]+)"')
 
 
@@ -207,9 +226,10 @@ def main(argv: list[str] | None = None) -> int:
 
             def render(rel: str) -> list[str]:
                 try:
-                    return check_page(browser.dom(base + rel, budget_ms=1500))
+                    dom = browser.dom(base + rel, budget_ms=1500)
                 except (RuntimeError, subprocess.TimeoutExpired) as exc:
                     return [str(exc)]
+                return check_page(dom) + missing_assets(args.site, rel, dom)
 
             # A few browsers at a time: each page is its own process.
             with ThreadPoolExecutor(max_workers=args.jobs) as pool:

@@ -40,3 +40,11 @@ def test_missing_chromium_is_reported_with_the_apt_command(monkeypatch, capsys):
     monkeypatch.setattr(check, "find_chromium", lambda: None)
     assert check.main([]) == 2
     assert "apt-get install -y chromium" in capsys.readouterr().err
+
+
+def test_missing_assets_are_found(tmp_path):
+    (tmp_path / "_static").mkdir()
+    (tmp_path / "_static" / "a.png").write_bytes(b"")
+    (tmp_path / "tutorials").mkdir()
+    dom = '<img src="../_static/a.png"><img src="../_static/b.gif"><script src="https://x/y.js"></script>'
+    assert check.missing_assets(tmp_path, "tutorials/page.html", dom) == ["missing ../_static/b.gif"]
