@@ -35,3 +35,26 @@ def run(agent, history):
     for _ in feed(agent, history):
         pass
     return agent
+
+
+def state_of(agent):
+    """Everything an agent has learned or holds, by value: its tables, episode and generator state.
+
+    ``memory()`` reports only sizes, so two agents with tables of equal shape
+    but different contents compare equal under it; this compares contents.
+    """
+    import numpy as np
+
+    def plain(v):
+        if isinstance(v, np.ndarray):
+            return ("array", v.dtype.str, v.shape, v.tobytes())
+        if isinstance(v, dict):
+            return ("dict", sorted(((repr(k), plain(x)) for k, x in v.items())))
+        if isinstance(v, (set, frozenset)):
+            return ("set", sorted(repr(x) for x in v))
+        if isinstance(v, (list, tuple)):
+            return ("seq", [plain(x) for x in v])
+        return v
+
+    return (plain(dict(agent._tables())), agent.episode, plain(agent.index.tables()),
+            repr(agent.rng.bit_generator.state))

@@ -8,7 +8,7 @@ import pytest
 
 import xol
 from xol.agent import Outcome
-from tests.learners.strategies_learners import LEARNERS
+from tests.learners.strategies_learners import LEARNERS, state_of
 
 pytestmark = pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 ACTS = ["a", "b", "c"]
@@ -30,12 +30,14 @@ def drive(agent, steps=60, seed=7):
 def test_policy_is_a_full_distribution_and_pure(cls):
     ag = cls(ACTS, seed=0)
     drive(ag)
+    ag.take(0, "b")  # an episode under way
     for s in range(6):  # 5 is never seen
-        before = ag.memory()
+        before, size = state_of(ag), ag.memory()
         p = ag.policy(s)
         assert list(p) == ACTS
         assert all(v >= 0 for v in p.values()) and math.isclose(sum(p.values()), 1.0)
-        assert ag.memory() == before and ag.policy(s) == p
+        p["a"] = -1.0  # the caller's copy: changing it changes nothing in the agent
+        assert state_of(ag) == before and ag.memory() == size and ag.policy(s)["a"] >= 0
 
 
 @pytest.mark.spec("AG-3", "SEL-7")
@@ -53,7 +55,7 @@ def test_act_samples_policy_with_the_agents_generator_then_takes(cls):
         if t % 5 == 4:
             a1.end_episode("penalty" if t % 10 == 4 else "reward")
             a2.end_episode("penalty" if t % 10 == 4 else "reward")
-    assert a1.memory() == a2.memory()
+    assert a1.memory() == a2.memory() and state_of(a1)[:3] == state_of(a2)[:3]
     a3, a4 = cls(ACTS, seed=9), cls(ACTS, seed=9)
     for t in range(40):
         assert a3.act(t % 3) == a4.act_spec(t % 3)

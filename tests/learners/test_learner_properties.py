@@ -11,7 +11,7 @@ import xol
 from xol import spec_forms
 from xol.agent import IRRATIONAL, RATIONAL
 from tests import strategies as S
-from tests.learners.strategies_learners import LEARNERS, feed, gammas, history, run, wide_history
+from tests.learners.strategies_learners import LEARNERS, feed, gammas, history, run, state_of, wide_history
 
 
 def _obs_rules(agent, mask):
@@ -126,6 +126,7 @@ def test_act_is_sample_of_policy_then_take(hist, seed):
         for s in S.STATES:
             assert fast.act(s) == spec.act_spec(s)
         assert fast.episode == spec.episode and fast.memory() == spec.memory()
+        assert state_of(fast) == state_of(spec)  # contents, and the generators at the same point
 
 
 @pytest.mark.spec("IPARP-5", "PAPS-5")
