@@ -24,12 +24,16 @@ autodoc_inherit_docstrings = False``): the
   ``Mapping[Rule, Collection[Hashable]]`` would add dozens of references to
   typing internals and make the pages harder to read.
 * **Intersphinx offline.**  The build machine has no general internet, so
-  the inventories (``objects.inv``) of Python, numpy, networkx and gymnasium
+  the inventories (``objects.inv``) of numpy, networkx and gymnasium (and of
+  Python, PettingZoo, pymunk and SciPy, which the docstrings also name)
   cannot be downloaded.  ``docs/_intersphinx/*.inv`` are small hand-curated
-  inventories (written by ``docs/_intersphinx/make_inventories.py``) that
-  list the objects these docs refer to, each at its real URL; the mapping
-  below pairs the real base URL with the local file.  The build is offline
-  and deterministic, and the links go to the real sites.
+  inventories (written by ``docs/_intersphinx/make_inventories.py``; a test
+  checks the committed files are what it writes) that list the objects
+  these docs refer to, each at its page and anchor on the real site; the
+  mapping below pairs the real base URL with the local file.  The build is
+  offline and deterministic, the links go to the real sites, and a
+  reference to an object not listed fails the build (nitpicky), which is
+  the signal to add it.
 """
 
 from __future__ import annotations

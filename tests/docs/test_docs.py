@@ -88,3 +88,15 @@ def test_reproduction_page_describes_the_committed_example():
     assert f"`{digest}`" in page, "update the digest quoted in docs/reproduction/quick.md"
     verdicts = dict(re.findall(r"^\| (C\d)\. .*\| \*\*([a-z ]+)\*\* \|$", report, flags=re.M))
     assert verdicts == QUICK_VERDICTS, "update the summary in docs/reproduction/quick.md"
+
+
+def test_intersphinx_inventories_are_current():
+    """docs/_intersphinx/*.inv are exactly what make_inventories.py writes from its table."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_inventories", DOCS / "_intersphinx" / "make_inventories.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    for key, (project, version, entries) in module.ENTRIES.items():
+        committed = (DOCS / "_intersphinx" / f"{key}.inv").read_bytes()
+        assert committed == module.render(project, version, entries), f"run docs/_intersphinx/make_inventories.py ({key})"
