@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -121,13 +122,20 @@ def blocks_csv(rates: Rates) -> str:
 def late(a: np.ndarray) -> np.ndarray:
     """Per seed, the mean of the last ``K = max(1, ceil(B / 4))`` blocks (REP-15)."""
     k = max(1, math.ceil(a.shape[1] / 4))
-    return np.nanmean(a[:, -k:], axis=1) if np.any(~np.isnan(a[:, -k:])) else np.full(a.shape[0], np.nan)
+    return _row_means(a[:, -k:])
 
 
 def early(a: np.ndarray) -> np.ndarray:
     """Per seed, the mean of the first ``max(1, ceil(B / 2))`` blocks: the area under the early curve (REP-15)."""
     k = max(1, math.ceil(a.shape[1] / 2))
-    return np.nanmean(a[:, :k], axis=1) if np.any(~np.isnan(a[:, :k])) else np.full(a.shape[0], np.nan)
+    return _row_means(a[:, :k])
+
+
+def _row_means(a: np.ndarray) -> np.ndarray:
+    """Each row's mean over its known blocks; NaN for a row with none (a seed not finished)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # "mean of empty slice" for such a row
+        return np.nanmean(a, axis=1)
 
 
 @dataclass(frozen=True)
