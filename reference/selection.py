@@ -20,6 +20,7 @@ from collections.abc import Collection, Hashable, Mapping, Sequence
 import numpy as np
 
 from .errors import SpecError
+from .rules import check_hashable
 
 __all__ = [
     "roulette",
@@ -45,10 +46,7 @@ def check_actions(actions: Sequence[Hashable]) -> tuple:
     if not acts:
         raise SpecError("SEL-1", "the action set must not be empty", list(acts))
     for a in acts:
-        try:
-            hash(a)
-        except TypeError:
-            raise SpecError("RULE-2", "an action must be hashable", a) from None
+        check_hashable(a, "RULE-2", "an action")
     if len(set(acts)) != len(acts):
         raise SpecError("SEL-1", "the action set must not contain duplicates", list(acts))
     return acts

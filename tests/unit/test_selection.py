@@ -124,3 +124,9 @@ def test_roulette_and_least_need_mappings():
         xol.least([("a", 1.0)])
     with pytest.raises(xol.SpecError, match=r"\[SEL-5\]"):
         xol.least({"a": float("nan"), "b": 0.5})
+
+
+@pytest.mark.spec("RULE-2", "ERR-1")
+def test_nan_action_is_refused():
+    with pytest.raises(xol.SpecError, match=r"\[RULE-2\].*NaN"):
+        xol.penalty_avoiding_policy(["a", float("nan")], set(), set(), {}, {})
