@@ -273,6 +273,50 @@ class PackageAPI(Directive):
         return container.children
 
 
+class ModuleTable(Directive):
+    """``{xol-module-table} PACKAGE ...``: each module of the packages, linked, with its one-line summary."""
+
+    required_arguments = 1
+    optional_arguments = 100
+
+    def run(self):
+        import pkgutil
+
+        rows = []
+        for name in self.arguments:
+            try:
+                package = importlib.import_module(name)
+            except Exception:
+                continue
+            found = [name]
+            path = getattr(package, "__path__", None)
+            if path is not None:
+                found += sorted(i.name for i in pkgutil.iter_modules(path, prefix=name + "."))
+            for module in found:
+                try:
+                    doc = inspect.getdoc(importlib.import_module(module)) or ""
+                except Exception:
+                    continue
+                summary = doc.strip().splitlines()[0] if doc.strip() else ""
+                summary = re.sub(r":[a-z]+:`~?([^`]*)`", r"\1", summary)  # roles, as plain text
+                rows.append((module, re.sub(r"``([^`]*)``", r"\1", summary)))
+        table = nodes.table()
+        group = nodes.tgroup(cols=2)
+        table += group
+        group += nodes.colspec(colwidth=30)
+        group += nodes.colspec(colwidth=70)
+        body = nodes.tbody()
+        group += body
+        for module, summary in rows:
+            ref = addnodes.pending_xref("", nodes.literal("", module), refdomain="py", reftype="mod",
+                                        reftarget=module, refexplicit=True, refwarn=True)
+            row = nodes.row()
+            row += nodes.entry("", nodes.paragraph("", "", ref))
+            row += nodes.entry("", nodes.paragraph(text=summary))
+            body += row
+        return [table]
+
+
 VECTOR_DIR = ROOT / "conformance" / "vectors"
 
 
@@ -637,5 +681,6 @@ def setup(app):
     app.add_directive("xol-interpretations", Interpretations)
     app.add_directive("xol-vector-example", VectorExample)
     app.add_directive("xol-package-api", PackageAPI)
+    app.add_directive("xol-module-table", ModuleTable)
     app.add_directive("xol-vector-families", VectorFamilies)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
