@@ -3,7 +3,8 @@
 ``python -m xol.sim.vision.experiment --trials 200 --block 50 --seeds 4``
 runs every (method, seed, perception) job, two at a time, and prints the
 success rate per block; ``--out FILE`` writes one JSON line per job as it ends and
-``--markdown FILE`` as a table.  This is the vision package's own check that
+``--markdown FILE`` as a table; ``--from FILE...`` rebuilds the table from
+earlier runs.  The committed run is ``sim/vision/experiment.md``.  This is the vision package's own check that
 learning survives the camera; the paper-scale rerun is ``xol reproduce
 --camera``.
 
