@@ -2,11 +2,11 @@
 
 ``python -m xol.sim.vision.experiment --trials 200 --block 50 --seeds 4``
 runs every (method, seed, perception) job, two at a time, and prints the
-success rate per block; ``--out FILE`` writes one JSON line per job as it ends and
-``--markdown FILE`` as a table; ``--from FILE...`` rebuilds the table from
-earlier runs.  The committed run is ``sim/vision/experiment.md``.  This is the vision package's own check that
-learning survives the camera; the paper-scale rerun is ``xol reproduce
---camera``.
+success rate per block; ``--out FILE`` writes one JSON line per job as it
+ends, ``--markdown FILE`` the table, and ``--from FILE...`` rebuilds the
+table from earlier runs.  The committed run is ``sim/vision/experiment.md``.
+This is the vision package's own look at what the camera does to learning;
+the paper-scale rerun is ``xol reproduce --camera``.
 
 Every job with one seed meets the same trials: trial ``k`` resets the
 simulator with seed ``SeedSequence(seed).generate_state(trials)[k]``, in
