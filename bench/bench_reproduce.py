@@ -1,6 +1,6 @@
 """Speed of ``xol reproduce`` (spec/reproduce.md, REP-16): decisions per second per core over a sweep, and the speed-up from 1 to 2 workers.
 
-``python -m bench reproduce``.  The same small sweep (4 jobs) runs on a
+``python -m bench reproduce``.  The same small sweep (8 jobs) runs on a
 pool of 1 worker and of 2 workers into fresh folders; figures are printed,
 never asserted.  On a machine shared with other work the wall times (and
 so the speed-up) are what that machine gave at the time.
@@ -16,9 +16,10 @@ from xol.sim.reproduce import Experiment, JobConfig, run_experiment
 from xol.sim.reproduce.analysis import throughput
 from xol.sim.reproduce.store import finished_jobs
 
-#: Improved PARP (gamma 0.8) and Q-learning, 2 seeds, 200 trials at a decision every 30 ms.
-SWEEP = Experiment("bench", ("improved_parp", "q_learning"), (0.8,), (0, 1),
-                   JobConfig(trials=200, soccer=(("decision_period", 10),)))
+#: Improved PARP (gamma 0.8) and random, 4 seeds, 100 trials at a decision every 30 ms: 8 jobs of a
+#: few CPU seconds each, so that 2 workers are not left waiting on one long job.
+SWEEP = Experiment("bench", ("improved_parp", "random"), (0.8,), (0, 1, 2, 3),
+                   JobConfig(trials=100, soccer=(("decision_period", 10),)))
 
 
 def sweep_seconds(workers: int, exp: Experiment = SWEEP) -> tuple[float, dict]:
