@@ -16,7 +16,6 @@ action set, ``M`` the number of actions, ``trace`` the episode so far as
 from __future__ import annotations
 
 import enum
-import math
 import numbers
 import sys
 from collections.abc import Hashable, Sequence
@@ -25,7 +24,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .errors import ConfigError, ObservationError, SpecError
+from .errors import ConfigError, ObservationError, SpecError, check_real
 from .profit_sharing import ps_credits, rational_ratio
 from .rationality import rational_rules
 from .selection import check_actions, sample, uniform
@@ -83,21 +82,17 @@ def make_rng(seed: Any) -> np.random.Generator:
 
 def finite_positive(value: Any, clause: str, name: str) -> float:
     """Return ``value`` as a float if it is finite and > 0, else raise ConfigError (AG-9)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ConfigError(clause, f"{name} must be a real number", value)
-    v = float(value)
-    if math.isnan(v) or not math.isfinite(v) or v <= 0:
-        raise ConfigError(clause, f"{name} must be finite and positive", value)
+    v = float(check_real(value, clause, name, error=ConfigError))
+    if v <= 0:
+        raise ConfigError(clause, f"{name} must be positive", value)
     return v
 
 
 def check_unit(value: Any, clause: str, name: str, *, open_low: bool = False) -> float:
     """Return ``value`` as a float in [0, 1] (or (0, 1]), else raise ConfigError."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ConfigError(clause, f"{name} must be a real number", value)
-    v = float(value)
+    v = float(check_real(value, clause, name, error=ConfigError))
     low_ok = v > 0.0 if open_low else v >= 0.0
-    if not (math.isfinite(v) and low_ok and v <= 1.0):
+    if not (low_ok and v <= 1.0):
         raise ConfigError(clause, f"{name} must lie in {'(0' if open_low else '[0'}, 1]", value)
     return v
 

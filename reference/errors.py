@@ -8,9 +8,11 @@ already catches ``ValueError`` keeps working.
 
 from __future__ import annotations
 
+import math
+import numbers
 from typing import Any
 
-__all__ = ["SpecError", "ConfigError", "ObservationError", "ProtocolError"]
+__all__ = ["SpecError", "ConfigError", "ObservationError", "ProtocolError", "check_real"]
 
 
 class SpecError(ValueError):
@@ -53,3 +55,15 @@ class ObservationError(SpecError):
 
 class ProtocolError(SpecError):
     """A conformance-protocol message or vector file is malformed."""
+
+
+def check_real(value: Any, clause: str, what: str, *, error: type[SpecError] = SpecError) -> numbers.Real:
+    """Return ``value`` unchanged if it is a finite real number, else raise ``error`` under ``clause``.
+
+    A ``bool`` is refused although Python counts it as a number: ``True`` as
+    a weight, level or count is always a caller's mistake.  The value is not
+    converted, so exact types (``Fraction``) keep comparing exactly.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise error(clause, f"{what} must be a finite real number", value)
+    return value

@@ -8,12 +8,11 @@ section *Penalty level* (PL-*), interpretation I-5.
 
 from __future__ import annotations
 
-import math
 import numbers
 from collections import Counter
 from collections.abc import Iterable, Sequence
 
-from .errors import SpecError
+from .errors import SpecError, check_real
 from .prj import _rule_set
 from .rules import Rule, check_episode
 
@@ -72,10 +71,8 @@ def penalty_level(n_penalty: int, n_selected: int) -> float:
 
 def check_gamma(gamma: float) -> float:
     """Return ``gamma`` as a float if it lies in [0, 1] (PL-4)."""
-    if isinstance(gamma, bool) or not isinstance(gamma, numbers.Real):
-        raise SpecError("PL-4", "gamma must be a real number", gamma)
-    g = float(gamma)
-    if not (math.isfinite(g) and 0.0 <= g <= 1.0):
+    g = float(check_real(gamma, "PL-4", "gamma"))
+    if not 0.0 <= g <= 1.0:
         raise SpecError("PL-4", "gamma must lie in [0, 1]", gamma)
     return g
 
@@ -92,8 +89,8 @@ def is_penalty_rule(level: float, gamma: float) -> bool:
     (False, True)
     """
     g = check_gamma(gamma)
-    if isinstance(level, bool) or not isinstance(level, numbers.Real) or not (math.isfinite(level) and 0 <= level <= 1):
-        raise SpecError("PL-1", "a penalty level must be a real number in [0, 1]", level)
+    if not 0 <= check_real(level, "PL-1", "a penalty level") <= 1:
+        raise SpecError("PL-1", "a penalty level must lie in [0, 1]", level)
     return level > g
 
 

@@ -10,8 +10,7 @@ irrational flag and its current penalty status.  Paper §2.2 and §3.1; spec
 
 from __future__ import annotations
 
-from collections import defaultdict
-from collections.abc import Hashable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 
 from .prj import _rule_set, penalty_states, prj
 from .rules import Rule, check_episode

@@ -11,12 +11,11 @@ Miyazaki et al. 1994); spec ``spec/core.md`` section *Profit Sharing*
 
 from __future__ import annotations
 
-import math
 import numbers
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
 
-from .errors import SpecError
+from .errors import SpecError, check_real
 from .rules import Rule, check_episode
 
 __all__ = [
@@ -30,12 +29,7 @@ __all__ = [
 
 
 def _finite(value: object, clause: str, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise SpecError(clause, f"{name} must be a real number", value)
-    v = float(value)
-    if not math.isfinite(v):
-        raise SpecError(clause, f"{name} must be finite", value)
-    return v
+    return float(check_real(value, clause, name))
 
 
 def _check(length: int, reward: float, ratio: float) -> tuple[int, float, float]:

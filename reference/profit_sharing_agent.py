@@ -10,14 +10,13 @@ and §2.2 (PS, Miyazaki et al. 1994); spec ``spec/learners.md`` section
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Hashable
 from dataclasses import dataclass
 
 import numpy as np
 
 from .agent import Agent, CreditConfig, Outcome, add_credits
-from .errors import ConfigError
+from .errors import ConfigError, check_real
 from .selection import roulette
 
 __all__ = ["ProfitSharing", "ProfitSharingConfig"]
@@ -41,8 +40,8 @@ class ProfitSharingConfig(CreditConfig):
     def __post_init__(self) -> None:
         super().__post_init__()
         w = self.initial_weight
-        if isinstance(w, bool) or not isinstance(w, numbers.Real) or not 0.0 <= float(w) < float("inf"):
-            raise ConfigError("PSL-1", "initial_weight must be finite and non-negative", self.initial_weight)
+        if check_real(w, "PSL-1", "initial_weight", error=ConfigError) < 0:
+            raise ConfigError("PSL-1", "initial_weight must be non-negative", w)
 
 
 class ProfitSharing(Agent):

@@ -11,23 +11,15 @@ and §5.4; spec ``spec/learners.md`` section *Q-learning* (QL-*).
 
 from __future__ import annotations
 
-import math
-import numbers
 from collections.abc import Hashable
 from dataclasses import dataclass
 
 import numpy as np
 
 from .agent import Agent, AgentConfig, Outcome, check_unit
-from .errors import ConfigError
+from .errors import ConfigError, check_real
 
 __all__ = ["QLearning", "QLearningConfig"]
-
-
-def _finite(value, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
-        raise ConfigError("AG-9", f"{name} must be a finite real number", value)
-    return float(value)
 
 
 @dataclass(frozen=True)
@@ -67,7 +59,7 @@ class QLearningConfig(AgentConfig):
         check_unit(self.discount, "QL-1", "discount")
         check_unit(self.epsilon, "QL-1", "epsilon")
         for name in ("reward", "penalty", "step_reward", "initial_q"):
-            _finite(getattr(self, name), name)
+            check_real(getattr(self, name), "AG-9", name, error=ConfigError)
 
 
 class QLearning(Agent):

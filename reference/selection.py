@@ -14,12 +14,11 @@ sampling are written down in :func:`sample` and SEL-7.
 from __future__ import annotations
 
 import math
-import numbers
 from collections.abc import Collection, Hashable, Mapping, Sequence
 
 import numpy as np
 
-from .errors import SpecError
+from .errors import SpecError, check_real
 from .rules import check_hashable
 
 __all__ = [
@@ -53,18 +52,15 @@ def check_actions(actions: Sequence[Hashable]) -> tuple:
 
 
 def _weight(value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise SpecError("SEL-3", "a weight must be a real number", value)
-    w = float(value)
-    if not math.isfinite(w) or w < 0:
-        raise SpecError("SEL-3", "a weight must be finite and non-negative", value)
+    w = float(check_real(value, "SEL-3", "a weight"))
+    if w < 0:
+        raise SpecError("SEL-3", "a weight must be non-negative", value)
     return w
 
 
 def _level(value: object) -> object:
     """A penalty level as given (compared exactly, SEL-5): real, finite, in [0, 1]."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise SpecError("SEL-5", "a penalty level must be a finite real number", value)
+    check_real(value, "SEL-5", "a penalty level")
     if not 0 <= value <= 1:
         raise SpecError("SEL-5", "a penalty level must lie in [0, 1] (PL-1)", value)
     return value
@@ -118,8 +114,7 @@ def least(values: Mapping[Hashable, float]) -> dict:
     values = _mapping(values, "SEL-5", "values")
     check_actions(list(values))
     for v in values.values():
-        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
-            raise SpecError("SEL-5", "a value must be a finite real number", v)
+        check_real(v, "SEL-5", "a value")
     lowest = min(values.values())
     ties = [a for a, v in values.items() if v == lowest]
     p = 1.0 / len(ties)
@@ -210,8 +205,8 @@ def sample(distribution: Mapping[Hashable, float], rng: np.random.Generator) -> 
         raise SpecError("SEL-7", "randomness must come from a numpy.random.Generator", rng)
     distribution = _mapping(distribution, "SEL-7", "a distribution")
     for p in distribution.values():
-        if isinstance(p, bool) or not isinstance(p, numbers.Real) or not math.isfinite(p) or p < 0:
-            raise SpecError("SEL-7", "probabilities must be finite and non-negative", dict(distribution))
+        if check_real(p, "SEL-7", "a probability") < 0:
+            raise SpecError("SEL-7", "probabilities must be non-negative", dict(distribution))
     if abs(math.fsum(distribution.values()) - 1.0) > 1e-9:
         raise SpecError("SEL-7", "probabilities must sum to 1 (within 1e-9)", dict(distribution))
     u = rng.random()
