@@ -24,7 +24,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .errors import ConfigError, ObservationError, SpecError, check_float, check_magnitude, check_real
+from .errors import (  # noqa: F401  (check_unit, finite_positive: re-exported for older imports)
+    ConfigError, ObservationError, SpecError, check_float, check_magnitude, check_real, check_unit, finite_positive,
+)
 from .profit_sharing import ps_credits, rational_ratio
 from .rationality import rational_rules
 from .selection import check_actions, sample, uniform
@@ -80,27 +82,6 @@ def make_rng(seed: Any) -> np.random.Generator:
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
         raise ConfigError("AG-7", "seed must be None, a whole number >= 0 or a numpy.random.Generator", seed)
     return np.random.default_rng(seed)
-
-
-def finite_positive(value: Any, clause: str, name: str) -> float:
-    """Return ``value`` as a float if it is finite and > 0, else raise ConfigError (AG-9).
-
-    It must also be at most :data:`~xol.errors.MAX_MAGNITUDE` (AG-9a).
-    """
-    check_real(value, clause, name, error=ConfigError)
-    v = check_magnitude(value, "AG-9a", name, error=ConfigError)
-    if v <= 0:
-        raise ConfigError(clause, f"{name} must be positive", value)
-    return v
-
-
-def check_unit(value: Any, clause: str, name: str, *, open_low: bool = False) -> float:
-    """Return ``value`` as a float in [0, 1] (or (0, 1]), else raise ConfigError."""
-    v = check_float(value, clause, name, error=ConfigError)
-    low_ok = v > 0.0 if open_low else v >= 0.0
-    if not (low_ok and v <= 1.0):
-        raise ConfigError(clause, f"{name} must lie in {'(0' if open_low else '[0'}, 1]", value)
-    return v
 
 
 def nbytes(obj: Any, _seen: set | None = None) -> int:

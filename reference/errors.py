@@ -30,6 +30,10 @@ __all__ = [
     "check_magnitude",
     "check_iterable",
     "check_mapping",
+    "check_whole",
+    "check_unit",
+    "finite_positive",
+    "is_whole",
     "exact",
     "show",
     "MAX_MAGNITUDE",
@@ -249,6 +253,76 @@ def check_float(value: Any, clause: str, what: str, *, error: type[SpecError] = 
         v = math.inf
     if not math.isfinite(v):
         raise error(clause, f"{what} must be a finite real number within float range", value)
+    return v
+
+
+def is_whole(value: Any) -> bool:
+    """True if ``value`` is a whole number: an ``int`` or numpy integer, never a ``bool`` (ERR-1)."""
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
+def check_whole(value: Any, clause: str, what: str, *, low: int | None = 0, high: int | None = None,
+                error: type[SpecError] = SpecError) -> int:
+    """Return ``value`` as an ``int`` if it is a whole number in ``[low, high]``, else raise ``error`` (ERR-1).
+
+    ``bool`` is refused (``True`` is never a count) and so is a float, even
+    ``2.0``: a count given as a float is a caller's mistake at this level
+    (the conformance encoding, which must read JSON's ``2.0``, converts
+    before it calls here).  ``low=None`` or ``high=None`` leaves that side
+    open.
+
+    >>> check_whole(3, "REP-2", "trials", low=1)
+    3
+    >>> check_whole(0, "REP-2", "trials", low=1)
+    Traceback (most recent call last):
+    ...
+    xol.errors.SpecError: [REP-2] trials must be a whole number >= 1; got 0
+    """
+    if not is_whole(value) or (low is not None and value < low) or (high is not None and value > high):
+        if low is not None and high is not None:
+            bound = f" in [{low}, {high}]"
+        elif low is not None:
+            bound = f" >= {low}"
+        elif high is not None:
+            bound = f" <= {high}"
+        else:
+            bound = ""
+        raise error(clause, f"{what} must be a whole number{bound}", value)
+    return int(value)
+
+
+def check_unit(value: Any, clause: str, what: str, *, open_low: bool = False,
+               error: type[SpecError] = ConfigError) -> float:
+    """Return ``value`` as a float in [0, 1] (``open_low``: in (0, 1]), else raise ``error`` (ERR-1).
+
+    >>> check_unit(0.8, "PL-4", "gamma")
+    0.8
+    >>> check_unit(0.0, "PS-3", "ratio", open_low=True)
+    Traceback (most recent call last):
+    ...
+    xol.errors.ConfigError: [PS-3] ratio must lie in (0, 1]; got 0.0
+    """
+    v = check_float(value, clause, what, error=error)
+    low_ok = v > 0.0 if open_low else v >= 0.0
+    if not (low_ok and v <= 1.0):
+        raise error(clause, f"{what} must lie in {'(0' if open_low else '[0'}, 1]", value)
+    return v
+
+
+def finite_positive(value: Any, clause: str, what: str, *, error: type[SpecError] = ConfigError) -> float:
+    """Return ``value`` as a float if it is finite, > 0 and at most :data:`MAX_MAGNITUDE`, else raise (AG-9, AG-9a).
+
+    >>> finite_positive(1.0, "AG-9", "reward")
+    1.0
+    >>> finite_positive(0, "AG-9", "reward")
+    Traceback (most recent call last):
+    ...
+    xol.errors.ConfigError: [AG-9] reward must be positive; got 0
+    """
+    check_real(value, clause, what, error=error)
+    v = check_magnitude(value, "AG-9a", what, error=error)
+    if v <= 0:
+        raise error(clause, f"{what} must be positive", value)
     return v
 
 
