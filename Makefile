@@ -6,7 +6,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 EXTRAS ?= test,sim,conformance,docs,ray
 
-.PHONY: demo test bench docs docs-check vectors spec-index clean venv
+.PHONY: demo test lint bench docs docs-check vectors spec-index clean venv
 
 venv: $(STAMP)
 
@@ -21,6 +21,19 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q -n 2 --dist loadgroup
+
+# Lint and format check (ruff) over the whole tree, and a type check (mypy) of
+# reference/, sim/ and conformance/ seen as the one package `xol`.
+VIEW := build/typecheck
+lint: $(STAMP)
+	$(VENV)/bin/ruff check --quiet .
+	$(VENV)/bin/ruff format --check --quiet .
+	rm -rf $(VIEW)/xol && mkdir -p $(VIEW)/xol
+	ln -s $(CURDIR)/reference/*.py $(CURDIR)/reference/clauses.json $(VIEW)/xol/
+	ln -s $(CURDIR)/sim $(VIEW)/xol/sim
+	ln -s $(CURDIR)/conformance $(VIEW)/xol/conformance
+	cd $(VIEW) && $(CURDIR)/$(VENV)/bin/mypy --config-file $(CURDIR)/pyproject.toml \
+		--cache-dir $(CURDIR)/build/mypy-cache -p xol
 
 bench: $(STAMP)
 	$(PY) -m bench
@@ -38,4 +51,4 @@ docs-check: docs
 	$(PY) -m docs.check
 
 clean:
-	rm -rf $(VENV) docs/_build .pytest_cache .hypothesis
+	rm -rf $(VENV) docs/_build .pytest_cache .hypothesis build
