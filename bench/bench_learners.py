@@ -32,7 +32,7 @@ import time
 import numpy as np
 
 import xol
-from xol.agent import nbytes
+from xol.tables import nbytes
 from xol.sim.compare import AGENTS, MEMORY_AGENTS, fit_exponent, memory_task, sparse_world, traced_bytes
 from xol.sim.worlds import run_trial
 

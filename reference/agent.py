@@ -11,48 +11,36 @@ Glossary: ``s`` observation (the agent's state, I-7), ``row`` the index of
 an observation in the agent's tables, ``a`` action, ``ai`` its index in the
 action set, ``M`` the number of actions, ``trace`` the episode so far as
 ``(row, ai)`` rules.
+
+What an agent is built from lives beside it, one idea a module: the
+observation index (:mod:`xol.state_index`), the tables and their memory
+accounting (:mod:`xol.tables`), and the credit a reward gives the rules of
+the XoL learners (:mod:`xol.credit`).
 """
 
 from __future__ import annotations
 
 import enum
-import numbers
-import sys
-from collections.abc import Hashable, Sequence
+from collections.abc import Hashable
 from dataclasses import dataclass, fields
 from typing import Any, ClassVar
 
 import numpy as np
 
-from .errors import (  # noqa: F401  (check_unit, finite_positive: re-exported for older imports)
-    ConfigError, ObservationError, SpecError, check_float, check_magnitude, check_real, check_unit, finite_positive,
-)
-from .profit_sharing import ps_credits, rational_ratio
-from .rationality import rational_rules
+from .credit import check_ratio
+from .errors import ConfigError, ObservationError, SpecError, check_unit, check_whole, finite_positive, is_whole
 from .selection import check_actions, sample, uniform
+from .state_index import StateIndex
+from .tables import grow_array, memory_report
 
 __all__ = [
     "Outcome",
     "Agent",
     "AgentConfig",
     "CreditConfig",
-    "StateIndex",
     "check_outcome",
     "make_rng",
-    "finite_positive",
-    "check_unit",
-    "check_ratio",
-    "nbytes",
-    "UNCLASSIFIED",
-    "IRRATIONAL",
-    "RATIONAL",
-    "classify_reward_episode",
-    "rules_where",
-    "add_credits",
 ]
-
-#: The values of a learner's ``cls`` table (RAT-4).
-UNCLASSIFIED, IRRATIONAL, RATIONAL = 0, 1, 2
 
 
 class Outcome(str, enum.Enum):
@@ -79,121 +67,9 @@ def make_rng(seed: Any) -> np.random.Generator:
     """The agent's own generator: ``seed`` itself if a Generator, else ``default_rng(seed)`` (AG-7)."""
     if isinstance(seed, np.random.Generator):
         return seed
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
+    if seed is not None and not (is_whole(seed) and seed >= 0):
         raise ConfigError("AG-7", "seed must be None, a whole number >= 0 or a numpy.random.Generator", seed)
     return np.random.default_rng(seed)
-
-
-def nbytes(obj: Any, _seen: set | None = None) -> int:
-    """Bytes held by ``obj`` and every container and number reachable from it, each counted once.
-
-    numpy arrays count their buffer (``nbytes``) plus the array header; dicts,
-    sets, lists and tuples count themselves (``sys.getsizeof``) and their
-    items.  This is the agents' own accounting (AG-6); ``xol compare`` checks
-    it with :mod:`tracemalloc`.
-    """
-    seen = set() if _seen is None else _seen
-    stack = [obj]
-    total = 0
-    while stack:
-        o = stack.pop()
-        if id(o) in seen:
-            continue
-        seen.add(id(o))
-        if isinstance(o, np.ndarray):
-            total += sys.getsizeof(o) + (o.nbytes if o.base is not None else 0)
-            continue
-        total += sys.getsizeof(o)
-        if isinstance(o, dict):
-            stack.extend(o.keys())
-            stack.extend(o.values())
-        elif isinstance(o, (set, frozenset, list, tuple)):
-            stack.extend(o)
-    return total
-
-
-class StateIndex:
-    """Maps observations to table rows, and checks them against the declared space (AG-8).
-
-    Parameters
-    ----------
-    observations : None, int or sequence
-        ``None``: any hashable observation, rows made on first sight.  An int
-        ``n``: the observations are the integers ``0 .. n-1`` and the row is the
-        observation itself.  A sequence: exactly those observations, rows in
-        its order.
-    """
-
-    def __init__(self, observations: Any = None) -> None:
-        self.declared = observations is not None
-        self._identity = 0
-        self._rows: dict[Hashable, int] = {}
-        self._obs: list[Hashable] = []
-        if observations is None:
-            return
-        if isinstance(observations, numbers.Integral) and not isinstance(observations, bool):
-            if observations < 1:
-                raise ConfigError("AG-8", "the number of observations must be at least 1", observations)
-            self._identity = int(observations)
-            return
-        if isinstance(observations, (str, bytes)) or not isinstance(observations, Sequence):
-            raise ConfigError("AG-8", "observations must be None, a count or a sequence", observations)
-        for s in observations:
-            try:
-                hash(s)
-            except TypeError:
-                raise ConfigError("RULE-2", "an observation must be hashable", s) from None
-            if s != s:
-                raise ConfigError("RULE-2", "an observation must be equal to itself (not a NaN)", s)
-            if s in self._rows:
-                raise ConfigError("AG-8", "the observation space has a duplicate", s)
-            self._rows[s] = len(self._obs)
-            self._obs.append(s)
-        if not self._obs:
-            raise ConfigError("AG-8", "the observation space must not be empty", list(observations))
-
-    @property
-    def capacity(self) -> int:
-        """Rows that tables must hold now: the declared size, or the observations seen."""
-        return self._identity or len(self._obs)
-
-    def row(self, s: Hashable, create: bool = True) -> int | None:
-        """The row of ``s``; ``None`` for an undeclared space's unseen ``s`` when not ``create``.
-
-        Raises
-        ------
-        ObservationError
-            AG-8 if ``s`` lies outside the declared space.
-        """
-        if self._identity:
-            if type(s) is int and 0 <= s < self._identity:  # the common case, fast
-                return s
-            if isinstance(s, numbers.Integral) and not isinstance(s, bool) and 0 <= s < self._identity:
-                return int(s)
-            raise ObservationError("AG-8", f"observation outside the declared space 0..{self._identity - 1}", s)
-        try:
-            r = self._rows.get(s)
-        except TypeError:
-            raise ObservationError("RULE-2", "an observation must be hashable", s) from None
-        if r is not None:
-            return r
-        if self.declared:
-            raise ObservationError("AG-8", "observation outside the declared space", s)
-        if s != s:  # a NaN would be a new state at every step (RULE-2)
-            raise ObservationError("RULE-2", "an observation must be equal to itself (not a NaN)", s)
-        if not create:
-            return None
-        self._rows[s] = r = len(self._obs)
-        self._obs.append(s)
-        return r
-
-    def observation(self, row: int) -> Hashable:
-        """The observation of a row."""
-        return row if self._identity else self._obs[row]
-
-    def tables(self) -> list:
-        """The containers this index holds, for memory accounting (empty for a count)."""
-        return [] if self._identity else [self._rows, self._obs]
 
 
 @dataclass(frozen=True)
@@ -235,9 +111,8 @@ class CreditConfig(AgentConfig):
         finite_positive(self.reward, "AG-9", "reward")
         if self.ratio is not None:
             check_unit(self.ratio, "PSL-2", "ratio", open_low=True)
-        c = self.competing
-        if c is not None and (isinstance(c, bool) or not isinstance(c, numbers.Integral) or c < 0):
-            raise ConfigError("PSL-2", "competing (L) must be a whole number >= 0", c)
+        if self.competing is not None:
+            check_whole(self.competing, "PSL-2", "competing (L)", error=ConfigError)
 
 
 class Agent:
@@ -280,7 +155,7 @@ class Agent:
     TABLES: ClassVar[dict[str, tuple[Any, Any]]] = {}
 
     def __init__(self, actions: Any, config: AgentConfig | None = None, seed: Any = None, *, observations: Any = None):
-        if isinstance(actions, numbers.Integral) and not isinstance(actions, bool):
+        if is_whole(actions):
             if actions < 1:
                 raise SpecError("SEL-1", "the action set must not be empty", actions)
             actions = range(int(actions))
@@ -386,22 +261,13 @@ class Agent:
         """The size of the learned state: ``{"entries", "bytes", "rules", "tables"}`` (AG-6).
 
         ``entries`` counts the cells of every table (an array's elements, a
-        dict's items, a set's members), ``bytes`` is :func:`nbytes` of all of
+        dict's items, a set's members), ``bytes`` is :func:`~xol.tables.nbytes` of all of
         them (spare rows allocated for growth included), ``rules`` is
         ``M`` times the observations held: every observation of a declared
         space, else those seen so far, not the rows allocated (L-1), and
         ``tables`` gives ``{name: {"entries", "bytes"}}``.
         """
-        seen: set = set()
-        tables = {}
-        for name, table in [*self._tables(), ("index", self.index.tables())]:
-            tables[name] = {"entries": _entries(table), "bytes": nbytes(table, seen)}
-        return {
-            "entries": sum(t["entries"] for t in tables.values()),
-            "bytes": sum(t["bytes"] for t in tables.values()),
-            "rules": self.index.capacity * self.n_actions,
-            "tables": tables,
-        }
+        return memory_report([*self._tables(), ("index", self.index.tables())], self.index.capacity * self.n_actions)
 
     @property
     def episode(self) -> tuple:
@@ -473,69 +339,3 @@ class Agent:
     def __repr__(self) -> str:
         return f"{type(self).__name__}(actions={self.actions!r}, config={self.config!r})"
 
-
-def _entries(table: Any) -> int:
-    if isinstance(table, np.ndarray):
-        return int(table.size)
-    if isinstance(table, dict):
-        return sum(_entries(v) if isinstance(v, (dict, set, list)) else 1 for v in table.values())
-    if isinstance(table, (set, frozenset)):
-        return len(table)
-    if isinstance(table, list):
-        return sum(_entries(v) if isinstance(v, (dict, set, list, np.ndarray)) else 1 for v in table)
-    return 1
-
-
-def grow_array(array: np.ndarray | None, rows: int, n_actions: int, dtype: Any, fill: Any = 0) -> np.ndarray:
-    """``array`` copied into a ``(rows, n_actions)`` array, new rows set to ``fill``."""
-    new = np.full((rows, n_actions), fill, dtype=dtype)
-    if array is not None:
-        new[: array.shape[0]] = array
-    return new
-
-
-# --- tables shared by the XoL learners ----------------------------------------
-
-
-def check_ratio(ratio: Any, competing: Any, n_actions: int) -> float:
-    """The PS ratio: ``ratio`` if given, else ``rational_ratio(L)`` with ``L = M - 1`` by default (PSL-2, PS-4)."""
-    if ratio is not None:
-        return check_unit(ratio, "PSL-2", "ratio", open_low=True)
-    L = n_actions - 1 if competing is None else competing
-    return rational_ratio(L)
-
-
-def classify_reward_episode(cls: np.ndarray, trace: Sequence[tuple[int, int]]) -> list[tuple[tuple[int, int], int, int]]:
-    """Update a ``cls`` table with one reward-ended episode (RAT-2, RAT-3, as :meth:`Classification.add`).
-
-    Rules on the detour-free path become ``RATIONAL``; the other rules of
-    the episode that were ``UNCLASSIFIED`` become ``IRRATIONAL``; an
-    irrational rule that is on the path turns rational.
-
-    Returns
-    -------
-    list of (rule, old, new)
-        The rules whose class changed.
-    """
-    path = rational_rules(trace)
-    changes = []
-    for rule in dict.fromkeys(trace):
-        old = int(cls[rule])
-        new = RATIONAL if rule in path else (IRRATIONAL if old == UNCLASSIFIED else old)
-        if new != old:
-            cls[rule] = new
-            changes.append((rule, old, new))
-    return changes
-
-
-def rules_where(rows: Sequence[int], mask: np.ndarray) -> set[tuple[int, int]]:
-    """The rules ``(rows[i], ai)`` where ``mask[i, ai]`` is true (``mask`` has one line per row)."""
-    hit_rows, hit_actions = np.nonzero(mask)
-    return {(rows[i], a) for i, a in zip(hit_rows.tolist(), hit_actions.tolist())}
-
-
-def add_credits(weights: np.ndarray, trace: Sequence[tuple[int, int]], magnitude: float, ratio: float) -> None:
-    """PS reinforcement of a weight table by one episode (PS-5): each position's credit is added."""
-    credits = ps_credits(len(trace), magnitude, ratio)
-    rows, ais = zip(*trace)
-    np.add.at(weights, (np.asarray(rows), np.asarray(ais)), np.asarray(credits))

@@ -37,8 +37,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .agent import IRRATIONAL, RATIONAL, UNCLASSIFIED
 from .profit_sharing import ps_credits
+from .tables import IRRATIONAL, RATIONAL, UNCLASSIFIED
 
 __all__ = ["flat", "walk_of", "rational_positions", "prj_episode_rows", "spec_paths", "FastTables", "COUNT_LIMIT"]
 
@@ -291,7 +291,7 @@ class FastTables:
         return self._subset(tuple(sorted({*actions, ai})))
 
     def _add_credits(self, view: memoryview, trace: Sequence[tuple[int, int]], magnitude: float) -> None:
-        """PS reinforcement through a flat view (PS-5, as :func:`xol.agent.add_credits`).
+        """PS reinforcement through a flat view (PS-5, as :func:`xol.credit.add_credits`).
 
         The credits of an episode of length ``W`` are the last ``W`` of the
         longest list made so far: ``ps_credits(L)[L - W + i]`` is

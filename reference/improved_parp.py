@@ -23,21 +23,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .agent import (
-    IRRATIONAL,
-    RATIONAL,
-    Agent,
-    CreditConfig,
-    Outcome,
-    add_credits,
-    classify_reward_episode,
-    rules_where,
-)
+from .agent import Agent, CreditConfig, Outcome
+from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, SpecError
 from .fast_paths import COUNT_LIMIT, FastTables, prj_episode_rows, walk_of
 from .penalty_level import NP_COUNTING, check_gamma, is_penalty_rule, np_increments, penalty_level
 from .prj_episode import prj_episode
 from .selection import penalty_avoiding_policy
+from .tables import IRRATIONAL, RATIONAL, rules_where
 
 __all__ = ["ImprovedPARP", "ImprovedPARPConfig"]
 

@@ -19,11 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .agent import IRRATIONAL, Agent, CreditConfig, Outcome, add_credits, classify_reward_episode
-from .agent import finite_positive, rules_where
+from .agent import Agent, CreditConfig, Outcome
+from .credit import add_credits, classify_reward_episode
+from .errors import finite_positive
 from .fast_paths import FastTables, prj_episode_rows, walk_of
 from .prj_episode import prj_episode
 from .selection import least, roulette
+from .tables import IRRATIONAL, rules_where
 
 __all__ = ["PAPS", "PAPSConfig"]
 

@@ -40,19 +40,12 @@ from statistics import NormalDist
 
 import numpy as np
 
-from .agent import (
-    IRRATIONAL,
-    RATIONAL,
-    Agent,
-    CreditConfig,
-    Outcome,
-    add_credits,
-    check_unit,
-    classify_reward_episode,
-)
-from .errors import ConfigError
+from .agent import Agent, CreditConfig, Outcome
+from .credit import add_credits, classify_reward_episode
+from .errors import ConfigError, check_unit
 from .prj import prj
 from .selection import penalty_avoiding_policy
+from .tables import IRRATIONAL, RATIONAL
 
 __all__ = ["PARP", "PARPConfig", "point_level", "wilson_lower", "wilson_upper"]
 

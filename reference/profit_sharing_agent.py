@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .agent import Agent, CreditConfig, Outcome, add_credits
+from .agent import Agent, CreditConfig, Outcome
+from .credit import add_credits
 from .errors import ConfigError, check_magnitude, check_real
 from .selection import roulette
 

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .agent import Agent, AgentConfig, Outcome, check_unit
-from .errors import ConfigError, check_magnitude, check_real
+from .agent import Agent, AgentConfig, Outcome
+from .errors import ConfigError, check_magnitude, check_real, check_unit
 
 __all__ = ["QLearning", "QLearningConfig"]
 

@@ -14,8 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .agent import RATIONAL, Agent, AgentConfig, Outcome, classify_reward_episode
+from .agent import Agent, AgentConfig, Outcome
+from .credit import classify_reward_episode
 from .selection import uniform
+from .tables import RATIONAL
 
 __all__ = ["RPM", "RPMConfig"]
 

@@ -51,7 +51,7 @@ from pathlib import Path
 
 import numpy as np
 import xol
-from xol.agent import RATIONAL
+from xol.tables import RATIONAL
 from xol.sim.compare import interval, sparse_world
 
 __all__ = ["Case", "CASES", "main", "run_case", "summarise", "verdict", "penalty_rules", "report", "run"]

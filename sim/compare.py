@@ -160,7 +160,7 @@ def fixed_overhead(agent: xol.Agent) -> int:
     bare = copy.copy(agent)
     for name, (dtype, _) in type(agent).TABLES.items():
         setattr(bare, name, np.empty((0, agent.n_actions), dtype))
-    bare.index = xol.agent.StateIndex()
+    bare.index = xol.state_index.StateIndex()
     return traced_bytes(bare)
 
 

@@ -45,7 +45,8 @@ from statistics import fmean
 import numpy as np
 
 import xol
-from xol.agent import IRRATIONAL, RATIONAL, Outcome, rules_where
+from xol.agent import Outcome
+from xol.tables import IRRATIONAL, RATIONAL, rules_where
 from xol.parp import wilson_lower, wilson_upper
 from xol.penalty_level import np_increments
 from xol.selection import penalty_avoiding_policy

@@ -36,10 +36,11 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
              ["xol.rules", "xol.detours", "xol.rationality", "xol.prj", "xol.prj_episode", "xol.penalty_level",
               "xol.selection", "xol.profit_sharing", "xol.errors", "xol.clauses", "xol.spec_forms"]),
     "learners": ("Learners",
-                 "The agent interface and the seven learners of `spec/learners.md`, each importable from `xol` "
-                 "(for instance `xol.ImprovedPARP`).",
-                 ["xol.agent", "xol.profit_sharing_agent", "xol.rpm", "xol.parp", "xol.paps", "xol.improved_parp",
-                  "xol.q_learning", "xol.random_agent", "xol.fast_paths", "xol.persist"]),
+                 "The agent interface, the observation index, tables and credit the learners are built from, and the "
+                 "seven learners of `spec/learners.md`, each importable from `xol` (for instance `xol.ImprovedPARP`).",
+                 ["xol.agent", "xol.state_index", "xol.tables", "xol.credit", "xol.profit_sharing_agent", "xol.rpm",
+                  "xol.parp", "xol.paps", "xol.improved_parp", "xol.q_learning", "xol.random_agent", "xol.fast_paths",
+                  "xol.persist"]),
     "worlds": ("Worlds and training: `xol.sim`",
                "Seeded MDPs and POMDPs as plain data, graphs and Gymnasium environments (`spec/worlds.md`), "
                "and Gymnasium's own environments.",

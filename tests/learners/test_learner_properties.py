@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import xol
 from xol import spec_forms
-from xol.agent import IRRATIONAL, RATIONAL
+from xol.tables import IRRATIONAL, RATIONAL
 from tests import strategies as S
 from tests.learners.strategies_learners import LEARNERS, feed, gammas, history, run, state_of, wide_history
 

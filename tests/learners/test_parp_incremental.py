@@ -5,7 +5,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xol
-from xol.agent import IRRATIONAL
+from xol.tables import IRRATIONAL
 
 ACTS = ["a", "b", "c"]
 

@@ -212,7 +212,7 @@ def test_improved_parp_reward_reinforces_and_classifies_only():
     ag = xol.ImprovedPARP(["a", "b"], seed=0)
     episodes(ag, ([("x", "a"), ("x", "b"), ("y", "a")], "reward"))
     n, npen = ag.n.copy(), ag.n_penalty.copy()
-    assert ag.cls[ag.rule("x", "a")] == xol.agent.IRRATIONAL and ag.cls[ag.rule("x", "b")] == xol.agent.RATIONAL
+    assert ag.cls[ag.rule("x", "a")] == xol.tables.IRRATIONAL and ag.cls[ag.rule("x", "b")] == xol.tables.RATIONAL
     assert list(ag.weights[ag.rule("x", "a")[0]]) == [0.25, 0.5]
     assert (ag.n == n).all() and (ag.n_penalty == npen).all()
     assert ag.policy("x") == {"a": 0.0, "b": 1.0}

@@ -21,7 +21,8 @@ from unittest import mock
 import numpy as np
 
 import xol
-from xol.agent import IRRATIONAL, RATIONAL, Outcome, rules_where
+from xol.agent import Outcome
+from xol.tables import IRRATIONAL, RATIONAL, rules_where
 from xol.conformance import encoding, operations
 from xol.conformance.adapter import ReferenceAdapter
 from xol.conformance.learner_families import _maker, reference_learners
