@@ -32,6 +32,8 @@ import traceback
 import weakref
 from collections.abc import Callable
 
+from xol.errors import is_whole
+
 __all__ = [
     "PROTOCOL_VERSION",
     "TransportFault",
@@ -122,8 +124,7 @@ def _plain_result(reply: dict) -> bool:
     return (
         len(reply) == 2
         and isinstance(reply.get("result"), dict)
-        and isinstance(seq, int)
-        and not isinstance(seq, bool)
+        and is_whole(seq)
         and seq >= 0
     )
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import atexit
 import importlib
-import math
 import os
 import shutil
 import signal
@@ -26,6 +25,8 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from xol.errors import SpecError, check_positive, check_whole
 
 from . import report as _report
 from .compare import compare_output, first_difference
@@ -89,15 +90,11 @@ class Limits:
     protocol: int = PROTOCOL_VERSION
 
     def check(self) -> Limits:
-        """Return ``self`` if every bound is in range, else raise ``ValueError`` naming the option (CONF-14)."""
+        """Return ``self`` if every bound is in range, else raise a ``SpecError`` (a ``ValueError``) naming the option (CONF-14)."""
         for name in ("timeout", "budget"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-                raise ValueError(f"--{name} must be a finite number of seconds > 0, got {v!r}")
+            check_positive(getattr(self, name), "CONF-14", f"--{name} (seconds)", error=SpecError)
         for name, least in (("max_line", 1024), ("echo", 20)):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or v < least:
-                raise ValueError(f"--{name.replace('_', '-')} must be a whole number >= {least}, got {v!r}")
+            check_whole(getattr(self, name), "CONF-14", f"--{name.replace('_', '-')}", low=least)
         if self.protocol not in (1, PROTOCOL_VERSION):
             raise ValueError(f"--protocol must be 1 or {PROTOCOL_VERSION}, got {self.protocol!r}")
         return self
@@ -478,10 +475,9 @@ def _main(argv: list[str] | None) -> int:
     args = parser.parse_args(argv)
     try:
         limits = Limits(args.timeout, args.budget, args.max_line, args.echo, args.protocol).check()
+        check_whole(args.failures, "CONF-14", "--failures")
     except ValueError as exc:
         raise _Usage(str(exc)) from None
-    if args.failures < 0:
-        raise _Usage(f"--failures must be a whole number >= 0, got {args.failures!r}")
     families = None
     if args.family:
         families = [f.strip() for arg in args.family for f in arg.split(",") if f.strip()]

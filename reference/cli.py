@@ -20,7 +20,7 @@ import importlib
 import math
 import sys
 
-from .errors import SpecError, show
+from .errors import SpecError, check_whole, show
 
 __all__ = ["main", "SUBCOMMANDS", "whole", "finite", "one_line_errors", "error_line"]
 
@@ -56,9 +56,10 @@ def whole(low: int = 0):
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-        if value < low:
-            raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}")
-        return value
+        try:
+            return check_whole(value, "CLI-1", "the value", low=low)
+        except SpecError:
+            raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}") from None
 
     parse.__name__ = f"whole number >= {low}"
     return parse

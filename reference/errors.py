@@ -33,6 +33,7 @@ __all__ = [
     "check_whole",
     "check_unit",
     "finite_positive",
+    "check_positive",
     "is_whole",
     "exact",
     "show",
@@ -323,6 +324,28 @@ def finite_positive(value: Any, clause: str, what: str, *, error: type[SpecError
     v = check_magnitude(value, "AG-9a", what, error=error)
     if v <= 0:
         raise error(clause, f"{what} must be positive", value)
+    return v
+
+
+def check_positive(value: Any, clause: str, what: str, *, zero: bool = False,
+                   error: type[SpecError] = ConfigError) -> float:
+    """Return ``value`` as a float if it is a finite real > 0 (``zero``: >= 0), else raise ``error`` (ERR-1).
+
+    Unlike :func:`finite_positive` there is no magnitude bound (AG-9a): for
+    sizes, durations and rates, which no learner sums.
+
+    >>> check_positive(0.5, "SOC-2", "dt")
+    0.5
+    >>> check_positive(0, "SOC-2", "friction", zero=True)
+    0.0
+    >>> check_positive(0, "SOC-2", "dt")
+    Traceback (most recent call last):
+    ...
+    xol.errors.ConfigError: [SOC-2] dt must be positive; got 0
+    """
+    v = check_float(value, clause, what, error=error)
+    if not (v >= 0.0 if zero else v > 0.0):
+        raise error(clause, f"{what} must be {'non-negative' if zero else 'positive'}", value)
     return v
 
 

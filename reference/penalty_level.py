@@ -12,7 +12,7 @@ import numbers
 from collections import Counter
 from collections.abc import Iterable, Sequence
 
-from .errors import SpecError, check_choice, check_float, check_real, exact
+from .errors import SpecError, check_choice, check_real, check_unit, check_whole, exact
 from .prj import _rule_set
 from .rules import Rule, check_episode
 
@@ -27,14 +27,6 @@ __all__ = [
 
 #: The two ways of growing Np when PRJ[episode] judges a rule (PL-6, PL-7).
 NP_COUNTING = ("selections", "once")
-
-
-def _count(value: object, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise SpecError("PL-2", f"{name} must be a whole number", value)
-    if value < 0:
-        raise SpecError("PL-2", f"{name} must not be negative", value)
-    return int(value)
 
 
 def penalty_level(n_penalty: int, n_selected: int) -> float:
@@ -62,8 +54,8 @@ def penalty_level(n_penalty: int, n_selected: int) -> float:
     >>> penalty_level(3, 4), penalty_level(0, 0)
     (0.75, 0.0)
     """
-    np_ = _count(n_penalty, "Np")
-    n = _count(n_selected, "N")
+    np_ = check_whole(n_penalty, "PL-2", "Np")
+    n = check_whole(n_selected, "PL-2", "N")
     if np_ > n:
         raise SpecError("PL-2", "Np must not exceed N", (np_, n))
     return 0.0 if n == 0 else np_ / n
@@ -71,10 +63,7 @@ def penalty_level(n_penalty: int, n_selected: int) -> float:
 
 def check_gamma(gamma: float) -> float:
     """Return ``gamma`` as a float if it lies in [0, 1] (PL-4)."""
-    g = check_float(gamma, "PL-4", "gamma")
-    if not 0.0 <= g <= 1.0:
-        raise SpecError("PL-4", "gamma must lie in [0, 1]", gamma)
-    return g
+    return check_unit(gamma, "PL-4", "gamma", error=SpecError)
 
 
 def is_penalty_rule(level: float, gamma: float) -> bool:
@@ -120,8 +109,7 @@ def np_increments(episode: Sequence[Rule], judged: Iterable[Rule], counting: str
 def penalty_level_spec(n_penalty: int, n_selected: int) -> float:
     """Spec form of :func:`penalty_level`: Eq. (1) with PL-1's zero case, PL-2's checks."""
     for v in (n_penalty, n_selected):
-        if isinstance(v, bool) or not isinstance(v, numbers.Integral):
-            raise SpecError("PL-2", "counts must be whole numbers", v)
+        check_whole(v, "PL-2", "a count", low=None)
     if not (0 <= n_penalty <= n_selected):
         raise SpecError("PL-2", "need 0 <= Np <= N", (n_penalty, n_selected))
     if n_selected == 0:

@@ -15,7 +15,7 @@ import numbers
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
 
-from .errors import SpecError, check_float, check_iterable, check_mapping, check_real
+from .errors import SpecError, check_float, check_iterable, check_mapping, check_real, check_whole, is_whole
 from .rules import Rule, check_episode
 
 __all__ = [
@@ -32,21 +32,19 @@ __all__ = [
 MAX_LENGTH = 10**7
 
 
-def _finite(value: object, clause: str, name: str) -> float:
-    return check_float(value, clause, name)
-
-
 def _check(length: int, reward: float, ratio: float) -> tuple[int, float, float]:
-    if isinstance(length, bool) or not isinstance(length, numbers.Integral):
+    # Written out rather than check_whole / check_positive / check_unit: this runs at every
+    # episode end of the PS-based learners (add_credits), where each call layer shows.
+    if not is_whole(length):
         raise SpecError("PS-1", "the episode length must be a whole number", length)
     if length < 1:
         raise SpecError("EPI-2", "an episode must not be empty, so its length must be >= 1", length)
     if length > MAX_LENGTH:
         raise SpecError("PS-1a", f"the episode length must be at most {MAX_LENGTH}", length)
-    r = _finite(reward, "PS-2", "the reward")
+    r = check_float(reward, "PS-2", "the reward")
     if r <= 0:
         raise SpecError("PS-2", "the reward must be positive", reward)
-    q = _finite(ratio, "PS-2", "the ratio")
+    q = check_float(ratio, "PS-2", "the ratio")
     if not 0.0 < q <= 1.0:
         raise SpecError("PS-2", "the ratio must lie in (0, 1]", ratio)
     return int(length), r, q
@@ -118,13 +116,11 @@ def _exact(credit: object) -> Fraction:
     check_real(credit, "PS-3", "a credit")
     if isinstance(credit, numbers.Rational):  # int(): a numpy integer's parts are numpy integers
         return Fraction(int(credit.numerator), int(credit.denominator))
-    return Fraction(_finite(credit, "PS-3", "a credit"))
+    return Fraction(check_float(credit, "PS-3", "a credit"))
 
 
 def _competing(n_competing: int) -> int:
-    if isinstance(n_competing, bool) or not isinstance(n_competing, numbers.Integral) or n_competing < 0:
-        raise SpecError("PS-3", "L, the number of competing rules, must be a whole number >= 0", n_competing)
-    return int(n_competing)
+    return check_whole(n_competing, "PS-3", "L, the number of competing rules")
 
 
 def rational_ratio(n_competing: int) -> float:

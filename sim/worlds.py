@@ -21,7 +21,6 @@ branching.
 from __future__ import annotations
 
 import bisect
-import numbers
 from collections.abc import Hashable
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -31,7 +30,7 @@ import networkx as nx
 import numpy as np
 
 from xol.agent import Agent
-from xol.errors import ConfigError
+from xol.errors import ConfigError, check_whole
 
 __all__ = ["World", "WorldConfig", "generate_world", "ps_minus_world", "WorldEnv", "run_trial", "KINDS", "FREE",
            "REWARD", "PENALTY", "TRAP"]
@@ -40,12 +39,6 @@ __all__ = ["World", "WorldConfig", "generate_world", "ps_minus_world", "WorldEnv
 FREE, REWARD, PENALTY, TRAP = "free", "reward", "penalty", "trap"
 #: The kinds of state (WLD-2).
 KINDS = (FREE, REWARD, PENALTY, TRAP)
-
-
-def _whole(value, name: str, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
-        raise ConfigError("WLD-1", f"{name} must be a whole number >= {low}", value)
-    return int(value)
 
 
 @dataclass(frozen=True)
@@ -80,17 +73,17 @@ class WorldConfig:
     n_observations: int | None = None
 
     def __post_init__(self) -> None:
-        n = _whole(self.n_states, "n_states", 3)
-        _whole(self.n_actions, "n_actions", 1)
-        b = _whole(self.branching, "branching", 1)
+        n = check_whole(self.n_states, "WLD-1", "n_states", low=3, error=ConfigError)
+        check_whole(self.n_actions, "WLD-1", "n_actions", low=1, error=ConfigError)
+        b = check_whole(self.branching, "WLD-1", "branching", low=1, error=ConfigError)
         if b > n:
             raise ConfigError("WLD-1", "branching must not exceed n_states", self.branching)
-        special = (_whole(self.n_reward, "n_reward", 1) + _whole(self.n_penalty, "n_penalty", 1)
-                   + _whole(self.n_traps, "n_traps", 0))
+        special = sum(check_whole(getattr(self, name), "WLD-1", name, low=low, error=ConfigError)
+                      for name, low in (("n_reward", 1), ("n_penalty", 1), ("n_traps", 0)))
         if special >= n:
             raise ConfigError("WLD-1", "reward, penalty and trap states must leave a free state", special)
         if self.n_observations is not None:
-            k = _whole(self.n_observations, "n_observations", 1)
+            k = check_whole(self.n_observations, "WLD-1", "n_observations", low=1, error=ConfigError)
             if k >= n:
                 raise ConfigError("WLD-1", "a POMDP needs fewer observations than states (K < N)", k)
 
@@ -315,7 +308,8 @@ class WorldEnv(gym.Env):
 
     def __init__(self, world: World, max_steps: int | None = None):
         self.world = world
-        self.max_steps = 10 * world.n_states if max_steps is None else _whole(max_steps, "max_steps", 1)
+        self.max_steps = (10 * world.n_states if max_steps is None
+                          else check_whole(max_steps, "WLD-1", "max_steps", low=1, error=ConfigError))
         self.action_space = gym.spaces.Discrete(world.n_actions)
         self.observation_space = gym.spaces.Discrete(world.n_observations)
         self.state = world.start

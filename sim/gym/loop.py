@@ -15,7 +15,6 @@ build it (AG-7).  Same agent seed, same ``seed``: the same log, bit for bit.
 
 from __future__ import annotations
 
-import numbers
 import sys
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
@@ -24,7 +23,7 @@ from typing import Any
 import gymnasium
 
 from xol.agent import Agent, Outcome
-from xol.errors import ConfigError
+from xol.errors import ConfigError, check_whole, is_whole
 from xol.improved_parp import ImprovedPARP
 
 from .log import TrainingLog
@@ -81,7 +80,7 @@ def _prepare(agent: Agent, env: gymnasium.Env, outcome: OutcomeFn | None):
                           "and reset_episode)", agent)
     read = observation_reader(env.observation_space)
     allowed = set(action_set(env.action_space))
-    wrong = [a for a in agent.actions if isinstance(a, bool) or not isinstance(a, numbers.Integral) or a not in allowed]
+    wrong = [a for a in agent.actions if not is_whole(a) or a not in allowed]
     if wrong:
         raise ConfigError("GYM-1", f"the agent's actions must lie in the environment's action space "
                           f"{env.action_space}", wrong)
@@ -131,12 +130,6 @@ def run_episode(agent: Agent, env: gymnasium.Env, outcome: OutcomeFn | None = No
     return _episode(agent, env, read, mapping, seed)
 
 
-def _check_episodes(episodes: Any) -> int:
-    if isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral) or episodes < 0:
-        raise ConfigError("GYM-6", "episodes must be a whole number >= 0", episodes)
-    return int(episodes)
-
-
 def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn | None = None,
           seed: int | None = None, progress: bool | None = None) -> TrainingLog:
     """Train ``agent`` for ``episodes`` environment episodes of ``env`` (GYM-1 … GYM-6).
@@ -173,7 +166,7 @@ def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn
     >>> len(log), log.outcomes[0] in ("reward", "penalty", "truncated")
     (50, True)
     """
-    episodes = _check_episodes(episodes)
+    episodes = check_whole(episodes, "GYM-6", "episodes", error=ConfigError)
     read, mapping = _prepare(agent, env, outcome)
     show = sys.stderr.isatty() if progress is None else bool(progress)
     bar = None

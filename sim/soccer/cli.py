@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from xol.errors import SpecError
+from xol.errors import SpecError, check_positive
 
 from .config import make_config
 from .env import SoccerPassEnv
@@ -22,10 +22,11 @@ __all__ = ["main"]
 
 
 def _positive(text: str) -> float:
-    value = float(text)
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"must be positive; got {text}")
-    return value
+    """An ``argparse`` type: a finite number > 0 (CLI-1)."""
+    try:
+        return check_positive(float(text), "CLI-1", "the value")
+    except ValueError:  # float() of a word, or the check's SpecError (a ValueError)
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}") from None
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from xol.errors import ConfigError
+from xol.errors import ConfigError, check_positive, check_whole
 
 __all__ = [
     "SoccerConfig",
@@ -181,17 +181,11 @@ class SoccerConfig:
             "kick_reach", "contact_tolerance", "move_noise", "angle_noise",
         )
         for name in positive:
-            value = getattr(self, name)
-            if not _is_real(value) or not value > 0:
-                raise ConfigError("SOC-2", f"{name} must be a positive finite number", value)
+            check_positive(getattr(self, name), "SOC-2", name)
         for name in non_negative:
-            value = getattr(self, name)
-            if not _is_real(value) or not value >= 0:
-                raise ConfigError("SOC-2", f"{name} must be a non-negative finite number", value)
+            check_positive(getattr(self, name), "SOC-2", name, zero=True)
         for name in ("decision_period", "solver_iterations"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ConfigError("SOC-2", f"{name} must be a positive integer", value)
+            check_whole(getattr(self, name), "SOC-2", name, low=1, error=ConfigError)
         steps = self.timeout / self.dt
         if abs(steps - round(steps)) > 1e-6:
             raise ConfigError("SOC-2", "timeout must be a whole number of time steps dt", self.timeout)

@@ -6,7 +6,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from xol.errors import ConfigError, SpecError, check_unit, check_whole, finite_positive
+from xol.errors import ConfigError, SpecError, check_positive, check_unit, check_whole, finite_positive
 
 
 @pytest.mark.spec("ERR-1")
@@ -52,3 +52,16 @@ def test_finite_positive_refuses_zero_negative_huge_and_non_numbers():
         with pytest.raises(ConfigError) as info:
             finite_positive(bad, "AG-9", "reward")
         assert info.value.clause == clause
+
+
+@pytest.mark.spec("ERR-1")
+def test_check_positive_strict_or_with_zero_and_no_magnitude_bound():
+    assert check_positive(1e300, "SOC-2", "dt") == 1e300
+    assert check_positive(np.float64(0.25), "SOC-2", "dt") == 0.25
+    assert check_positive(0, "SOC-2", "friction", zero=True) == 0.0
+    for bad in (0, -1, float("nan"), float("inf"), 10**400, True, "1", None):
+        with pytest.raises(ConfigError) as info:
+            check_positive(bad, "SOC-2", "dt")
+        assert info.value.clause == "SOC-2" and "dt" in str(info.value)
+    with pytest.raises(SpecError, match="non-negative"):
+        check_positive(-0.5, "CONF-14", "--budget", zero=True, error=SpecError)
