@@ -10,6 +10,7 @@ hashable or not equal to itself.  Spec: ``spec/learners.md`` AG-8 and
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Hashable, Sequence
 from typing import Any
 
@@ -72,7 +73,8 @@ class StateIndex:
         if self._identity:
             if type(s) is int and 0 <= s < self._identity:  # the common case, fast
                 return s
-            if is_whole(s) and 0 <= s < self._identity:
+            # a numpy integer: is_whole written out, as this runs at every act
+            if isinstance(s, numbers.Integral) and not isinstance(s, bool) and 0 <= s < self._identity:
                 return int(s)
             raise ObservationError("AG-8", f"observation outside the declared space 0..{self._identity - 1}", s)
         try:
