@@ -9,7 +9,9 @@ a literal *spec form* beside it (``*_spec``), collected in
 
 The learners (``spec/learners.md``): :class:`ProfitSharing`, :class:`RPM`,
 :class:`PARP`, :class:`PAPS`, :class:`ImprovedPARP`, :class:`QLearning` and
-:class:`RandomAgent`, all with the interface of :class:`Agent`.
+:class:`RandomAgent`, all with the interface of :class:`Agent`, and one
+table of them, :data:`LEARNERS` (:mod:`xol.registry`), from which
+:func:`make_learner` builds any of them.
 
 Paper: K. Miyazaki, T. Namatame and H. Kobayashi, "Proposal and Evaluation
 of the Improved Penalty Avoiding Rational Policy Making Algorithm".
@@ -34,6 +36,9 @@ from .profit_sharing_agent import ProfitSharing, ProfitSharingConfig
 from .q_learning import QLearning, QLearningConfig
 from .random_agent import RandomAgent, RandomConfig
 from .rpm import RPM, RPMConfig
+
+# One table of them (spec/learners.md, REG-1).
+from .registry import LEARNERS, PAPER_GAMMA, LearnerEntry, make_learner
 
 __version__ = "0.1.0"
 
@@ -87,4 +92,8 @@ __all__ = [
     "QLearningConfig",
     "RandomAgent",
     "RandomConfig",
+    "LEARNERS",
+    "LearnerEntry",
+    "PAPER_GAMMA",
+    "make_learner",
 ]

@@ -39,7 +39,11 @@ from .penalty_level import NP_COUNTING, check_gamma, is_penalty_rule, np_increme
 from .prj_episode import prj_episode
 from .selection import penalty_avoiding_policy
 
-__all__ = ["ImprovedPARP", "ImprovedPARPConfig"]
+__all__ = ["ImprovedPARP", "ImprovedPARPConfig", "PAPER_GAMMA"]
+
+
+#: The paper's cut: §4.2's best simulated gamma and the one of its real-world run (§5.4).
+PAPER_GAMMA = 0.8
 
 
 @dataclass(frozen=True)
@@ -52,7 +56,7 @@ class ImprovedPARPConfig(CreditConfig):
         PS[+]'s, as :class:`~xol.agent.CreditConfig`.
     gamma : float
         The cut: a rule is a penalty rule iff ``PL > gamma`` (PL-3).  Default
-        0.8, the value of the paper's real-world run (§5.4) and its best
+        :data:`PAPER_GAMMA` (0.8), the value of the paper's real-world run (§5.4) and its best
         simulated one (§4.2).  Must lie in [0, 1] (PL-4).
     selection : {"ps", "rpm"}
         Among the candidates: PS[+] roulette (default) or uniform (SEL-4).
@@ -61,7 +65,7 @@ class ImprovedPARPConfig(CreditConfig):
         ``"selections"``.
     """
 
-    gamma: float = 0.8
+    gamma: float = PAPER_GAMMA
     selection: str = "ps"
     counting: str = "selections"
 

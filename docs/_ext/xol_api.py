@@ -39,7 +39,7 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
                  "The agent interface and the seven learners of `spec/learners.md`, each importable from `xol` "
                  "(for instance `xol.ImprovedPARP`).",
                  ["xol.agent", "xol.profit_sharing_agent", "xol.rpm", "xol.parp", "xol.paps", "xol.improved_parp",
-                  "xol.q_learning", "xol.random_agent", "xol.fast_paths", "xol.persist"]),
+                  "xol.q_learning", "xol.random_agent", "xol.registry", "xol.fast_paths", "xol.persist"]),
     "worlds": ("Worlds and training: `xol.sim`",
                "Seeded MDPs and POMDPs as plain data, graphs and Gymnasium environments (`spec/worlds.md`), "
                "and Gymnasium's own environments.",

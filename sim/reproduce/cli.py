@@ -29,8 +29,9 @@ from pathlib import Path
 from xol.errors import ConfigError, SpecError
 
 from .analysis import evaluate_claims, final_table
-from .camera import CAMERA_GAMMAS, CAMERA_METHODS, CAMERA_SEEDS, camera_hook
-from .experiment import METHODS, PRESETS, Experiment, JobConfig, preset
+from .camera import require_camera
+from .experiment import METHODS, PRESETS, Experiment, camera_sweep, preset
+from .report import write_comparison
 from .run import load_experiment, run_experiment, write_outputs
 from .store import FolderLock, claim_folder, describe, invalid_jobs
 
@@ -64,7 +65,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trials", type=int, help="trials per job")
     p.add_argument("--block", type=int, help="trials per plotted point")
     p.add_argument("--gammas", type=float, nargs="+", help="gammas of Improved PARP")
-    p.add_argument("--methods", nargs="+", choices=sorted(METHODS), help="methods to run")
+    p.add_argument("--methods", nargs="+", choices=sorted(METHODS),
+                   help="methods to run (the learners of xol.LEARNERS with a stream code)")
     p.add_argument("--decision-period", type=int, help="physics steps per decision (the paper: 1)")
     p.add_argument("--camera", action="store_true",
                    help="§5.4: Improved PARP (gamma 0.8), Q-learning and random, 4 seeds, observing through "
@@ -77,17 +79,15 @@ def build_parser() -> argparse.ArgumentParser:
 def experiment_from_args(args: argparse.Namespace) -> Experiment:
     """The sweep the arguments ask for: a preset, with each override a departure (REP-7, REP-8)."""
     exp = preset(args.preset or "quick")
+    if args.camera:
+        exp = camera_sweep(exp)
     job = exp.job
     soccer = dict(job.soccer)
     if args.decision_period is not None:
         soccer["decision_period"] = args.decision_period
-    trials = args.trials if args.trials is not None else job.trials
-    block = args.block if args.block is not None else job.block
-    if args.camera:
-        exp = exp.replace(methods=CAMERA_METHODS, gammas=CAMERA_GAMMAS, seeds=tuple(range(CAMERA_SEEDS)))
-    job = JobConfig(trials=trials, block=block, soccer=tuple(soccer.items()), camera=bool(args.camera),
-                    parp_memory_limit=job.parp_memory_limit)
-    changes = {"job": job}
+    job = job.replace(trials=job.trials if args.trials is None else args.trials,
+                      block=job.block if args.block is None else args.block, soccer=tuple(soccer.items()))
+    changes: dict = {"job": job}
     if args.seeds is not None:
         if args.seeds < 1:
             raise ConfigError("REP-2", "--seeds must be at least 1", args.seeds)
@@ -157,10 +157,8 @@ def _main(args: argparse.Namespace) -> int:
     if args.new and (args.resume or args.report_only):
         raise ConfigError("REP-19", "--new starts a sweep afresh; it cannot go with --resume or --report-only",
                           None, has_value=False)
-    if args.camera and camera_hook() is None:
-        print("xol reproduce --camera: not available: the camera pipeline (xol.sim.vision, its "
-              "make_camera_env) is not installed in this version", file=sys.stderr)
-        return 2
+    if args.camera:
+        require_camera()  # CameraUnavailable (REP-14): one line, exit status 2
     if args.resume or args.report_only:
         if args.out is None:
             args.out = DEFAULT_ROOT / ((args.preset or "quick") + ("-camera" if args.camera else ""))
@@ -219,10 +217,7 @@ def _report_invalid(exp: Experiment, out: Path) -> None:
 
 def _camera_beside_true(exp: Experiment, out: Path, executor: str, args) -> None:
     """Run (or reuse) the same sweep on the true state and set the two side by side (REP-14)."""
-    from .camera import write_comparison
-
-    true_exp = exp.replace(job=JobConfig(trials=exp.job.trials, block=exp.job.block, soccer=exp.job.soccer,
-                                         camera=False, parp_memory_limit=exp.job.parp_memory_limit))
+    true_exp = exp.replace(job=exp.job.replace(camera=False))
     true_out = out.parent / (out.name.removesuffix("-camera") + "-true-state")
     run_experiment(true_exp, true_out, executor=executor, workers=args.workers, ray_address=args.ray or None,
                    progress=not args.no_progress)

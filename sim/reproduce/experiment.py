@@ -18,22 +18,27 @@ import dataclasses
 import functools
 import hashlib
 import json
-import math
-import numbers
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from xol.errors import ConfigError
+from xol import LEARNERS, PAPER_GAMMA, check_gamma
+from xol.errors import ConfigError, SpecError, check_whole
 
 __all__ = [
     "METHODS",
-    "GAMMA_METHODS",
+    "takes_gamma",
+    "sweep_gamma",
+    "learner_config",
+    "learner_configs",
     "PAPER_GAMMAS",
     "JobConfig",
     "Job",
     "Experiment",
     "PRESETS",
     "preset",
+    "CAMERA",
+    "camera_sweep",
     "departures",
     "JOB_FORMAT",
 ]
@@ -41,18 +46,56 @@ __all__ = [
 #: Version tag of a job's result file; part of every digest (REP-3).
 JOB_FORMAT = "xol.reproduce.job/1"
 
-#: The methods of the sweep, in the order of tables and plots, with a fixed
-#: code each that keys the learners' random streams (REP-4).
-METHODS: dict[str, int] = {
-    "improved_parp": 1,
-    "paps": 2,
-    "parp": 3,
-    "q_learning": 4,
-    "random": 5,
-}
 
-#: Methods that take the cutting parameter gamma (paper §3.3).
-GAMMA_METHODS = frozenset({"improved_parp"})
+
+class _Methods(Mapping):
+    """Method -> stream code of every learner of :data:`xol.LEARNERS` that has one, in code order.
+
+    Read from the registry at each use, so a learner registered later is a
+    method of the sweep too (REG-1).
+    """
+
+    def _table(self) -> dict[str, int]:
+        coded = [(e.code, e.key) for e in LEARNERS.values() if e.code is not None]
+        return {key: code for code, key in sorted(coded)}
+
+    def __getitem__(self, key: str) -> int:
+        return self._table()[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._table())
+
+    def __len__(self) -> int:
+        return len(self._table())
+
+    def __repr__(self) -> str:
+        return repr(self._table())
+
+
+#: The methods of the sweep, in the order of tables and plots, with the fixed
+#: code of each (:attr:`xol.LearnerEntry.code`) that keys the learners' random
+#: streams (REP-4): ``improved_parp`` 1, ``paps`` 2, ``parp`` 3, ``q_learning`` 4, ``random`` 5.
+METHODS: Mapping[str, int] = _Methods()
+
+
+def takes_gamma(method: str) -> bool:
+    """Whether ``method`` takes the cutting parameter gamma: decided by its learner's configuration (REG-1)."""
+    return LEARNERS[method].takes_gamma
+
+
+def learner_configs() -> dict:
+    """The default configuration of every method's learner, as plain data (part of the digest, REP-3).
+
+    The sweep uses the learners' defaults and nothing else (REP-12): no
+    parameter is chosen per claim.
+    """
+    return {m: {k: repr(v) for k, v in dataclasses.asdict(LEARNERS[m].config()).items()} for m in METHODS}
+
+
+def learner_config(method: str, gamma: float | None):
+    """The frozen config of ``method``'s learner: its defaults, with ``gamma`` for a method that takes one."""
+    Config = LEARNERS[method].config
+    return Config(gamma=gamma) if gamma is not None else Config()
 
 #: The paper's gamma sweep: every 0.1 from 0.5 up to 1.0 (§4.2).
 PAPER_GAMMAS = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
@@ -65,9 +108,7 @@ DEFAULT_PARP_MEMORY_LIMIT = 2 * 1024**3
 
 
 def _whole(value: Any, name: str, low: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
-        raise ConfigError("REP-2", f"{name} must be a whole number >= {low}", value)
-    return int(value)
+    return check_whole(value, "REP-2", name, low=low, error=ConfigError)
 
 
 @dataclass(frozen=True)
@@ -132,6 +173,10 @@ class JobConfig:
 
         return make_config(**dict(self.soccer))
 
+    def replace(self, **changes: Any) -> "JobConfig":
+        """A copy with the given fields changed, validated as on construction."""
+        return dataclasses.replace(self, **changes)
+
     def as_dict(self) -> dict:
         """Plain-data form, as stored in every result file."""
         return {
@@ -160,11 +205,9 @@ class JobConfig:
         default changes it), the learners' default configurations and the
         fields above.
         """
-        return _digest(self)
+        return _digest(self, tuple(METHODS.items()))
 
     def _payload(self) -> dict:
-        from .jobs import learner_configs
-
         return {
             "format": JOB_FORMAT,
             "job": {**self.as_dict(), "soccer": _plain(dataclasses.asdict(self.soccer_config()))},
@@ -173,7 +216,7 @@ class JobConfig:
 
 
 @functools.lru_cache(maxsize=256)
-def _digest(cfg: JobConfig) -> str:
+def _digest(cfg: JobConfig, methods: tuple) -> str:  # methods: so that a learner registered later is seen
     text = json.dumps(cfg._payload(), sort_keys=True, separators=(",", ":"), default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -188,10 +231,19 @@ def _plain(obj: Any) -> Any:
     return obj
 
 
-def _check_gamma(gamma: Any) -> float:
-    if isinstance(gamma, bool) or not isinstance(gamma, numbers.Real) or not 0.0 <= float(gamma) <= 1.0:
-        raise ConfigError("REP-2", "gamma must be a number in [0, 1] (PL-4)", gamma)
-    return round(float(gamma), 6)
+def sweep_gamma(gamma: Any) -> float:
+    """``gamma`` as a sweep holds it, rounded to 6 digits, after the core's one check (:func:`xol.check_gamma`).
+
+    Raises
+    ------
+    ConfigError
+        REP-2 (a sweep is checked before any job runs), caused by the core's
+        PL-4 for a gamma that is not a real number in [0, 1].
+    """
+    try:
+        return round(check_gamma(gamma), 6)
+    except SpecError as exc:
+        raise ConfigError("REP-2", "gamma must be a number in [0, 1] (PL-4)", gamma) from exc
 
 
 @dataclass(frozen=True)
@@ -203,7 +255,7 @@ class Job:
     method : str
         A key of :data:`METHODS`.
     gamma : float or None
-        The cut of Improved PARP; None for every other method.
+        The cut, for a method that takes one (:func:`takes_gamma`); None for every other method.
     seed : int
         The experiment's seed (paper §4.1: one experiment per seed).
     config : JobConfig
@@ -217,10 +269,10 @@ class Job:
     def __post_init__(self) -> None:
         if self.method not in METHODS:
             raise ConfigError("REP-2", f"unknown method; choose from {sorted(METHODS)}", self.method)
-        if self.method in GAMMA_METHODS:
+        if takes_gamma(self.method):
             if self.gamma is None:
                 raise ConfigError("REP-2", f"{self.method} needs a gamma", None)
-            object.__setattr__(self, "gamma", _check_gamma(self.gamma))
+            object.__setattr__(self, "gamma", sweep_gamma(self.gamma))
         elif self.gamma is not None:
             raise ConfigError("REP-2", f"{self.method} takes no gamma", self.gamma)
         _whole(self.seed, "seed", low=0)
@@ -238,10 +290,9 @@ class Job:
 
 
 def method_label(method: str, gamma: float | None) -> str:
-    """Display name of a (method, gamma) pair."""
-    names = {"improved_parp": "Improved PARP", "paps": "PAPS", "parp": "PARP",
-             "q_learning": "Q-learning", "random": "random"}
-    return names[method] if gamma is None else f"{names[method]} γ={gamma_text(gamma)}"
+    """Display name of a (method, gamma) pair: the learner's :attr:`~xol.LearnerEntry.name`, with its gamma."""
+    name = LEARNERS[method].name
+    return name if gamma is None else f"{name} γ={gamma_text(gamma)}"
 
 
 def gamma_text(gamma: float) -> str:
@@ -260,7 +311,7 @@ class Experiment:
         The preset's name, or ``"custom"``.
     methods : tuple of str
     gammas : tuple of float
-        The gammas of the methods in :data:`GAMMA_METHODS`.
+        The gammas of the methods that take one (:func:`takes_gamma`).
     seeds : tuple of int
     job : JobConfig
     """
@@ -280,9 +331,10 @@ class Experiment:
                 raise ConfigError("REP-2", f"unknown method; choose from {sorted(METHODS)}", m)
         if len(set(methods)) != len(methods):
             raise ConfigError("REP-2", "a method is listed twice", methods)
-        gammas = tuple(_check_gamma(g) for g in self.gammas)
-        if GAMMA_METHODS & set(methods) and not gammas:
-            raise ConfigError("REP-2", "Improved PARP needs at least one gamma", gammas)
+        gammas = tuple(sweep_gamma(g) for g in self.gammas)
+        needs = [LEARNERS[m].name for m in methods if takes_gamma(m)]
+        if needs and not gammas:
+            raise ConfigError("REP-2", f"{' and '.join(needs)} needs at least one gamma", gammas)
         if len(set(gammas)) != len(gammas):
             raise ConfigError("REP-2", "a gamma is listed twice", gammas)
         seeds = tuple(_whole(s, "seed", low=0) for s in self.seeds)
@@ -301,7 +353,7 @@ class Experiment:
         """The (method, gamma) pairs of the sweep, in table order."""
         out = []
         for m in self.methods:
-            out += [(m, g) for g in self.gammas] if m in GAMMA_METHODS else [(m, None)]
+            out += [(m, g) for g in self.gammas] if takes_gamma(m) else [(m, None)]
         return out
 
     def jobs(self) -> list[Job]:
@@ -342,6 +394,19 @@ PRESETS: dict[str, Experiment] = {
 }
 
 
+#: The §5.4 rerun through the camera (REP-14): Improved PARP at the paper's gamma, Q-learning and random, 4 seeds.
+CAMERA: dict[str, tuple] = {"methods": ("improved_parp", "q_learning", "random"), "gammas": (PAPER_GAMMA,),
+                            "seeds": tuple(range(4))}
+
+
+def camera_sweep(exp: Experiment) -> Experiment:
+    """``exp`` as the §5.4 rerun: the methods, gamma and seeds of :data:`CAMERA`, observing through the camera (REP-14).
+
+    What ``xol reproduce --camera`` runs, on the preset it is given (``quick`` by default).
+    """
+    return exp.replace(**CAMERA, job=exp.job.replace(camera=True))
+
+
 def preset(name: str) -> Experiment:
     """The preset called ``name`` (REP-7).
 
@@ -377,7 +442,7 @@ def departures(exp: Experiment) -> list[str]:
     missing = [m for m in paper.methods if m not in exp.methods]
     if missing:
         out.append("methods left out: " + ", ".join(missing))
-    if GAMMA_METHODS & set(exp.methods) and exp.gammas != paper.gammas:
+    if any(takes_gamma(m) for m in exp.methods) and exp.gammas != paper.gammas:
         out.append(f"gammas {', '.join(map(gamma_text, exp.gammas))} instead of 0.5, 0.6, ..., 1.0")
     if len(exp.seeds) != PAPER_SEEDS:
         out.append(f"{len(exp.seeds)} seeds instead of {PAPER_SEEDS}")

@@ -2,8 +2,9 @@
 
 The job builds the soccer env and two learners of its method (one agent
 instance per learner, paper §4.1 "two learning agents"), runs
-``config.trials`` trials and counts, per block of trials, how each trial
-ended.  Every random number comes from one ``numpy.random.SeedSequence``
+``config.trials`` trials (:func:`run_trials`, the one learning-trial loop of
+the soccer learners, which the camera rerun of :mod:`xol.sim.vision.experiment`
+runs too) and counts, per block of trials, how each trial ended.  Every random number comes from one ``numpy.random.SeedSequence``
 keyed by the job, so the result is the same bit for bit whichever process,
 machine or executor runs it (REP-1).  Spec ``spec/reproduce.md``; paper
 §4.1, §4.2.
@@ -18,49 +19,23 @@ import dataclasses
 import os
 import socket
 import time
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
 
-from xol import (
-    PAPS, PARP, ImprovedPARP, ImprovedPARPConfig, PAPSConfig, PARPConfig, QLearning, QLearningConfig,
-    RandomAgent, RandomConfig,
-)
-from xol.errors import ConfigError
+import xol
 
-from .experiment import JOB_FORMAT, METHODS, Job
+from .camera import camera_env
+from .experiment import JOB_FORMAT, METHODS, Job, learner_config, learner_configs
 
-__all__ = ["run_job", "make_learner", "learner_configs", "streams", "OUTCOME_KINDS", "ENV_STREAM"]
+__all__ = ["run_job", "run_trials", "make_learner", "learner_config", "learner_configs", "streams", "OUTCOME_KINDS", "ENV_STREAM"]
 
 #: The four ways a trial ends (spec/soccer.md SOC-12); all but success are penalties.
 OUTCOME_KINDS = ("success", "intercept", "timeout", "short_pass")
 
 #: Spawn key of the environment's stream; learners use 1 + their index (REP-4).
 ENV_STREAM = 0
-
-_CLASSES = {
-    "improved_parp": (ImprovedPARP, ImprovedPARPConfig),
-    "paps": (PAPS, PAPSConfig),
-    "parp": (PARP, PARPConfig),
-    "q_learning": (QLearning, QLearningConfig),
-    "random": (RandomAgent, RandomConfig),
-}
-
-
-def learner_configs() -> dict:
-    """The default configuration of every method's learner, as plain data (part of the digest, REP-3).
-
-    The sweep uses the learners' defaults and nothing else (REP-12): no
-    parameter is chosen per claim.
-    """
-    return {m: {k: repr(v) for k, v in dataclasses.asdict(cfg()).items()} for m, (_, cfg) in _CLASSES.items()}
-
-
-def learner_config(method: str, gamma: float | None):
-    """The frozen config of ``method``'s learner: its defaults, with ``gamma`` for Improved PARP."""
-    _, Config = _CLASSES[method]
-    return Config(gamma=gamma) if gamma is not None else Config()
-
 
 def streams(job: Job) -> tuple[np.random.SeedSequence, np.random.SeedSequence, np.random.SeedSequence]:
     """The job's three random streams: environment, learner_0, learner_1 (REP-4).
@@ -80,22 +55,55 @@ def streams(job: Job) -> tuple[np.random.SeedSequence, np.random.SeedSequence, n
 
 
 def make_learner(method: str, gamma: float | None, rng: np.random.Generator, n_actions: int, n_observations: int):
-    """A learner of ``method`` over the soccer task's actions and declared observation space."""
-    Cls, _ = _CLASSES[method]
-    return Cls(n_actions, learner_config(method, gamma), seed=rng, observations=n_observations)
+    """A learner of ``method`` (:func:`xol.make_learner`) over the soccer task's actions and declared observation space."""
+    config = {} if gamma is None else {"gamma": gamma}
+    return xol.make_learner(method, n_actions, seed=rng, observations=n_observations, **config)
 
 
-def _camera(env, ss: np.random.SeedSequence):
-    """The env with observations through the simulated camera (REP-14), or ConfigError if absent."""
-    from .camera import camera_hook
+def run_trials(env, learners: Sequence, trial_seeds: Sequence[int], *,
+               on_step: Callable[[Any, dict], None] | None = None) -> Iterator[tuple[str, int]]:
+    """The learning-trial loop of the soccer learners (REP-5): one trial per seed, yielding ``(kind, decisions)``.
 
-    hook = camera_hook()
-    if hook is None:
-        raise ConfigError("REP-14", "the camera pipeline (xol.sim.vision) is not available", None, has_value=False)
-    return hook(env, np.random.default_rng(ss))
+    Each trial resets ``env`` with its seed and empties the learners'
+    episodes; at every decision each learner acts on its own observation;
+    at the outcome both end their episode, with a reward at a success and
+    with a penalty of that kind otherwise (paper §4.1: the three penalties
+    are "treated as the same penalty").  ``on_step(env, infos)``, if given,
+    is called after every step.  Stop iterating to stop the run.
+    """
+    from xol.sim.soccer import LEARNERS
+
+    for trial_seed in trial_seeds:
+        obs, _ = env.reset(seed=trial_seed)
+        for learner in learners:
+            learner.reset_episode()
+        decisions = 0
+        infos: dict = {}
+        while env.agents:
+            actions = {name: learner.act(obs[name]) for name, learner in zip(LEARNERS, learners)}
+            obs, _, _, _, infos = env.step(actions)
+            decisions += 1
+            if on_step is not None:
+                on_step(env, infos)
+        kind = infos[LEARNERS[0]]["outcome"]
+        event = "reward" if kind == "success" else "penalty"
+        for learner in learners:
+            learner.end_episode(event, kind=None if event == "reward" else kind)
+        yield kind, decisions
 
 
-def run_job(job: Job) -> dict:
+def job_env(job: Job, ss_env: np.random.SeedSequence):
+    """The job's soccer env: the simulator of ``job.config``, through the camera if it says so (REP-4, REP-14)."""
+    from xol.sim.soccer import SoccerPassEnv
+
+    env = SoccerPassEnv(job.config.soccer_config())
+    if job.config.camera:
+        env = camera_env(env, np.random.default_rng(ss_env.spawn(1)[0]))
+    return env
+
+
+def run_job(job: Job, *, on_step: Callable[[Any, dict], None] | None = None,
+            on_trial: Callable[[str], None] | None = None) -> dict:
     """Run one job and return its result as plain data (REP-1, REP-5, REP-6, REP-9).
 
     Parameters
@@ -115,20 +123,20 @@ def run_job(job: Job) -> dict:
         (wall and CPU seconds, host, pid), the only part that is not a
         function of the job.
 
+    ``on_step(env, infos)`` is called after every step and ``on_trial(kind)``
+    after every trial, for callers that look closer (the camera rerun); they
+    do not change the result.
+
     Notes
     -----
-    A success ends the learners' episode with a reward, every penalty with a
-    penalty whose kind is passed as ``kind`` (paper §4.1: the three
-    penalties are "treated as the same penalty").
+    The trials are :func:`run_trials`.
     """
-    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS, SoccerPassEnv
+    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS
 
     wall0, cpu0 = time.perf_counter(), time.process_time()
     cfg = job.config
     ss_env, ss_0, ss_1 = streams(job)
-    env = SoccerPassEnv(cfg.soccer_config())
-    if cfg.camera:
-        env = _camera(env, ss_env.spawn(1)[0])
+    env = job_env(job, ss_env)
     n_actions = env.action_space(LEARNERS[0]).n
     learners = [make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS)
                 for ss in (ss_0, ss_1)]
@@ -137,20 +145,9 @@ def run_job(job: Job) -> dict:
     blocks: list[dict] = []
     status = "complete"
     block = _empty_block()
-    for t, trial_seed in enumerate(trial_seeds):
-        obs, _ = env.reset(seed=trial_seed)
-        for learner in learners:
-            learner.reset_episode()
-        decisions = 0
-        infos: dict = {}
-        while env.agents:
-            actions = {name: learner.act(obs[name]) for name, learner in zip(LEARNERS, learners)}
-            obs, _, _, _, infos = env.step(actions)
-            decisions += 1
-        kind = infos[LEARNERS[0]]["outcome"]
-        event = "reward" if kind == "success" else "penalty"
-        for learner in learners:
-            learner.end_episode(event, kind=None if event == "reward" else kind)
+    for t, (kind, decisions) in enumerate(run_trials(env, learners, trial_seeds, on_step=on_step)):
+        if on_trial is not None:
+            on_trial(kind)
         block[kind] += 1
         block["trials"] += 1
         block["decisions"] += decisions

@@ -10,11 +10,12 @@ import math
 import os
 from pathlib import Path
 
-from .analysis import MARGIN, Rates, evaluate_claims, final_table, memory_table, throughput
+from .analysis import MARGIN, Rates, collect, evaluate_claims, final_table, late, memory_table, throughput
 from .experiment import PRESETS, departures, method_label
 from .figures import BAND
+from .store import finished_jobs
 
-__all__ = ["build_report"]
+__all__ = ["build_report", "write_comparison"]
 
 
 def _pct(mean: float, se: float) -> str:
@@ -127,3 +128,39 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
     lines += ["", "Interpretations of the paper (what a trial is, the random-walk initial point, the span of "
               "the figures, the miss rate) are listed in `spec/reproduce.md`, section Interpretations.", ""]
     return "\n".join(lines)
+
+
+def write_comparison(cam_exp, cam_out, true_exp, true_out) -> None:
+    """The camera run's success curves beside the true-state run's: a figure and a report section (REP-14)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    cam = collect(cam_exp, finished_jobs(cam_out, cam_exp))
+    true = collect(true_exp, finished_jobs(true_out, true_exp))
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    lines = ["", "## Camera beside the true state", "",
+             f"Same methods, seeds and settings; the true-state run is in `{true_out}`.", "",
+             "| method | late success, camera (%) | late success, true state (%) |", "|---|---|---|"]
+    for i, arm in enumerate(cam.values):
+        colour = plt.get_cmap("tab10")(i)
+        for rates, style, tag in ((cam, "-", "camera"), (true, "--", "true state")):
+            a = rates.values[arm]["success"]
+            ax.plot(rates.x(), np.nanmean(a, axis=0), style, color=colour, marker="o", ms=3,
+                    label=f"{method_label(*arm)}, {tag}")
+        lines.append(f"| {method_label(*arm)} | {np.nanmean(late(cam.values[arm]['success'])):.1f} | "
+                     f"{np.nanmean(late(true.values[arm]['success'])):.1f} |")
+    ax.set_xlabel("trials")
+    ax.set_ylabel("success rate (%)")
+    ax.set_ylim(-2, 102)
+    ax.legend(fontsize=7)
+    ax.set_title("Success rate: observations through the camera (solid) and the true state (dashed)")
+    path = Path(cam_out) / "figures" / "camera_vs_true_state.png"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    lines += ["", f"Figure: [figures/{path.name}](figures/{path.name}) (mean over seeds).", ""]
+    report = Path(cam_out) / "report.md"
+    report.write_text(report.read_text() + "\n".join(lines))

@@ -3,12 +3,22 @@
 import pytest
 
 from xol.sim.reproduce import Job, JobConfig, departures, run_job
-from xol.sim.reproduce.camera import camera_hook
+from xol.sim.reproduce.camera import CameraUnavailable, require_camera
 from xol.sim.reproduce.cli import build_parser, experiment_from_args, main
 
 from .conftest import strip_timing
 
-needs_camera = pytest.mark.skipif(camera_hook() is None, reason="xol.sim.vision provides no camera env")
+
+
+def _camera_available() -> bool:
+    try:
+        require_camera()
+    except CameraUnavailable:
+        return False
+    return True
+
+
+needs_camera = pytest.mark.skipif(not _camera_available(), reason="xol.sim.vision cannot be imported")
 
 
 @pytest.mark.spec("REP-14")

@@ -76,9 +76,22 @@ def test_resume_without_an_earlier_run(tmp_path, capsys):
 
 @pytest.mark.spec("REP-14")
 def test_camera_not_available_exits_2(monkeypatch, tmp_path, capsys):
-    monkeypatch.setattr(cli, "camera_hook", lambda: None)
+    monkeypatch.setitem(sys.modules, "xol.sim.vision.camera_loop", None)  # import -> ImportError
     assert cli.main(["--camera", "--out", str(tmp_path), "--no-progress"]) == 2
-    assert "not available" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "[REP-14]" in err and "not available" in err and "camera_loop" in err
+    assert not (tmp_path / "jobs").exists()
+
+
+@pytest.mark.spec("REP-14")
+def test_a_camera_job_without_the_vision_is_its_own_error(monkeypatch):
+    from xol.sim.reproduce.camera import CameraUnavailable
+    from xol.sim.reproduce.jobs import run_job
+
+    monkeypatch.setitem(sys.modules, "xol.sim.vision.camera_loop", None)
+    with pytest.raises(CameraUnavailable) as e:
+        run_job(Job("random", None, 0, TINY_JOB.replace(camera=True)))
+    assert e.value.clause == "REP-14" and isinstance(e.value.__cause__, ImportError)
 
 
 @pytest.mark.spec("REP-13")
