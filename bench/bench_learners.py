@@ -33,7 +33,8 @@ import numpy as np
 
 import xol
 from xol.agent import nbytes
-from xol.sim.compare import AGENTS, MEMORY_AGENTS, fit_exponent, memory_task, sparse_world, traced_bytes
+from xol.sim.compare import (MEMORY_AGENTS, fit_exponent, known_agents, make_agent, memory_task, sparse_world,
+                             traced_bytes)
 from xol.sim.worlds import run_trial
 
 from .dict_baseline import DictImprovedPARP
@@ -71,7 +72,7 @@ def decisions_per_second(name: str, world, decisions: int) -> tuple[float, int]:
     CPU time (``time.process_time``) of this one process: the machine may be
     shared, and the target is "on one core".
     """
-    agent = AGENTS[name](world.n_actions, 0, world.n_observations, 0.2)
+    agent = make_agent(name, world.n_actions, 0, world.n_observations, 0.2)
     rng = np.random.default_rng(1)
     done = trials = 0
     t0 = time.process_time()
@@ -190,7 +191,7 @@ def world_rows() -> None:
     world_s = _world_only(world, DECISIONS)
     print(f"world alone: {DECISIONS / world_s:,.0f} steps/s ({world_s / DECISIONS * 1e6:.2f} us/step)")
     print(f"decisions per CPU second, learning and world included, N={N}, M=4, one process:")
-    for name in AGENTS:
+    for name in known_agents():  # every learner of xol.LEARNERS
         rate, trials = decisions_per_second(name, world, DECISIONS if name == "Improved PARP" else DECISIONS // 3)
         agent_us = 1e6 / rate - world_s / DECISIONS * 1e6
         print(f"  {name:14s} {rate:10,.0f} /s  ({trials} trials; agent alone ~{1e6 / agent_us:,.0f} /s)")

@@ -14,6 +14,7 @@ import pstats
 import tempfile
 import time
 
+from xol import PAPER_GAMMA
 from xol.sim.reproduce import Experiment, JobConfig, run_experiment
 from xol.sim.reproduce.analysis import throughput
 from xol.sim.reproduce.experiment import Job
@@ -25,7 +26,7 @@ TARGET = 80_000
 
 #: Improved PARP (gamma 0.8) and random, 4 seeds, 100 trials at a decision every 30 ms: 8 jobs of a
 #: few CPU seconds each, so that 2 workers are not left waiting on one long job.
-SWEEP = Experiment("bench", ("improved_parp", "random"), (0.8,), (0, 1, 2, 3),
+SWEEP = Experiment("bench", ("improved_parp", "random"), (PAPER_GAMMA,), (0, 1, 2, 3),
                    JobConfig(trials=100, soccer=(("decision_period", 10),)))
 
 
@@ -38,7 +39,7 @@ def sweep_seconds(workers: int, exp: Experiment = SWEEP) -> tuple[float, dict]:
         return wall, throughput(finished_jobs(out, exp))
 
 
-def learner_share(method: str = "improved_parp", gamma: float | None = 0.8, trials: int = 40) -> None:
+def learner_share(method: str = "improved_parp", gamma: float | None = PAPER_GAMMA, trials: int = 40) -> None:
     """Decisions per CPU second of one job at the paper's decision period (every physics step), and the learners' share of it (cProfile)."""
     job = Job(method, gamma, 0, JobConfig(trials=trials, block=trials))
     t0 = time.process_time()
@@ -60,7 +61,7 @@ def learner_share(method: str = "improved_parp", gamma: float | None = 0.8, tria
 
 
 def main() -> None:
-    for method, gamma in (("improved_parp", 0.8), ("paps", None)):
+    for method, gamma in (("improved_parp", PAPER_GAMMA), ("paps", None)):
         learner_share(method, gamma)
     load = os.getloadavg()[0]
     w1, tp = sweep_seconds(1)

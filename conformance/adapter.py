@@ -24,10 +24,7 @@ from .encoding import decode_atom, decode_atoms
 from .operations import OPERATIONS, reference_core
 from .protocol import PROTOCOL_VERSION, encode_line
 
-__all__ = ["ReferenceAdapter", "factory", "main", "LEARNERS"]
-
-#: Learner name in vectors -> attribute of :mod:`xol` holding its class.
-LEARNERS = ("ProfitSharing", "RPM", "PARP", "PAPS", "ImprovedPARP", "QLearning", "RandomAgent")
+__all__ = ["ReferenceAdapter", "factory", "main"]
 
 
 class ReferenceAdapter:
@@ -40,7 +37,8 @@ class ReferenceAdapter:
         default).
     learners : mapping, optional
         Learner name -> factory ``(actions, config) -> agent``; by default
-        the classes of :mod:`xol` named in :data:`LEARNERS`.
+        every learner of :data:`xol.LEARNERS` under its class's name, as
+        registered when the adapter is made.
     name : str
         The implementation name reported in the handshake.
     """
@@ -105,7 +103,7 @@ class ReferenceAdapter:
 
 
 def default_learners() -> dict:
-    """The learners of :mod:`xol` that exist, as ``(actions, config) -> agent``."""
+    """The learners of :data:`xol.LEARNERS`, by class name, as ``(actions, config) -> agent``."""
     from . import learner_families
 
     return learner_families.reference_learners()

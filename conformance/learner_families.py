@@ -28,7 +28,7 @@ from .generate import FORMAT_VERSION, GENERATOR_NAME, vector_file
 from .operations import sample_walk
 
 __all__ = [
-    "LEARNER_FAMILIES",
+    "learner_families",
     "RUNS",
     "reference_learners",
     "learner_vector_files",
@@ -36,16 +36,15 @@ __all__ = [
     "MARGIN",
 ]
 
-#: family -> the learner's name in :mod:`xol` (and in ``create`` requests).
-LEARNER_FAMILIES = {
-    "learner_profit_sharing": "ProfitSharing",
-    "learner_rpm": "RPM",
-    "learner_parp": "PARP",
-    "learner_paps": "PAPS",
-    "learner_improved_parp": "ImprovedPARP",
-    "learner_q_learning": "QLearning",
-    "learner_random": "RandomAgent",
-}
+
+
+def learner_families() -> dict[str, xol.LearnerEntry]:
+    """Family -> registry entry: ``learner_<key>`` for every learner of :data:`xol.LEARNERS` (REG-1).
+
+    The learner's name in ``create`` requests is its class's name.
+    """
+    return {f"learner_{e.key}": e for e in xol.LEARNERS.values()}
+
 #: The core clauses every learner run exercises: episodes end at an outcome
 #: and restart empty, the policy is the exact distribution, the runner's walk.
 COMMON_CLAUSES = ["EPI-3", "SEL-1", "SEL-6", "SEL-7", "AG-2", "AG-4", "AG-5"]
@@ -92,13 +91,8 @@ RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
 
 
 def reference_learners() -> dict[str, Callable]:
-    """Learner name -> ``(actions, config dict) -> agent`` for the learners of :mod:`xol`."""
-    out = {}
-    for name in LEARNER_FAMILIES.values():
-        cls = getattr(xol, name, None)
-        if cls is not None:
-            out[name] = _maker(cls)
-    return out
+    """Learner name -> ``(actions, config dict) -> agent`` for every learner of :data:`xol.LEARNERS`, read at each call."""
+    return {e.cls.__name__: _maker(e.cls) for e in xol.LEARNERS.values()}
 
 
 def _maker(cls) -> Callable:
@@ -157,14 +151,16 @@ def _config_json(cls, overrides: dict) -> dict:
 
 
 def learner_vector_files(learners: dict | None = None) -> dict[str, dict]:
-    """``{relative path: file content}`` for every learner family whose learner exists."""
+    """``{relative path: file content}`` for every learner family of :data:`RUNS` that is registered."""
     from xol.sim.worlds import generate_world
 
     files = {}
-    for family, name in LEARNER_FAMILIES.items():
-        cls = getattr(xol, name, None)
-        if cls is None:
+    families = learner_families()
+    for family in RUNS:
+        if family not in families:
             continue
+        cls = families[family].cls
+        name = cls.__name__
         vectors = []
         for k, (run_name, overrides, extra) in enumerate(RUNS[family]):
             for w, (world_name, world_fields, world_seed, episodes, max_steps) in enumerate(WORLDS):

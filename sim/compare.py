@@ -51,7 +51,6 @@ import pickle
 import sys
 import time
 import tracemalloc
-from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -61,24 +60,18 @@ from scipy import stats
 import xol
 from xol.sim.worlds import World, generate_world, ps_minus_world, run_trial
 
-__all__ = ["main", "AGENTS", "DEFAULT_GAMMA", "agent_names", "make_agent", "learning_task", "ps_minus_task",
+__all__ = ["main", "known_agents", "DEFAULT_GAMMA", "agent_names", "make_agent", "learning_task", "ps_minus_task",
            "memory_task", "traced_bytes", "fixed_overhead", "fit_exponent", "trials_to_90", "interval",
            "standard_error", "learning_figure", "memory_figure", "report"]
 
-#: The library's default cut of Improved PARP (L-7), looked up, not copied.
-DEFAULT_GAMMA = xol.ImprovedPARPConfig().gamma
+#: The paper's cut of Improved PARP, the library's default (L-7), looked up, not copied.
+DEFAULT_GAMMA = xol.PAPER_GAMMA
 
-#: name -> factory(n_actions, seed, observations, gamma); ``gamma`` is used by Improved PARP only.
-AGENTS: dict[str, Callable] = {
-    "PARP": lambda m, seed, obs, g: xol.PARP(m, seed=seed, observations=obs),
-    "Improved PARP": lambda m, seed, obs, g: xol.ImprovedPARP(m, xol.ImprovedPARPConfig(gamma=g), seed=seed,
-                                                              observations=obs),
-    "PAPS": lambda m, seed, obs, g: xol.PAPS(m, seed=seed, observations=obs),
-    "PS": lambda m, seed, obs, g: xol.ProfitSharing(m, seed=seed, observations=obs),
-    "RPM": lambda m, seed, obs, g: xol.RPM(m, seed=seed, observations=obs),
-    "Q-learning": lambda m, seed, obs, g: xol.QLearning(m, seed=seed, observations=obs),
-    "random": lambda m, seed, obs, g: xol.RandomAgent(m, seed=seed, observations=obs),
-}
+
+def known_agents() -> dict[str, xol.LearnerEntry]:
+    """The learners ``--agents`` names: display name -> entry of :data:`xol.LEARNERS`, read at each call (REG-1)."""
+    return {e.name: e for e in xol.LEARNERS.values()}
+
 DEFAULT_AGENTS = ("PARP", "Improved PARP", "PAPS", "Q-learning", "random")
 MEMORY_AGENTS = ("PARP", "Improved PARP", "PAPS")
 FAMILIES = ("MDP", "POMDP")
@@ -93,23 +86,26 @@ PRESETS = {
 
 
 def agent_names(agents: list[str], gammas: list[float]) -> list[tuple[str, str, float]]:
-    """``(label, agent, gamma)`` for each agent; Improved PARP once per γ, labelled ``Improved PARP γ=g``.
+    """``(label, agent, gamma)`` for each agent; one that takes γ once per γ, labelled e.g. ``Improved PARP γ=g``.
 
     >>> agent_names(["PARP", "Improved PARP"], [0.0, 0.8])
     [('PARP', 'PARP', 0.8), ('Improved PARP γ=0', 'Improved PARP', 0.0), ('Improved PARP γ=0.8', 'Improved PARP', 0.8)]
     """
     out = []
+    known = known_agents()
     for name in agents:
-        if name == "Improved PARP":
-            out += [(f"Improved PARP γ={g:g}", name, g) for g in gammas]
+        if known[name].takes_gamma:
+            out += [(f"{name} γ={g:g}", name, g) for g in gammas]
         else:
             out.append((name, name, DEFAULT_GAMMA))
     return out
 
 
 def make_agent(name: str, m: int, seed: int, observations, gamma: float = DEFAULT_GAMMA) -> xol.Agent:
-    """A fresh agent of :data:`AGENTS`."""
-    return AGENTS[name](m, seed, observations, gamma)
+    """A fresh agent of :func:`known_agents` (``gamma`` is given to a learner that takes one, :func:`xol.make_learner`)."""
+    entry = known_agents()[name]
+    config = {"gamma": gamma} if entry.takes_gamma else {}
+    return xol.make_learner(entry.key, m, seed=seed, observations=observations, **config)
 
 
 def sparse_world(n: int, seed: int, pomdp: bool = False) -> World:
@@ -485,9 +481,10 @@ def _numbers(text: str) -> list[float]:
 
 def _check_arguments(names: list[str], gammas: list[float], cfg: dict) -> str | None:
     """The first problem with the arguments, as one line, or None."""
-    unknown = [x for x in names if x not in AGENTS]
+    known = known_agents()
+    unknown = [x for x in names if x not in known]
     if unknown or not names:
-        return f"unknown agents {unknown}; known: {', '.join(AGENTS)}"
+        return f"unknown agents {unknown}; known: {', '.join(known)}"
     for g in gammas:
         try:
             xol.ImprovedPARPConfig(gamma=g)
@@ -519,7 +516,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--gammas", type=_numbers, default=[0.0, DEFAULT_GAMMA],
                    help=f"Improved PARP's cuts, one run each (default 0,{DEFAULT_GAMMA:g})")
     p.add_argument("--agents", default=",".join(DEFAULT_AGENTS),
-                   help="comma-separated subset of: " + ", ".join(AGENTS) + f" (default {','.join(DEFAULT_AGENTS)})")
+                   help="comma-separated subset of: " + ", ".join(known_agents()) + f" (default {','.join(DEFAULT_AGENTS)})")
     p.add_argument("--jobs", type=whole(1), default=min(2, os.cpu_count() or 1), help="worker processes")
     a = p.parse_args(argv)
     cfg = dict(PRESETS["quick" if a.quick else "default"])

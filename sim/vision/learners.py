@@ -1,45 +1,38 @@
-"""The three learners of the paper's Fig. 16, built the same way for the host and the camera-in-the-loop runs (paper §5.4).
+"""The host's learners, built the same way for the host and the camera-in-the-loop runs (paper §5.4).
 
-Improved PARP with γ = 0.8, Q-learning and random, each a :class:`xol.Agent`
-over the seven actions and the 9000 observations of the soccer task, with
-its defaults otherwise.
+Any learner of :data:`xol.LEARNERS` (Fig. 16's are Improved PARP with the
+paper's γ, Q-learning and random) over the seven actions and the 9000
+observations of the soccer task, with its defaults otherwise.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["METHODS", "make_learner", "step_outcome"]
+import numpy as np
 
-#: The methods of Fig. 16 and the γ each uses (None: no γ).
-METHODS = {"improved_parp": 0.8, "q_learning": None, "random": None}
+import xol
+from xol.errors import ConfigError
+
+__all__ = ["make_learner", "step_outcome"]
 
 
 def make_learner(method: str, gamma: float | None, seed: Any, n_observations: int):
-    """A learner of ``method`` (a key of :data:`METHODS`) seeded with ``seed``.
+    """A learner of ``method`` (a key of :data:`xol.LEARNERS`) seeded with ``seed`` (:func:`xol.make_learner`).
+
+    ``gamma`` is given to a learner that takes one, :data:`xol.PAPER_GAMMA` if None.
 
     Raises
     ------
     ConfigError
         ``VIS-12`` for an unknown method.
     """
-    from xol import ImprovedPARP, ImprovedPARPConfig, QLearning, RandomAgent
-    from xol.errors import ConfigError
-
-    if method == "improved_parp":
-        config = ImprovedPARPConfig(gamma=METHODS[method] if gamma is None else gamma)
-        return ImprovedPARP(7, config, seed=_rng(seed), observations=n_observations)
-    if method == "q_learning":
-        return QLearning(7, seed=_rng(seed), observations=n_observations)
-    if method == "random":
-        return RandomAgent(7, seed=_rng(seed), observations=n_observations)
-    raise ConfigError("VIS-12", f"method must be one of {sorted(METHODS)}", method)
-
-
-def _rng(seed: Any):
-    import numpy as np
-
-    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+    entry = xol.LEARNERS.get(method)
+    if entry is None:
+        raise ConfigError("VIS-12", f"method must be one of {sorted(xol.LEARNERS)}", method)
+    config = {"gamma": xol.PAPER_GAMMA if gamma is None else gamma} if entry.takes_gamma else {}
+    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)  # seed: e.g. [seed, i]
+    return xol.make_learner(method, 7, seed=rng, observations=n_observations, **config)
 
 
 def step_outcome(learners, outcome: str) -> None:
