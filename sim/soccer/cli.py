@@ -16,7 +16,7 @@ from xol.errors import SpecError
 from .config import make_config
 from .env import SoccerPassEnv
 from .policies import POLICIES
-from .trial import run_trial
+from .trial import run_trial, write_trial_gif
 
 __all__ = ["main"]
 
@@ -51,8 +51,6 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     policies = (POLICIES[args.agent], POLICIES[args.partner or args.agent])
     if args.render:
-        from .render import write_trial_gif
-
         env = SoccerPassEnv(config, render_mode="rgb_array")
         result = write_trial_gif(env, policies, args.render, args.seed, fps=args.fps)
     else:

@@ -1,4 +1,6 @@
-"""Top views of the field like the paper's Fig. 4, and animated GIFs of trials (SOC-17).
+"""Top views of the field like the paper's Fig. 4, and animated GIFs of frames (SOC-17).
+
+A trial drawn as a GIF is :func:`xol.sim.soccer.trial.write_trial_gif`.
 
 Colours follow Table 2 of the paper (green field, white walls, black robots,
 orange ball) and the robot markers Table 1: ``learner_0`` yellow and light
@@ -16,19 +18,14 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 from PIL import Image, ImageDraw
 
 from .config import SoccerConfig
 from .geometry import Poses
-from .trial import TrialResult, run_trial
 
-if TYPE_CHECKING:
-    from .env import SoccerPassEnv
-
-__all__ = ["render_top_view", "write_gif", "write_trial_gif", "HumanWindow"]
+__all__ = ["render_top_view", "write_gif", "HumanWindow"]
 
 # Inside the Table 2 boxes, as xol.sim.vision.colours.RENDER_COLOURS (a test holds them equal).
 FIELD, WALL, ROBOT, BALL = (25, 88, 52), (255, 255, 255), (10, 10, 10), (165, 110, 65)
@@ -77,34 +74,6 @@ def write_gif(frames: list[np.ndarray], path: str | Path, fps: float = 30.0) -> 
     """Write RGB frames as an animated GIF that loops (SOC-17)."""
     images = [Image.fromarray(f) for f in frames]
     images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
-
-
-def write_trial_gif(
-    env: SoccerPassEnv,
-    policies: tuple[Callable, Callable],
-    path: str | Path,
-    seed: int | None = None,
-    *,
-    fps: float = 30.0,
-    scale: float = 100.0,
-) -> TrialResult:
-    """Run one trial and write it to ``path`` as a GIF at about real time (SOC-17).
-
-    A frame is drawn every ``1 / fps`` simulated seconds (rounded to whole
-    decisions), plus the last one.
-    """
-    every = max(1, round(1.0 / (fps * env.config.decision_dt)))
-    frames: list[np.ndarray] = []
-    count = [0]
-
-    def grab(e: SoccerPassEnv) -> None:
-        if count[0] % every == 0 or not e.agents:
-            frames.append(render_top_view(e.poses(), e.config, scale))
-        count[0] += 1
-
-    result = run_trial(env, policies, seed, on_step=grab)
-    write_gif(frames, path, fps=1.0 / (every * env.config.decision_dt))
-    return result
 
 
 class HumanWindow:

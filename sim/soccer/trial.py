@@ -1,22 +1,24 @@
-"""Run one trial of the pass task with a fixed policy per learner (SOC-15).
+"""Run one trial of the pass task with a fixed policy per learner (SOC-15), and draw one as a GIF (SOC-17).
 
-Used by the CLI, the GIF helper, the benchmark and the tests; the learning
-code of xol drives the env itself.
+Used by the CLI, the benchmark and the tests; the learning code of xol
+drives the env itself (:func:`xol.sim.reproduce.jobs.run_trials`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from .config import LEARNERS
+from .render import render_top_view, write_gif
 
 if TYPE_CHECKING:
     from .env import SoccerPassEnv
 
-__all__ = ["TrialResult", "run_trial"]
+__all__ = ["TrialResult", "run_trial", "write_trial_gif"]
 
 Policy = Callable[[int, np.random.Generator], int]
 
@@ -73,3 +75,31 @@ def run_trial(
         if on_step is not None:
             on_step(env)
     return TrialResult(infos[LEARNERS[0]]["outcome"], env.steps, decisions)
+
+
+def write_trial_gif(
+    env: SoccerPassEnv,
+    policies: tuple[Policy, Policy],
+    path: str | Path,
+    seed: int | None = None,
+    *,
+    fps: float = 30.0,
+    scale: float = 100.0,
+) -> TrialResult:
+    """Run one trial and write it to ``path`` as a GIF at about real time (SOC-17).
+
+    A frame is drawn every ``1 / fps`` simulated seconds (rounded to whole
+    decisions), plus the last one.
+    """
+    every = max(1, round(1.0 / (fps * env.config.decision_dt)))
+    frames: list[np.ndarray] = []
+    count = [0]
+
+    def grab(e: SoccerPassEnv) -> None:
+        if count[0] % every == 0 or not e.agents:
+            frames.append(render_top_view(e.poses(), e.config, scale))
+        count[0] += 1
+
+    result = run_trial(env, policies, seed, on_step=grab)
+    write_gif(frames, path, fps=1.0 / (every * env.config.decision_dt))
+    return result

@@ -17,7 +17,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from xol.errors import ConfigError
+from xol.errors import ConfigError, ObservationError
 
 __all__ = [
     "THRESHOLDS",
@@ -31,6 +31,7 @@ __all__ = [
     "priority_table",
     "classify",
     "classify_pixel",
+    "check_frame",
 ]
 
 Range = tuple[int, int]
@@ -157,6 +158,32 @@ def priority_table(ids) -> np.ndarray:
     return table
 
 
+def check_frame(frame: object, shape: tuple[int, int] | None = None) -> np.ndarray:
+    """Return ``frame`` if it is an RGB frame, else raise (VIS-6).
+
+    Parameters
+    ----------
+    frame : object
+        Must be a numpy array of dtype uint8 and shape ``(H, W, 3)``.
+    shape : (int, int), optional
+        The required ``(H, W)``, e.g. the camera's ``(height, width)``.
+
+    Raises
+    ------
+    ObservationError
+        ``VIS-6`` naming the wrong type, dtype or shape.
+    """
+    if not isinstance(frame, np.ndarray):
+        raise ObservationError("VIS-6", "a frame must be a numpy array", type(frame).__name__)
+    if frame.dtype != np.uint8:
+        raise ObservationError("VIS-6", "a frame must have dtype uint8", str(frame.dtype))
+    if frame.ndim != 3 or frame.shape[2] != 3 or 0 in frame.shape:
+        raise ObservationError("VIS-6", "a frame must have shape (H, W, 3)", frame.shape)
+    if shape is not None and frame.shape[:2] != tuple(shape):
+        raise ObservationError("VIS-6", f"a frame of this camera must have shape {(*shape, 3)}", frame.shape)
+    return frame
+
+
 _TABLES = channel_tables()
 _ALL = priority_table([CLASS_ID[c] for c in PRIORITY])
 
@@ -167,7 +194,7 @@ def classify(frame: np.ndarray) -> np.ndarray:
     Parameters
     ----------
     frame : numpy.ndarray
-        ``(H, W, 3)`` uint8; checked by :func:`xol.sim.vision.segment.check_frame`.
+        ``(H, W, 3)`` uint8; checked by :func:`check_frame`.
 
     Returns
     -------
@@ -180,8 +207,6 @@ def classify(frame: np.ndarray) -> np.ndarray:
     >>> [PRIORITY[i - 1] if i else None for i in classify(frame)[0]]
     ['cyan', 'cyan', 'robot', None]
     """
-    from .segment import check_frame
-
     check_frame(frame)
     bits = _TABLES[0].take(frame[:, :, 0])
     bits &= _TABLES[1].take(frame[:, :, 1])

@@ -8,9 +8,16 @@ table from earlier runs.  The committed run is ``sim/vision/experiment.md``.
 This is the vision package's own look at what the camera does to learning;
 the paper-scale rerun is ``xol reproduce --camera``.
 
-Every job with one seed meets the same trials: trial ``k`` resets the
-simulator with seed ``SeedSequence(seed).generate_state(trials)[k]``, in
-both perceptions, and learner ``i`` draws from ``default_rng([seed, 1 + i])``.
+Each job is a job of the reproduction (:class:`xol.sim.reproduce.Job`, one
+block of ``trials`` trials, a decision every ``--decision-period`` steps,
+the camera at its ``"low"`` noise), run by its one learning-trial loop
+(:func:`xol.sim.reproduce.jobs.run_job`) with its seeding (REP-4): every
+job with one seed meets the same trials in both perceptions.  (The
+committed results of ``sim/vision/experiment_results.jsonl`` were made
+before this, with seeds of their own: learner ``i`` from
+``default_rng([seed, 1 + i])``, trial ``k`` from
+``SeedSequence(seed).generate_state(trials)[k]``; the table is rebuilt from
+them with ``--from``.)
 """
 
 from __future__ import annotations
@@ -23,38 +30,41 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from xol.sim.reproduce.experiment import CAMERA
+
 __all__ = ["run_job", "main"]
 
 
-def run_job(method: str, seed: int, camera: bool, trials: int, decision_period: int, noise: str) -> dict:
-    """One learning run: two learners of ``method`` for ``trials`` trials; the outcome of each trial."""
-    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS, SoccerPassEnv, make_config
+def run_job(method: str, seed: int, camera: bool, trials: int, decision_period: int, noise: str = "low") -> dict:
+    """One learning run: the reproduction's job of two ``method`` learners for ``trials`` trials; each trial's outcome.
 
-    from .camera_loop import make_camera_env
-    from .learners import make_learner, step_outcome
+    ``noise`` must be ``"low"``, the camera of the reproduction (REP-14).
+    """
+    import xol
+    from xol.errors import ConfigError
+    from xol.sim.reproduce.experiment import Job, JobConfig
+    from xol.sim.reproduce.jobs import run_job as run_reproduction_job
 
+    if noise != "low":
+        raise ConfigError("VIS-12", "the rerun's camera is the reproduction's, of noise 'low'", noise)
     start = time.perf_counter()
-    config = make_config(decision_period=decision_period)
-    env = make_camera_env(config, noise, seed) if camera else SoccerPassEnv(config)
-    learners = [make_learner(method, None, [seed, 1 + i], N_OBSERVATIONS) for i in range(2)]
-    outcomes, differ, decisions = [], 0, 0
-    for trial_seed in np.random.SeedSequence(seed).generate_state(trials).tolist():
-        obs, infos = env.reset(seed=trial_seed)
-        for learner in learners:
-            learner.reset_episode()
-        while env.agents:
-            actions = {name: learner.act(obs[name]) for name, learner in zip(LEARNERS, learners)}
-            obs, _, _, _, infos = env.step(actions)
-            decisions += 1
-            if camera and any(i["observation_tuple"] != i["true_observation_tuple"] for i in infos.values()):
-                differ += 1
-        outcomes.append(env.outcome)
-        step_outcome(learners, env.outcome)
-    result = {"method": method, "seed": seed, "camera": camera, "outcomes": outcomes, "decisions": decisions,
+    gamma = xol.PAPER_GAMMA if xol.LEARNERS[method].takes_gamma else None
+    job = Job(method, gamma, seed, JobConfig(trials=trials, block=trials, soccer=(("decision_period", decision_period),),
+                                             camera=camera))
+    outcomes: list[str] = []
+    seen = {"differ": 0, "env": None}
+
+    def on_step(env, infos: dict) -> None:
+        seen["env"] = env
+        if camera and any(i["observation_tuple"] != i["true_observation_tuple"] for i in infos.values()):
+            seen["differ"] += 1
+
+    done = run_reproduction_job(job, on_step=on_step, on_trial=outcomes.append)
+    result = {"method": method, "seed": seed, "camera": camera, "outcomes": outcomes, "decisions": done["decisions"],
               "seconds": round(time.perf_counter() - start, 1)}
     if camera:
-        result["observations_differing"] = differ
-        result["missing"] = dict(env.missing_counts)
+        result["observations_differing"] = seen["differ"]
+        result["missing"] = dict(seen["env"].missing_counts)
     return result
 
 
@@ -96,8 +106,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed-list", help="comma-separated seeds, instead of --seeds")
     parser.add_argument("--perception", choices=("both", "true", "camera"), default="both")
     parser.add_argument("--decision-period", type=int, default=10)
-    parser.add_argument("--noise", default="low")
-    parser.add_argument("--methods", default="improved_parp,q_learning,random")
+    parser.add_argument("--noise", default="low", choices=("low",), help="the camera's noise: the reproduction's")
+    parser.add_argument("--methods", default=",".join(CAMERA["methods"]))
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out")
     parser.add_argument("--markdown")

@@ -16,11 +16,9 @@ from typing import NamedTuple
 import numpy as np
 from scipy import ndimage
 
-from xol.errors import ObservationError
+from .colours import MARKER_COLOURS, PRIORITY, channel_tables, check_frame, priority_table
 
-from .colours import MARKER_COLOURS, PRIORITY, channel_tables, priority_table
-
-__all__ = ["Blob", "check_frame", "find_blobs"]
+__all__ = ["Blob", "find_blobs"]
 
 _TABLES = channel_tables()
 # class ids 1..5 for the marker colours in MARKER_COLOURS order, 0 for the rest
@@ -37,32 +35,6 @@ class Blob(NamedTuple):
     v: float
 
 
-def check_frame(frame: object, shape: tuple[int, int] | None = None) -> np.ndarray:
-    """Return ``frame`` if it is an RGB frame, else raise (VIS-6).
-
-    Parameters
-    ----------
-    frame : object
-        Must be a numpy array of dtype uint8 and shape ``(H, W, 3)``.
-    shape : (int, int), optional
-        The required ``(H, W)``, e.g. the camera's ``(height, width)``.
-
-    Raises
-    ------
-    ObservationError
-        ``VIS-6`` naming the wrong type, dtype or shape.
-    """
-    if not isinstance(frame, np.ndarray):
-        raise ObservationError("VIS-6", "a frame must be a numpy array", type(frame).__name__)
-    if frame.dtype != np.uint8:
-        raise ObservationError("VIS-6", "a frame must have dtype uint8", str(frame.dtype))
-    if frame.ndim != 3 or frame.shape[2] != 3 or 0 in frame.shape:
-        raise ObservationError("VIS-6", "a frame must have shape (H, W, 3)", frame.shape)
-    if shape is not None and frame.shape[:2] != tuple(shape):
-        raise ObservationError("VIS-6", f"a frame of this camera must have shape {(*shape, 3)}", frame.shape)
-    return frame
-
-
 def find_blobs(frame: np.ndarray, min_area: int = 1, shape: tuple[int, int] | None = None) -> list[Blob]:
     """The blobs of the ball and marker colours in ``frame``, each of at least ``min_area`` pixels (VIS-4, VIS-5).
 
@@ -73,7 +45,7 @@ def find_blobs(frame: np.ndarray, min_area: int = 1, shape: tuple[int, int] | No
     min_area : int
         Smaller components (specks of pixel noise) are dropped.
     shape : (int, int), optional
-        Required ``(H, W)``, checked by :func:`check_frame`.
+        Required ``(H, W)``, checked by :func:`~xol.sim.vision.colours.check_frame`.
 
     Returns
     -------
