@@ -485,11 +485,12 @@ def _check_arguments(names: list[str], gammas: list[float], cfg: dict) -> str | 
     unknown = [x for x in names if x not in known]
     if unknown or not names:
         return f"unknown agents {unknown}; known: {', '.join(known)}"
-    for g in gammas:
-        try:
-            xol.ImprovedPARPConfig(gamma=g)
-        except xol.SpecError as e:
-            return str(e)
+    for entry in (known[x] for x in names):
+        for g in gammas if entry.takes_gamma else ():
+            try:
+                entry.config(gamma=g)  # the learner's configuration decides (PL-4 for Improved PARP)
+            except xol.SpecError as e:
+                return str(e)
     for key, low in (("sizes", 3), ("memory_sizes", 3)):
         bad = [n for n in cfg[key] if n < low]
         if bad or not cfg[key]:

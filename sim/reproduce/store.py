@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from xol.errors import ConfigError
+from xol.errors import ConfigError, is_whole
 
 from .experiment import JOB_FORMAT, Experiment, Job
 
@@ -105,7 +105,7 @@ _OUTCOMES = ("success", "intercept", "timeout", "short_pass")
 
 
 def _count(value: Any) -> bool:
-    return isinstance(value, numbers.Integral) and not isinstance(value, bool) and value >= 0
+    return is_whole(value) and value >= 0
 
 
 def check_result(data: Any, job: Job) -> str | None:

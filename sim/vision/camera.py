@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xol.errors import ConfigError
+from xol.errors import ConfigError, check_whole
 from xol.sim.soccer.config import SoccerConfig
 from xol.sim.soccer.geometry import Poses
 
@@ -90,9 +90,7 @@ class CameraConfig:
 
     def __post_init__(self) -> None:
         for name in ("width", "height"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or not 16 <= v <= 8192:
-                raise ConfigError("VIS-1", f"{name} must be an integer number of pixels in 16..8192", v)
+            check_whole(getattr(self, name), "VIS-1", f"{name} in pixels", low=16, high=8192, error=ConfigError)
         for name, top in (("pixel_noise", 255.0), ("lighting", 0.5)):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= v < top:

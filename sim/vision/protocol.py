@@ -41,7 +41,7 @@ import math
 import numbers
 from typing import Any
 
-from xol.errors import ProtocolError
+from xol.errors import ProtocolError, check_whole
 
 __all__ = ["MAX_DATAGRAM", "KINDS", "BODIES", "OUTCOME_NAMES", "encode", "decode", "poses_message",
            "actions_message", "end_message"]
@@ -148,8 +148,8 @@ def _real(v: Any) -> bool:
 
 
 def _whole(v: Any, name: str) -> None:
-    if type(v) is not int or v < 0:
-        raise ProtocolError("UDP-1", f"{name} must be a whole number >= 0", v)
+    # a decoded JSON number: an int (bool refused), never a float, even 2.0
+    check_whole(v, "UDP-1", name, error=ProtocolError)
 
 
 def _outcome(v: Any, allow_none: bool) -> None:
