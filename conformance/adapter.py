@@ -37,7 +37,7 @@ class ReferenceAdapter:
         default).
     learners : mapping, optional
         Learner name -> factory ``(actions, config) -> agent``; by default
-        every learner of :data:`xol.LEARNERS` under its class's name, as
+        every learner of :data:`xol.registry.LEARNERS` under its class's name, as
         registered when the adapter is made.
     name : str
         The implementation name reported in the handshake.
@@ -103,7 +103,7 @@ class ReferenceAdapter:
 
 
 def default_learners() -> dict:
-    """The learners of :data:`xol.LEARNERS`, by class name, as ``(actions, config) -> agent``."""
+    """The learners of :data:`xol.registry.LEARNERS`, by class name, as ``(actions, config) -> agent``."""
     from . import learner_families
 
     return learner_families.reference_learners()

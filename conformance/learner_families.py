@@ -39,7 +39,7 @@ __all__ = [
 
 
 def learner_families() -> dict[str, xol.LearnerEntry]:
-    """Family -> registry entry: ``learner_<key>`` for every learner of :data:`xol.LEARNERS` (REG-1).
+    """Family -> registry entry: ``learner_<key>`` for every learner of :data:`xol.registry.LEARNERS` (REG-1).
 
     The learner's name in ``create`` requests is its class's name.
     """
@@ -91,7 +91,7 @@ RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
 
 
 def reference_learners() -> dict[str, Callable]:
-    """Learner name -> ``(actions, config dict) -> agent`` for every learner of :data:`xol.LEARNERS`, read at each call."""
+    """Learner name -> ``(actions, config dict) -> agent`` for every learner of :data:`xol.registry.LEARNERS`, read at each call."""
     return {e.cls.__name__: _maker(e.cls) for e in xol.LEARNERS.values()}
 
 

@@ -69,7 +69,7 @@ DEFAULT_GAMMA = xol.PAPER_GAMMA
 
 
 def known_agents() -> dict[str, xol.LearnerEntry]:
-    """The learners ``--agents`` names: display name -> entry of :data:`xol.LEARNERS`, read at each call (REG-1)."""
+    """The learners ``--agents`` names: display name -> entry of :data:`xol.registry.LEARNERS`, read at each call (REG-1)."""
     return {e.name: e for e in xol.LEARNERS.values()}
 
 DEFAULT_AGENTS = ("PARP", "Improved PARP", "PAPS", "Q-learning", "random")

@@ -49,7 +49,7 @@ JOB_FORMAT = "xol.reproduce.job/1"
 
 
 class _Methods(Mapping):
-    """Method -> stream code of every learner of :data:`xol.LEARNERS` that has one, in code order.
+    """Method -> stream code of every learner of :data:`xol.registry.LEARNERS` that has one, in code order.
 
     Read from the registry at each use, so a learner registered later is a
     method of the sweep too (REG-1).

@@ -1,6 +1,6 @@
 """The host's learners, built the same way for the host and the camera-in-the-loop runs (paper §5.4).
 
-Any learner of :data:`xol.LEARNERS` (Fig. 16's are Improved PARP with the
+Any learner of :data:`xol.registry.LEARNERS` (Fig. 16's are Improved PARP with the
 paper's γ, Q-learning and random) over the seven actions and the 9000
 observations of the soccer task, with its defaults otherwise.
 """
@@ -18,9 +18,9 @@ __all__ = ["make_learner", "step_outcome"]
 
 
 def make_learner(method: str, gamma: float | None, seed: Any, n_observations: int):
-    """A learner of ``method`` (a key of :data:`xol.LEARNERS`) seeded with ``seed`` (:func:`xol.make_learner`).
+    """A learner of ``method`` (a key of :data:`xol.registry.LEARNERS`) seeded with ``seed`` (:func:`xol.make_learner`).
 
-    ``gamma`` is given to a learner that takes one, :data:`xol.PAPER_GAMMA` if None.
+    ``gamma`` is given to a learner that takes one, :data:`xol.improved_parp.PAPER_GAMMA` if None.
 
     Raises
     ------
