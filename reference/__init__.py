@@ -29,7 +29,7 @@ from .rules import OUTCOMES, check_episode, check_rule, split_episodes
 from .selection import least, penalty_avoiding_policy, roulette, sample, uniform
 
 # The learners (spec/learners.md), all behind the interface of xol.agent.
-from .improved_parp import ImprovedPARP, ImprovedPARPConfig
+from .improved_parp import PAPER_GAMMA, ImprovedPARP, ImprovedPARPConfig
 from .paps import PAPS, PAPSConfig
 from .parp import PARP, PARPConfig
 from .profit_sharing_agent import ProfitSharing, ProfitSharingConfig
@@ -38,7 +38,7 @@ from .random_agent import RandomAgent, RandomConfig
 from .rpm import RPM, RPMConfig
 
 # One table of them (spec/learners.md, REG-1).
-from .registry import LEARNERS, PAPER_GAMMA, LearnerEntry, make_learner
+from .registry import LEARNERS, LearnerEntry, make_learner
 
 __version__ = "0.1.0"
 

@@ -36,7 +36,7 @@ from .q_learning import QLearning
 from .random_agent import RandomAgent
 from .rpm import RPM
 
-__all__ = ["LearnerEntry", "LEARNERS", "PAPER_GAMMA", "learner", "make_learner", "register", "unregister",
+__all__ = ["LearnerEntry", "LEARNERS", "learner", "make_learner", "register", "unregister",
            "registered"]
 
 

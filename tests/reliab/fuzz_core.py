@@ -216,7 +216,8 @@ def call_plan(name: str, func):
     def plan(draw):
         n_opt = draw(st.integers(0, len(optional)))
         args = tuple(draw(arg_strategy(name, p.name)) for p in required + optional[:n_opt])
-        kwargs = {p.name: draw(arg_strategy(name, p.name)) for p in kw if draw(st.booleans())}
+        # a keyword-only parameter without a default is always given (make_learner's seed); the others at random
+        kwargs = {p.name: draw(arg_strategy(name, p.name)) for p in kw if p.default is p.empty or draw(st.booleans())}
         return args, kwargs
 
     return plan()
