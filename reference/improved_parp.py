@@ -122,7 +122,7 @@ class ImprovedPARP(FastTables, Agent):
 
     def __init__(self, actions, config=None, seed=None, *, observations=None):
         super().__init__(actions, config, seed, observations=observations)
-        self.gamma = check_gamma(self.config.gamma)
+        self.gamma = float(self.config.gamma)  # checked once, by the config (PL-4)
         self._ps = self.config.selection == "ps"
         if self._spec_paths:
             self._distribution = self._policy_spec_row
