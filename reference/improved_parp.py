@@ -32,7 +32,11 @@ from .prj_episode import prj_episode
 from .selection import penalty_avoiding_policy
 from .tables import IRRATIONAL, RATIONAL, rules_where
 
-__all__ = ["ImprovedPARP", "ImprovedPARPConfig"]
+__all__ = ["ImprovedPARP", "ImprovedPARPConfig", "PAPER_GAMMA"]
+
+
+#: The paper's cut: §4.2's best simulated gamma and the one of its real-world run (§5.4).
+PAPER_GAMMA = 0.8
 
 
 @dataclass(frozen=True)
@@ -45,7 +49,7 @@ class ImprovedPARPConfig(CreditConfig):
         PS[+]'s, as :class:`~xol.agent.CreditConfig`.
     gamma : float
         The cut: a rule is a penalty rule iff ``PL > gamma`` (PL-3).  Default
-        0.8, the value of the paper's real-world run (§5.4) and its best
+        :data:`PAPER_GAMMA` (0.8), the value of the paper's real-world run (§5.4) and its best
         simulated one (§4.2).  Must lie in [0, 1] (PL-4).
     selection : {"ps", "rpm"}
         Among the candidates: PS[+] roulette (default) or uniform (SEL-4).
@@ -54,7 +58,7 @@ class ImprovedPARPConfig(CreditConfig):
         ``"selections"``.
     """
 
-    gamma: float = 0.8
+    gamma: float = PAPER_GAMMA
     selection: str = "ps"
     counting: str = "selections"
 
@@ -111,7 +115,7 @@ class ImprovedPARP(FastTables, Agent):
 
     def __init__(self, actions, config=None, seed=None, *, observations=None):
         super().__init__(actions, config, seed, observations=observations)
-        self.gamma = check_gamma(self.config.gamma)
+        self.gamma = float(self.config.gamma)  # checked once, by the config (PL-4)
         self._ps = self.config.selection == "ps"
         if self._spec_paths:
             self._distribution = self._policy_spec_row
