@@ -27,6 +27,7 @@ from xol.errors import ConfigError, SpecError, check_whole
 
 __all__ = [
     "METHODS",
+    "digest_fields",
     "takes_gamma",
     "sweep_gamma",
     "learner_config",
@@ -89,7 +90,25 @@ def learner_configs() -> dict:
     The sweep uses the learners' defaults and nothing else (REP-12): no
     parameter is chosen per claim.
     """
-    return {m: {k: repr(v) for k, v in dataclasses.asdict(LEARNERS[m].config()).items()} for m in METHODS}
+    return {m: {k: repr(v) for k, v in digest_fields(LEARNERS[m].config()).items()} for m in METHODS}
+
+
+def digest_fields(config: Any) -> dict:
+    """The fields of a configuration dataclass that enter the digest, as plain data (REP-3, REP-3a).
+
+    Every field does, except one marked ``metadata={"neutral": True}`` (an
+    option added after the job format was fixed, whose default gives the
+    results of the code without it) while it holds its default.
+
+    >>> from xol import ImprovedPARPConfig
+    >>> "kinds" in digest_fields(ImprovedPARPConfig()), "kinds" in digest_fields(ImprovedPARPConfig(kinds=("a",)))
+    (False, True)
+    """
+    values = dataclasses.asdict(config)
+    for f in dataclasses.fields(config):
+        if f.metadata.get("neutral") and getattr(config, f.name) == f.default:
+            del values[f.name]
+    return values
 
 
 def learner_config(method: str, gamma: float | None):
@@ -203,14 +222,15 @@ class JobConfig:
         It covers the job format, every field of the resolved soccer
         configuration (not only the overrides, so a change of a simulator
         default changes it), the learners' default configurations and the
-        fields above.
+        fields above; a field added later with a neutral default is left
+        out while it holds it (REP-3a, :func:`digest_fields`).
         """
         return _digest(self, tuple(METHODS.items()))
 
     def _payload(self) -> dict:
         return {
             "format": JOB_FORMAT,
-            "job": {**self.as_dict(), "soccer": _plain(dataclasses.asdict(self.soccer_config()))},
+            "job": {**self.as_dict(), "soccer": _plain(digest_fields(self.soccer_config()))},
             "learners": learner_configs(),
         }
 

@@ -25,3 +25,82 @@ def test_job_config_replace_validates():
     with pytest.raises(Exception) as e:
         cfg.replace(trials=15)
     assert e.value.clause == "REP-2"
+
+
+@pytest.mark.spec("REP-3a")
+def test_a_neutral_field_is_out_of_the_digest_at_its_default_and_in_it_otherwise():
+    import dataclasses
+
+    from xol.sim.reproduce.experiment import digest_fields
+
+    @dataclasses.dataclass(frozen=True)
+    class Old:
+        a: int = 1
+
+    @dataclasses.dataclass(frozen=True)
+    class New:
+        a: int = 1
+        b: object = dataclasses.field(default=None, metadata={"neutral": True})
+        c: int = 2  # not marked: always in
+
+    assert digest_fields(New()) == {"a": 1, "c": 2}
+    assert digest_fields(New(b=3)) == {"a": 1, "b": 3, "c": 2}
+    assert digest_fields(Old()) == {"a": 1}
+
+
+@pytest.mark.spec("REP-3a")
+def test_every_field_added_after_the_pinned_digests_is_marked_neutral():
+    # The pinned digests above were taken with these fields only; a field added since must be neutral.
+    import dataclasses
+
+    from xol.registry import LEARNERS
+    from xol.sim.soccer import SoccerConfig
+
+    pinned = {"improved_parp": {"reward", "ratio", "competing", "gamma", "selection", "counting"}}
+    for key, fields in pinned.items():
+        for f in dataclasses.fields(LEARNERS[key].config):
+            assert f.name in fields or f.metadata.get("neutral"), (key, f.name)
+    assert all(f.metadata.get("neutral") or f.name in SOCCER_FIELDS for f in dataclasses.fields(SoccerConfig))
+
+
+#: The fields of SoccerConfig when the digests were pinned.
+SOCCER_FIELDS = {
+    "aligned_angle",
+    "angle_noise",
+    "ball_elasticity",
+    "ball_mass",
+    "ball_radius",
+    "ball_start",
+    "collision_slop",
+    "contact_friction",
+    "contact_tolerance",
+    "decision_period",
+    "dribble_speed",
+    "drive_max_force",
+    "dt",
+    "field_length",
+    "field_width",
+    "forward_speed",
+    "gravity",
+    "kick_half_angle",
+    "kick_reach",
+    "learner_0_start",
+    "learner_1_start",
+    "min_pass_distance",
+    "move_noise",
+    "near_distance",
+    "opponent_gain",
+    "opponent_speed",
+    "opponent_start",
+    "pass_speed",
+    "robot_elasticity",
+    "robot_mass",
+    "robot_radius",
+    "rolling_friction",
+    "solver_iterations",
+    "timeout",
+    "timeout_steps",
+    "turn_angle",
+    "wall_elasticity",
+    "wall_thickness",
+}
