@@ -18,8 +18,9 @@ Glossary: ``N`` (table ``n``) selections of a rule, ``Np`` (table
 from __future__ import annotations
 
 import math
-from collections.abc import Hashable
-from dataclasses import dataclass
+from collections.abc import Hashable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -27,6 +28,7 @@ from .agent import Agent, CreditConfig, Outcome
 from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, SpecError
 from .fast_paths import COUNT_LIMIT, FastTables, prj_episode_rows, walk_of
+from .kinds import check_kinds, kind_gammas, kinds_policy
 from .penalty_level import NP_COUNTING, check_gamma, is_penalty_rule, np_increments, penalty_level
 from .prj_episode import prj_episode
 from .selection import penalty_avoiding_policy
@@ -52,18 +54,31 @@ class ImprovedPARPConfig(CreditConfig):
     counting : {"selections", "once"}
         How ``Np`` grows for a judged rule (PL-6, PL-7).  Default
         ``"selections"``.
+    kinds : tuple, optional
+        Beyond the paper (``spec/beyond.md``): the penalty kinds in order of
+        importance, most important first, each with its own ``Np_k`` and cut
+        ``gamma_k`` (KIND-1..KIND-7); ``gamma`` may then be a mapping kind ->
+        cut.  Default None: the paper's one kind of penalty, exactly.
     """
 
-    gamma: float = 0.8
+    gamma: Any = 0.8
     selection: str = "ps"
     counting: str = "selections"
+    #: Added after the reproduction's job format was fixed: left out of its digest while None (REP-3a).
+    kinds: tuple | None = field(default=None, metadata={"neutral": True})
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        try:
-            check_gamma(self.gamma)
-        except SpecError as e:  # AG-9: a configuration rejects its values with a ConfigError
-            raise ConfigError("PL-4", "gamma must be a real number in [0, 1]", self.gamma) from e
+        if self.kinds is not None:
+            object.__setattr__(self, "kinds", check_kinds(self.kinds))
+            kind_gammas(self.gamma, self.kinds)
+        elif isinstance(self.gamma, Mapping):
+            raise ConfigError("KIND-2", "gamma may be a mapping kind -> cut only with kinds", dict(self.gamma))
+        else:
+            try:
+                check_gamma(self.gamma)
+            except SpecError as e:  # AG-9: a configuration rejects its values with a ConfigError
+                raise ConfigError("PL-4", "gamma must be a real number in [0, 1]", self.gamma) from e
         if not isinstance(self.selection, str) or self.selection not in ("ps", "rpm"):
             raise ConfigError("IPARP-4", "selection must be 'ps' or 'rpm'", self.selection)
         if not isinstance(self.counting, str) or self.counting not in NP_COUNTING:
@@ -110,22 +125,82 @@ class ImprovedPARP(FastTables, Agent):
     DERIVED = ("_penalised", "_rational")
 
     def __init__(self, actions, config=None, seed=None, *, observations=None):
+        kinds = getattr(config, "kinds", None)
+        #: The penalty kinds, most important first, or None (the paper's one kind; KIND-1).
+        self.kinds: tuple | None = kinds
+        if kinds is not None:  # one Np table per kind instead of n_penalty (KIND-6)
+            self._kind_tables = tuple(f"n_penalty_{j}" for j in range(len(kinds)))
+            self.TABLES = {"weights": self.TABLES["weights"], "n": self.TABLES["n"], "cls": self.TABLES["cls"],
+                           **{name: (np.int32, 0) for name in self._kind_tables}}
         super().__init__(actions, config, seed, observations=observations)
-        self.gamma = check_gamma(self.config.gamma)
         self._ps = self.config.selection == "ps"
-        if self._spec_paths:
+        self._set_cut(self.config.gamma)
+        if kinds is not None:  # the spec form is the only form with kinds (KIND-4, KIND-5)
+            self._plain = True
+            self._distribution = self._policy_kinds_row
+            self._learn = self._learn_kinds
+            self._record = self._record_spec
+        elif self._spec_paths:
             self._distribution = self._policy_spec_row
             self._learn = self._learn_spec
             self._record = self._record_spec
             self.act = self.act_spec
 
+    def _set_cut(self, gamma: Any) -> None:
+        if self.kinds is None:
+            self.gamma = check_gamma(gamma)
+        else:
+            #: The cut of each kind, in the order of ``kinds``.
+            self.gammas = kind_gammas(gamma, self.kinds)
+            self.gamma = dict(zip(self.kinds, self.gammas))
+
+    def set_gamma(self, gamma: Any) -> None:
+        """Change the cut between two decisions (beyond the paper, GAM-1..GAM-3).
+
+        ``gamma`` is what the configuration's ``gamma`` accepts (a number;
+        with kinds also a mapping kind -> cut).  The policy follows at once,
+        since the penalty rules come from the counts at each decision; no
+        count, weight, class or random draw changes.  Cached sampling walks
+        are dropped (one pointer per observation); nothing per rule is
+        recomputed.
+
+        Raises
+        ------
+        ConfigError
+            GAM-1 if ``gamma`` is not acceptable; the agent is unchanged.
+        """
+        try:
+            if self.kinds is None and isinstance(gamma, Mapping):
+                raise ConfigError("GAM-1", "a gamma mapping needs kinds", dict(gamma))
+            if self.kinds is None:
+                check_gamma(gamma)
+            else:
+                kind_gammas(gamma, self.kinds, clause="GAM-1")
+        except SpecError as e:
+            raise ConfigError("GAM-1", "set_gamma takes what the configuration's gamma takes", gamma) from e
+        self._set_cut(gamma)
+        if self._views is not None:
+            self._walks = [None] * len(self._walks)
+
     # --- introspection -------------------------------------------------------
 
-    def penalty_level(self, observation: Hashable, action: Hashable) -> float:
-        """``PL = Np / N`` of a rule, 0 if never selected (PL-1)."""
+    def penalty_level(self, observation: Hashable, action: Hashable, kind: Hashable | None = None) -> float:
+        """``PL = Np / N`` of a rule, 0 if never selected (PL-1); with kinds, ``PL_kind`` (KIND-7)."""
         r = self.rule(observation, action)
         n = int(self.n[r])
-        return 0.0 if n == 0 else int(self.n_penalty[r]) / n
+        return 0.0 if n == 0 else int(self._np_table(kind, "KIND-7")[r]) / n
+
+    def _np_table(self, kind: Hashable | None, clause: str) -> np.ndarray:
+        """The ``Np`` table of ``kind`` (KIND-3, KIND-7); without kinds, ``n_penalty`` and ``kind`` must be None."""
+        if self.kinds is None:
+            if kind is not None and clause == "KIND-7":
+                raise SpecError("KIND-7", "this learner has no penalty kinds: call penalty_level without kind", kind)
+            return self.n_penalty
+        try:
+            j = self.kinds.index(kind)
+        except ValueError:
+            raise SpecError(clause, f"the penalty's kind must be one of {self.kinds}", kind) from None
+        return getattr(self, self._kind_tables[j])
 
     # --- the policy (IPARP-3, IPARP-4, SEL-2..SEL-5) -----------------------------
 
@@ -347,7 +422,61 @@ class ImprovedPARP(FastTables, Agent):
         for rule, k in np_increments(trace, judged, self.config.counting).items():
             self.n_penalty[rule] += k  # PL-6
 
+    # --- penalty kinds (beyond the paper: KIND-3..KIND-6) --------------------------
+
+    def _kind_levels(self, row: int) -> list[dict]:
+        n = self.n[row].tolist()
+        return [dict(zip(self.actions, (0.0 if k == 0 else p / k for p, k in zip(getattr(self, t)[row].tolist(), n))))
+                for t in self._kind_tables]
+
+    def _policy_kinds_row(self, row: int) -> dict:
+        acts = self.actions
+        return kinds_policy(
+            acts,
+            [a for a, c in zip(acts, self.cls[row].tolist()) if c == RATIONAL],
+            dict(zip(acts, self.weights[row].tolist())),
+            self._kind_levels(row),
+            self.gammas,
+            mode=self.config.selection,
+        )
+
+    def end_episode(self, outcome: Outcome | str, kind: Hashable | None = None) -> None:
+        if self.kinds is not None and isinstance(outcome, str) and outcome == "penalty":
+            self._np_table(kind, "KIND-3")  # a penalty names one of the kinds, checked before anything changes
+        super().end_episode(outcome, kind)
+
+    end_episode.__doc__ = Agent.end_episode.__doc__
+
+    def _learn_kinds(self, outcome: Outcome, kind: Hashable | None) -> None:
+        """End of an episode with kinds: PRJ[episode] for the penalty's kind alone, its ``Np_k`` grows (KIND-3)."""
+        trace = self._trace
+        if outcome is Outcome.REWARD:  # as IPARP-3
+            add_credits(self.weights, trace, self.config.reward, self.ratio)
+            classify_reward_episode(self.cls, trace)
+            return
+        table = self._np_table(kind, "KIND-3")
+        gamma = self.gammas[self.kinds.index(kind)]
+        rows = self._states_rows()
+        n = self.n[rows]
+        levels = np.divide(table[rows], n, out=np.zeros(n.shape), where=n > 0)
+        judged = prj_episode(
+            trace,
+            known_rules=rules_where(rows, n > 0),
+            penalty_rules=rules_where(rows, levels > gamma),
+            irrational=rules_where(rows, self.cls[rows] == IRRATIONAL),
+        )
+        for rule, k in np_increments(trace, judged, self.config.counting).items():
+            table[rule] += k  # PL-6, for this kind only
+
+    def _tables(self) -> list[tuple[str, Any]]:
+        if self.kinds is None:
+            return super()._tables()
+        named = dict(zip(self._kind_tables, (f"n_penalty[{k}]" for k in self.kinds)))
+        return [(named.get(name, name), getattr(self, name)) for name in self.TABLES]
+
     def _derive(self) -> None:
+        if self.kinds is not None:  # plain path only: nothing derived (KIND-4)
+            raise AssertionError("an Improved PARP with kinds has no fast path")
         # Per row: whether some Np > 0, and the rational actions (an interned tuple).
         self._penalised = bytearray((self.n_penalty > 0).any(axis=1).astype(np.uint8).tobytes())
         self._rational = self._subsets_of(self.cls == RATIONAL)

@@ -24,6 +24,7 @@ import gymnasium
 
 from xol.agent import Agent, Outcome
 from xol.errors import ConfigError, check_whole, is_whole
+from xol.gamma_schedule import gamma_for_trial, schedule_of
 from xol.improved_parp import ImprovedPARP
 
 from .log import TrainingLog
@@ -131,7 +132,7 @@ def run_episode(agent: Agent, env: gymnasium.Env, outcome: OutcomeFn | None = No
 
 
 def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn | None = None,
-          seed: int | None = None, progress: bool | None = None) -> TrainingLog:
+          seed: int | None = None, progress: bool | None = None, gamma: Any = None) -> TrainingLog:
     """Train ``agent`` for ``episodes`` environment episodes of ``env`` (GYM-1 … GYM-6).
 
     Parameters
@@ -153,6 +154,12 @@ def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn
         agent's randomness is its own: seed it when you build it.
     progress : bool, optional
         Show a tqdm progress bar on stderr; default: when stderr is a terminal.
+    gamma : number, mapping or callable, optional
+        Beyond the paper (GAM-4): a γ schedule, applied with the agent's
+        ``set_gamma`` before each environment episode ``t``: a number or a
+        per-kind mapping (constant), or ``f(t, outcomes)`` such as
+        :func:`xol.gamma_schedule.linear`, ``outcomes`` the endings so far.
+        Needs a learner with ``set_gamma`` (Improved PARP).
 
     Returns
     -------
@@ -167,6 +174,11 @@ def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn
     (50, True)
     """
     episodes = check_whole(episodes, "GYM-6", "episodes", error=ConfigError)
+    schedule = None
+    if gamma is not None:
+        if not callable(getattr(agent, "set_gamma", None)):
+            raise ConfigError("GAM-4", f"a gamma schedule needs a learner with set_gamma, not {agent.name}", gamma)
+        schedule = schedule_of(gamma)
     read, mapping = _prepare(agent, env, outcome)
     show = sys.stderr.isatty() if progress is None else bool(progress)
     bar = None
@@ -178,6 +190,8 @@ def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn
     log = TrainingLog(seed=seed)
     try:
         for i in range(episodes):
+            if schedule is not None:
+                agent.set_gamma(gamma_for_trial(schedule, i, log.outcomes))
             r = _episode(agent, env, read, mapping, seed if i == 0 else None)
             log.append(r.ending, r.ret, r.steps, len(r.penalty_kinds))
             if bar is not None:

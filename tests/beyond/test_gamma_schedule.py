@@ -34,3 +34,25 @@ def test_constant_callable_and_a_bad_value_before_the_trial():
     assert info.value.clause == "GAM-4"
     with pytest.raises(ConfigError):
         constant(-0.1)
+
+
+@pytest.mark.spec("GAM-4")
+def test_the_gym_loop_applies_the_schedule_before_each_episode():
+    from xol.gamma_schedule import linear
+    from xol.sim.gym import make, make_agent, train
+
+    env = make("FrozenLake-v1", is_slippery=False)
+    agent = make_agent(env, seed=1)
+    seen = []
+    real = agent.set_gamma
+    agent.set_gamma = lambda g: (seen.append(g), real(g))[1]
+    train(agent, env, 5, seed=0, progress=False, gamma=linear(1.0, 0.6, trials=5))
+    assert [round(g, 10) for g in seen] == [1.0, 0.9, 0.8, 0.7, 0.6]
+    assert agent.gamma == 0.6
+    with pytest.raises(ConfigError) as info:
+        train(agent, env, 1, seed=0, progress=False, gamma=lambda t, outs: 2.0)
+    assert info.value.clause == "GAM-4"
+    from xol import QLearning
+
+    with pytest.raises(ConfigError, match="set_gamma"):
+        train(make_agent(env, QLearning, seed=0), env, 1, progress=False, gamma=0.5)
