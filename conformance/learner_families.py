@@ -17,12 +17,12 @@ that any distribution within the vector's tolerance samples the same action.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 
 import numpy as np
 
 import xol
+from xol.agent import stated_fields
 
 from .generate import FORMAT_VERSION, GENERATOR_NAME, vector_file
 from .operations import sample_walk
@@ -146,8 +146,7 @@ def record_run(agent, world, rng: np.random.Generator, episodes: int, max_steps:
 
 
 def _config_json(cls, overrides: dict) -> dict:
-    config = cls.Config(**overrides)
-    return {f.name: getattr(config, f.name) for f in dataclasses.fields(config)}
+    return stated_fields(cls.Config(**overrides))  # an option added later is absent at its default (KIND-1)
 
 
 def learner_vector_files(learners: dict | None = None) -> dict[str, dict]:

@@ -72,6 +72,23 @@ def make_rng(seed: Any) -> np.random.Generator:
     return np.random.default_rng(seed)
 
 
+def stated_fields(config: Any) -> dict:
+    """The fields that state a configuration dataclass, ``{name: value}`` in field order (REP-3a, KIND-1).
+
+    Every field, except one marked ``metadata={"neutral": True}`` (an option
+    added after results and vectors were published, whose default gives the
+    behaviour of the code without it) while it holds its default.  The
+    reproduction's digest and the conformance vectors record these, so an
+    added option changes neither.
+
+    >>> from xol import ImprovedPARPConfig
+    >>> "kinds" in stated_fields(ImprovedPARPConfig()), "kinds" in stated_fields(ImprovedPARPConfig(kinds=("a",)))
+    (False, True)
+    """
+    return {f.name: getattr(config, f.name) for f in fields(config)
+            if not (f.metadata.get("neutral") and getattr(config, f.name) == f.default)}
+
+
 @dataclass(frozen=True)
 class AgentConfig:
     """Base of the learners' frozen configurations; subclasses validate in ``__post_init__``."""

@@ -22,9 +22,9 @@ from typing import Any
 
 from .errors import ConfigError, check_unit, check_whole
 
-__all__ = ["Schedule", "constant", "linear", "steps", "schedule_of", "gamma_for_trial"]
+__all__ = ["constant", "linear", "steps", "schedule_of", "gamma_for_trial"]
 
-#: A schedule: ``f(t, outcomes) -> gamma``, ``outcomes`` the outcomes of trials ``0 .. t-1``.
+# A schedule: f(t, outcomes) -> gamma, outcomes those of trials 0 .. t-1.
 Schedule = Callable[[int, Sequence[Any]], Any]
 
 

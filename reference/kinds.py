@@ -17,7 +17,7 @@ per kind in that order, ``levels`` one ``{action: PL_k}`` mapping per kind.
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
@@ -41,11 +41,19 @@ def check_kinds(kinds: Any) -> tuple:
         raise ConfigError("KIND-2", "kinds must be a non-empty sequence of kind names, most important first", kinds)
     out = tuple(kinds)
     for k in out:
-        if k is None or isinstance(k, bool) or not isinstance(k, Hashable):
+        if k is None or isinstance(k, bool) or not _hashable(k):
             raise ConfigError("KIND-2", "each kind must be a hashable name, not None or a bool", k)
     if len(set(out)) != len(out):
         raise ConfigError("KIND-2", "kinds must be distinct", out)
     return out
+
+
+def _hashable(value: Any) -> bool:
+    try:
+        hash(value)  # a tuple of lists is a Hashable that cannot be hashed
+    except TypeError:
+        return False
+    return True
 
 
 def kind_gammas(gamma: Any, kinds: tuple, *, clause: str = "KIND-2") -> tuple[float, ...]:

@@ -42,6 +42,10 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
                  ["xol.agent", "xol.state_index", "xol.tables", "xol.credit", "xol.profit_sharing_agent", "xol.rpm",
                   "xol.parp", "xol.paps", "xol.improved_parp", "xol.q_learning", "xol.random_agent", "xol.registry",
                   "xol.fast_paths", "xol.persist"]),
+    "beyond": ("Beyond the paper",
+               "Extensions the paper names as future work and does not define (`spec/beyond.md`): penalty kinds "
+               "kept apart with an order of importance, and γ schedules for a cut that changes while learning.",
+               ["xol.kinds", "xol.gamma_schedule"]),
     "worlds": ("Worlds and training: `xol.sim`",
                "Seeded MDPs and POMDPs as plain data, graphs and Gymnasium environments (`spec/worlds.md`), "
                "and Gymnasium's own environments.",

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from xol import LEARNERS, PAPER_GAMMA, check_gamma
+from xol.agent import stated_fields
 from xol.errors import ConfigError, SpecError, check_whole
 
 __all__ = [
@@ -94,21 +95,12 @@ def learner_configs() -> dict:
 
 
 def digest_fields(config: Any) -> dict:
-    """The fields of a configuration dataclass that enter the digest, as plain data (REP-3, REP-3a).
+    """The fields of a configuration that enter the digest, as plain data: :func:`xol.agent.stated_fields` (REP-3a).
 
-    Every field does, except one marked ``metadata={"neutral": True}`` (an
-    option added after the job format was fixed, whose default gives the
-    results of the code without it) while it holds its default.
-
-    >>> from xol import ImprovedPARPConfig
-    >>> "kinds" in digest_fields(ImprovedPARPConfig()), "kinds" in digest_fields(ImprovedPARPConfig(kinds=("a",)))
-    (False, True)
+    A field marked neutral is left out while it holds its default.
     """
     values = dataclasses.asdict(config)
-    for f in dataclasses.fields(config):
-        if f.metadata.get("neutral") and getattr(config, f.name) == f.default:
-            del values[f.name]
-    return values
+    return {name: values[name] for name in stated_fields(config)}
 
 
 def learner_config(method: str, gamma: float | None):

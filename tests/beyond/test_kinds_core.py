@@ -18,7 +18,7 @@ level_maps = st.dictionaries(st.sampled_from(ACTS), levels_st)
 @pytest.mark.spec("KIND-2")
 def test_kinds_and_their_gammas_are_checked():
     assert check_kinds(("miss", 3)) == ("miss", 3)
-    for bad in ((), "miss", None, ("a", "a"), (None,), (True,), ({"x": 1},), {"miss": 1}):
+    for bad in ((), "miss", None, ("a", "a"), (None,), (True,), ({"x": 1},), {"miss": 1}, [([], [])]):
         with pytest.raises(ConfigError) as info:
             check_kinds(bad)
         assert info.value.clause == "KIND-2"
