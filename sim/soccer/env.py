@@ -114,6 +114,8 @@ class SoccerPassEnv(ParallelEnv):
         self._action_space = spaces.Discrete(len(ACTIONS))
         self._rng: np.random.Generator | None = None
         self._noise_rows: NoiseRows | None = None
+        self._views: tuple | None = None  # World.views() of the current world, and their layout
+        self._layout: tuple[int, int, int] | None = None
         #: The physics of the current trial (:class:`~xol.sim.soccer.physics.World`), None before ``reset``.
         self.world: World | None = None
         #: How the trial ended (``success``, ``intercept``, ``timeout``, ``short_pass``; SOC-12), None while it runs.
@@ -161,6 +163,7 @@ class SoccerPassEnv(ParallelEnv):
         cfg = self.config
         start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
         self.world = World(cfg, start)
+        self._views, self._layout = self.world.views()
         self._closed = False
         self._noise_rows = NoiseRows(rng, cfg, self._noise_bounds)
         (ax, ay, at), (bx, by, bt), (ox, oy, ot), (qx, qy) = start
@@ -210,7 +213,7 @@ class SoccerPassEnv(ParallelEnv):
         if not plain:
             a0, a1 = _check_actions(actions, self.agents)
         world = self.world
-        space, r0, r1, r2, k0, k1, k2, ball = world._cp
+        space, r0, r1, r2, _, _, _, ball = world._cp
         ax, ay, at, bx, by, bt, ox, oy, ot, qx, qy = self._state
         k = self._steps
         rows = self._noise_rows.rows
@@ -236,26 +239,38 @@ class SoccerPassEnv(ParallelEnv):
         else:
             speed = min(self._opponent_speed, self._opponent_gain * d)
             vx, vy = speed * dx / d, speed * dy / d
-        lib = chipmunk
         if vx or vy:
-            lib.cpBodySetAngle(r2, math.atan2(vy, vx))
+            chipmunk.cpBodySetAngle(r2, math.atan2(vy, vx))
         world.commands = [c0, c1, (vx, vy)]  # what World.drive records, for inspection
         c0x, c0y = c0
         c1x, c1y = c1
-        getpos, setvel, getvel, step = lib.cpBodyGetPosition, lib.cpBodySetVelocity, lib.cpBodyGetVelocity, lib.cpSpaceStep
+        # the bodies' state read and written in place (physics.body_view): p, v, a at P, V, A
+        w0, w1, w2, u0, u1, u2, wb = self._views
+        P, V, A = self._layout
+        P1, V1 = P + 1, V + 1
+        step = chipmunk.cpSpaceStep
         dt, reach_ball, min_pass, timeout, period = self._step_consts
         outcome = None
         while True:
             # SOC-7: each drive command and the ball's velocity, perturbed; then one step (World.step)
-            setvel(k0, (c0x + noise[0], c0y + noise[1]))
-            setvel(k1, (c1x + noise[2], c1y + noise[3]))
-            setvel(k2, (vx + noise[4], vy + noise[5]))
-            v = getvel(ball)
-            setvel(ball, (v.x + noise[6], v.y + noise[7]))
+            u0[V] = c0x + noise[0]
+            u0[V1] = c0y + noise[1]
+            u1[V] = c1x + noise[2]
+            u1[V1] = c1y + noise[3]
+            u2[V] = vx + noise[4]
+            u2[V1] = vy + noise[5]
+            wb[V] = wb[V] + noise[6]
+            wb[V1] = wb[V1] + noise[7]
             step(space, dt)
             k += 1
-            p, q, o, b = getpos(r0), getpos(r1), getpos(r2), getpos(ball)
-            ax, ay, bx, by, ox, oy, qx, qy = p.x, p.y, q.x, q.y, o.x, o.y, b.x, b.y
+            ax = w0[P]
+            ay = w0[P1]
+            bx = w1[P]
+            by = w1[P1]
+            ox = w2[P]
+            oy = w2[P1]
+            qx = wb[P]
+            qy = wb[P1]
             # SOC-12, in judge_outcome's order
             if hypot(ox - qx, oy - qy) <= reach_ball:
                 outcome = "intercept"
@@ -272,8 +287,7 @@ class SoccerPassEnv(ParallelEnv):
             if k >= len(rows):
                 rows = self._noise_rows.more(k)
             noise = rows[k]
-        get_angle = lib.cpBodyGetAngle
-        at, bt, ot = get_angle(r0), get_angle(r1), get_angle(r2)
+        at, bt, ot = w0[A], w1[A], w2[A]
         self._state = (ax, ay, at, bx, by, bt, ox, oy, ot, qx, qy)
         self._poses = None
         self._steps = k
@@ -364,6 +378,7 @@ class SoccerPassEnv(ParallelEnv):
 
     def close(self) -> None:
         """Release the world and the window; ``step`` then raises until the next ``reset``."""
+        self._views = None
         self.world = None
         self.agents = []
         self._closed = True

@@ -30,12 +30,13 @@ from __future__ import annotations
 import math
 
 import pymunk
+from pymunk._chipmunk_cffi import ffi as _ffi
 from pymunk._chipmunk_cffi import lib as _lib
 
 from .config import SoccerConfig
 from .geometry import Poses, ball_at_feet
 
-__all__ = ["World", "chipmunk"]
+__all__ = ["World", "chipmunk", "BODY_LAYOUT", "body_view"]
 
 
 class World:
@@ -181,6 +182,20 @@ class World:
         """
         return self._cp
 
+    def views(self) -> tuple[tuple, tuple[int, int, int]]:
+        """Views of the bodies' state for the env's fast step, and their layout ``(P, V, A)``.
+
+        ``(learner_0, learner_1, opponent, control_0, control_1, control_2,
+        ball)``, each :func:`body_view` of its body, indexed as
+        :data:`BODY_LAYOUT` says; where that is None (a pymunk build whose
+        layout was not recognised), :class:`CallView` objects, which do the
+        same through Chipmunk calls.  The same rules as for :meth:`handles`:
+        only while this world lives, never kept.
+        """
+        if BODY_LAYOUT is None:
+            return tuple(CallView(b) for b in self._cp[1:]), CallView.LAYOUT
+        return tuple(body_view(b) for b in self._cp[1:]), BODY_LAYOUT
+
     # --- state ------------------------------------------------------------------
     def poses(self) -> Poses:
         """The true poses of the four bodies now (SOC-11)."""
@@ -191,3 +206,79 @@ class World:
 
 #: The Chipmunk library under pymunk (its C functions through cffi), for the env's fast step.
 chipmunk = _lib
+
+# --- the bodies' state as memory --------------------------------------------------
+# Each Chipmunk call through cffi costs a few hundred nanoseconds, most of it
+# converting the cpVect struct to and from Python; the fast step makes a dozen
+# per physics step.  A cpBody keeps its position, velocity and angle as plain
+# doubles (``p``, ``v``, ``a`` of chipmunk_structs.h), so a memoryview over
+# the struct reads and writes them directly, at the cost of an index.  The
+# struct is opaque to pymunk's cffi, so the offsets are found once at import
+# by setting known values through the API and locating them (and checked
+# with a second set); if they are not found, :data:`BODY_LAYOUT` is None and
+# the env calls Chipmunk instead.  Writing ``v`` directly skips what
+# ``cpBodySetVelocity`` does besides (``cpBodyActivate``: resetting sleep
+# timers, which nothing reads while sleeping is off, as it is here: the
+# space's ``sleep_time_threshold`` stays infinite).
+_PROBE_DOUBLES = 24
+
+
+def _probe_layout() -> tuple[int, int, int] | None:
+    """The offsets, in doubles, of a cpBody's ``p``, ``v`` and ``a``, or None if they cannot be located."""
+    try:
+        found = None
+        for px, py, vx, vy, a in ((1.25, -2.5, 3.75, 4.125, 0.3125), (-7.0625, 0.5625, -0.875, 6.5, -1.8125)):
+            body = pymunk.Body(1.0, math.inf)
+            _lib.cpBodySetPosition(body._body, (px, py))
+            _lib.cpBodySetVelocity(body._body, (vx, vy))
+            _lib.cpBodySetAngle(body._body, a)
+            view = body_view(body._body)
+            values = list(view)
+            offsets = tuple(values.index(x) for x in (px, vx, a))
+            P, V, A = offsets
+            if values[P + 1] != py or values[V + 1] != vy or found not in (None, offsets):
+                return None
+            view[V] = vy  # a write lands where the API reads
+            if _lib.cpBodyGetVelocity(body._body).x != vy:
+                return None
+            found = offsets
+        return found
+    except (ValueError, TypeError, AttributeError):  # pragma: no cover - another pymunk build
+        return None
+
+
+def body_view(cp_body) -> memoryview:
+    """The first doubles of the cpBody ``cp_body`` as a writable memoryview (see :data:`BODY_LAYOUT`)."""
+    return memoryview(_ffi.buffer(_ffi.cast("char *", cp_body), _PROBE_DOUBLES * 8)).cast("d")
+
+
+class CallView:
+    """What :func:`body_view` gives, through ``cpBodyGet*`` and ``cpBodySet*`` calls: the fallback.
+
+    Indexed by :attr:`LAYOUT`: 0 and 1 the position, 2 and 3 the velocity,
+    4 the angle (read only).
+    """
+
+    __slots__ = ("_body",)
+    #: ``(P, V, A)`` of this view.
+    LAYOUT = (0, 2, 4)
+
+    def __init__(self, cp_body) -> None:
+        self._body = cp_body
+
+    def __getitem__(self, i: int) -> float:
+        if i == 4:
+            return _lib.cpBodyGetAngle(self._body)
+        v = (_lib.cpBodyGetPosition if i < 2 else _lib.cpBodyGetVelocity)(self._body)
+        return v.y if i % 2 else v.x
+
+    def __setitem__(self, i: int, value: float) -> None:
+        if i not in (2, 3):
+            raise IndexError("only the velocity is written through a view")
+        v = _lib.cpBodyGetVelocity(self._body)
+        _lib.cpBodySetVelocity(self._body, (v.x, value) if i == 3 else (value, v.y))
+
+
+#: ``(P, V, A)``: the indices in :func:`body_view` of a body's position ``x`` (``y`` follows),
+#: velocity ``x`` (``y`` follows) and angle; None if this pymunk build's layout was not recognised.
+BODY_LAYOUT = _probe_layout()

@@ -176,3 +176,20 @@ def test_the_committed_example_is_reproduced():
     assert committed["config"]["soccer"] == {"decision_period": 10} and committed["config"]["block"] == 100
     result = run_job(Job("random", None, 0, JobConfig(trials=100, block=100, soccer=(("decision_period", 10),))))
     assert result["blocks"][0] == committed["blocks"][0]
+
+
+@pytest.mark.spec("SOC-19", "SOC-14")
+def test_the_body_layout_is_recognised_and_the_call_fallback_gives_the_same_trials(monkeypatch):
+    # the pinned pymunk's cpBody layout is found (so the fast step reads memory), and the
+    # fallback through Chipmunk calls, used where a build's layout is not, plays the same trials
+    from xol.sim.soccer import physics
+
+    assert physics.BODY_LAYOUT is not None
+    cfg = make_config(decision_period=5)
+    fast = _scripted(SoccerPassEnv(cfg), 3, 4)
+    monkeypatch.setattr(physics, "BODY_LAYOUT", None)
+    env = SoccerPassEnv(cfg)
+    env.reset(seed=0)
+    assert isinstance(env._views[0], physics.CallView)
+    assert_same(_scripted(env, 3, 4), fast)
+    assert_same(fast, _scripted(SoccerPassSpecEnv(cfg), 3, 4))
