@@ -28,7 +28,10 @@ Arguments
     :class:`~xol.sim.soccer.config.SoccerConfig`.
 Speed
     :class:`SoccerPassEnv` is the fast form: one step is written out over
-    plain floats and calls Chipmunk directly.  :class:`SoccerPassSpecEnv`
+    plain floats and reads and writes the bodies' state in place
+    (:func:`~xol.sim.soccer.physics.body_view`), and its world is a
+    :class:`~xol.sim.soccer.physics.LeanWorld` (walls, control bodies and
+    joints as bare Chipmunk objects).  :class:`SoccerPassSpecEnv`
     is the readable form, step by step as the clauses say (``World.step``,
     ``World.poses``, ``learner_observation``, ``judge_outcome``, the whole
     noise table at reset); the tests hold the two equal bit for bit.
@@ -64,7 +67,7 @@ from .noise import NoiseRows, noise_bounds, noise_table_spec
 from .observation import N_OBSERVATIONS, _flatten, learner_observation, observation_constants, observe_pair
 from .opponent import opponent_velocity
 from .outcome import PENALTIES, judge_outcome
-from .physics import World, chipmunk
+from .physics import LeanWorld, World, chipmunk
 
 __all__ = ["SoccerPassEnv", "SoccerPassSpecEnv", "RENDER_MODES", "make_env"]
 
@@ -116,7 +119,8 @@ class SoccerPassEnv(ParallelEnv):
         self._noise_rows: NoiseRows | None = None
         self._views: tuple | None = None  # World.views() of the current world, and their layout
         self._layout: tuple[int, int, int] | None = None
-        #: The physics of the current trial (:class:`~xol.sim.soccer.physics.World`), None before ``reset``.
+        #: The physics of the current trial (:class:`~xol.sim.soccer.physics.World`; a
+        #: :class:`~xol.sim.soccer.physics.LeanWorld` in the fast env), None before ``reset``.
         self.world: World | None = None
         #: How the trial ended (``success``, ``intercept``, ``timeout``, ``short_pass``; SOC-12), None while it runs.
         self.outcome: str | None = None
@@ -162,7 +166,7 @@ class SoccerPassEnv(ParallelEnv):
         rng = self._new_generator(seed)
         cfg = self.config
         start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
-        self.world = World(cfg, start)
+        self.world = LeanWorld(cfg, start)
         self._views, self._layout = self.world.views()
         self._closed = False
         self._noise_rows = NoiseRows(rng, cfg, self._noise_bounds)

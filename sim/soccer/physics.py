@@ -23,11 +23,16 @@ it is built thousands of times in a run, the shapes', bodies' and joints'
 properties are set by the Chipmunk calls their pymunk setters make
 (``cpShapeSetElasticity`` for ``shape.elasticity = e``, and so on), which
 skips pymunk's Python attribute machinery; the world is the same.
+:class:`LeanWorld`, the fast env's, goes further: the parts nobody reads
+(walls, control bodies, joints) are bare Chipmunk objects.  The fast step
+reads and writes the bodies' position, velocity and angle in place
+(:func:`body_view`).
 """
 
 from __future__ import annotations
 
 import math
+import weakref
 
 import pymunk
 from pymunk._chipmunk_cffi import ffi as _ffi
@@ -36,7 +41,38 @@ from pymunk._chipmunk_cffi import lib as _lib
 from .config import SoccerConfig
 from .geometry import Poses, ball_at_feet
 
-__all__ = ["World", "chipmunk", "BODY_LAYOUT", "body_view"]
+__all__ = ["World", "LeanWorld", "chipmunk", "BODY_LAYOUT", "body_view"]
+
+
+def _add(space: pymunk.Space, bodies: tuple, shapes: tuple, constraints: tuple) -> None:
+    """``space.add(*bodies, *shapes, *constraints)`` for new objects of a world under construction.
+
+    What pymunk's ``Space.add`` does for them (pymunk 7.4, ``Space._add_body``,
+    ``_add_shape``, ``_add_constraint``: bodies first, then the rest in
+    order), without its checks, which cost more than the Chipmunk calls here
+    and cannot fail for a world built by :class:`World`.  An object that is
+    not a pymunk one is a bare Chipmunk pointer (:class:`LeanWorld`) and is
+    only added in C.  The tests hold the result equal to ``Space.add``'s: the
+    same objects known to the space, the same trials.
+    """
+    ref = weakref.ref(space)
+    cp_space = space._space
+    for objects, kind, known, add, pointer in (
+            (bodies, pymunk.Body, space._bodies, _lib.cpSpaceAddBody, "_body"),
+            (shapes, pymunk.Shape, space._shapes, _lib.cpSpaceAddShape, "_shape"),
+            (constraints, pymunk.Constraint, space._constraints, _lib.cpSpaceAddConstraint, "_constraint")):
+        for obj in objects:
+            if isinstance(obj, kind):
+                if kind is not pymunk.Constraint:  # a constraint keeps no reference to its space
+                    obj._space = ref
+                known[obj] = None
+                obj = getattr(obj, pointer)
+            add(cp_space, obj)
+
+
+def _pointer(obj):
+    """The Chipmunk pointer of a pymunk body, or ``obj`` itself if it is one already."""
+    return obj._body if isinstance(obj, pymunk.Body) else obj
 
 
 class World:
@@ -76,7 +112,7 @@ class World:
         #: commanded drive velocities (without noise), one per robot
         self.commands = [(0.0, 0.0)] * 3
         space._bodies_to_check.clear()  # what Space.step checks once: the masses above are valid
-        self._cp = (space._space, *(b._body for b in self.robots), *(c._body for c in self.controls),
+        self._cp = (space._space, *(b._body for b in self.robots), *(_pointer(c) for c in self.controls),
                     self.ball._body)
 
     def __del__(self) -> None:
@@ -93,10 +129,27 @@ class World:
         X2, Y2 = X + h, Y + h
         static = self.space.static_body
         for a, b in (((-X2, -Y), (X2, -Y)), ((-X2, Y), (X2, Y)), ((-X, -Y2), (-X, Y2)), ((X, -Y2), (X, Y2))):
-            wall = pymunk.Segment(static, a, b, h)
-            _lib.cpShapeSetElasticity(wall._shape, cfg.wall_elasticity)  # wall.elasticity = ...
-            _lib.cpShapeSetFriction(wall._shape, cfg.contact_friction)  # wall.friction = ...
-            self.space.add(wall)
+            _add(self.space, (), (self._wall(static, a, b, h),), ())  # self.space.add(wall)
+
+    def _wall(self, static: pymunk.Body, a, b, h: float):
+        """A wall segment of the static body, not yet added."""
+        wall = pymunk.Segment(static, a, b, h)
+        _lib.cpShapeSetElasticity(wall._shape, self.config.wall_elasticity)  # wall.elasticity = ...
+        _lib.cpShapeSetFriction(wall._shape, self.config.contact_friction)  # wall.friction = ...
+        return wall
+
+    def _kinematic(self, x: float, y: float):
+        """A kinematic body at ``(x, y)`` (a robot's control body), not yet added."""
+        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        _lib.cpBodySetPosition(control._body, (x, y))  # control.position = (x, y)
+        return control
+
+    def _pivot(self, a, b: pymunk.Body, max_force: float):
+        """A pivot joint of ``a`` and ``b`` at their centres, without bias, limited to ``max_force``; not yet added."""
+        joint = pymunk.PivotJoint(a, b, (0.0, 0.0), (0.0, 0.0))
+        _lib.cpConstraintSetMaxBias(joint._constraint, 0.0)  # joint.max_bias = 0.0
+        _lib.cpConstraintSetMaxForce(joint._constraint, max_force)  # joint.max_force = ...
+        return joint
 
     def _add_robot(self, x: float, y: float, theta: float) -> None:
         cfg = self.config
@@ -106,12 +159,9 @@ class World:
         shape = pymunk.Circle(body, cfg.robot_radius)
         _lib.cpShapeSetElasticity(shape._shape, cfg.robot_elasticity)
         _lib.cpShapeSetFriction(shape._shape, cfg.contact_friction)
-        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        _lib.cpBodySetPosition(control._body, (x, y))
-        drive = pymunk.PivotJoint(control, body, (0.0, 0.0), (0.0, 0.0))
-        _lib.cpConstraintSetMaxBias(drive._constraint, 0.0)  # drive.max_bias = 0.0
-        _lib.cpConstraintSetMaxForce(drive._constraint, cfg.drive_max_force)  # drive.max_force = ...
-        self.space.add(body, shape, control, drive)
+        control = self._kinematic(x, y)
+        drive = self._pivot(control, body, cfg.drive_max_force)
+        _add(self.space, (body, control), (shape,), (drive,))  # self.space.add(body, shape, control, drive)
         self.robots.append(body)
         self.controls.append(control)
 
@@ -122,10 +172,8 @@ class World:
         shape = pymunk.Circle(body, cfg.ball_radius)
         _lib.cpShapeSetElasticity(shape._shape, cfg.ball_elasticity)
         _lib.cpShapeSetFriction(shape._shape, cfg.contact_friction)
-        friction = pymunk.PivotJoint(self.space.static_body, body, (0.0, 0.0), (0.0, 0.0))
-        _lib.cpConstraintSetMaxBias(friction._constraint, 0.0)
-        _lib.cpConstraintSetMaxForce(friction._constraint, cfg.rolling_friction * cfg.ball_mass * cfg.gravity)
-        self.space.add(body, shape, friction)
+        friction = self._pivot(self.space.static_body, body, cfg.rolling_friction * cfg.ball_mass * cfg.gravity)
+        _add(self.space, (body,), (shape,), (friction,))  # self.space.add(body, shape, friction)
         return body
 
     # --- commands ---------------------------------------------------------------
@@ -202,6 +250,69 @@ class World:
         (a, b, c), ball = self.robots, self.ball.position
         pa, pb, pc = a.position, b.position, c.position
         return Poses((pa.x, pa.y, a.angle), (pb.x, pb.y, b.angle), (pc.x, pc.y, c.angle), (ball.x, ball.y))
+
+
+class LeanWorld(World):
+    """:class:`World` with the parts nobody reads as bare Chipmunk objects: the fast env's world (SOC-3).
+
+    Building a world is most of a reset, and most of that is pymunk's Python
+    around each object.  Here the four walls, the three control bodies and
+    the four pivot joints are made, set and added by the very Chipmunk calls
+    pymunk's constructors and setters make (``cpSegmentShapeNew``,
+    ``cpBodyNewKinematic``, ``cpPivotJointNew2``, ...; only pymunk's user
+    data pointer is not set: Chipmunk never reads it), in the same order, so
+    the simulation is the same bit for bit (the tests run it against
+    :class:`World`).  The space, the static body, the robots and the ball
+    are pymunk objects as in :class:`World`; :attr:`controls` holds the bare
+    ``cpBody`` pointers, and ``space.shapes``, ``space.bodies`` and
+    ``space.constraints`` list the pymunk objects only.  The bare objects are
+    removed and freed with the world, before pymunk frees its own.
+    """
+
+    def __init__(self, config: SoccerConfig, poses: Poses) -> None:
+        self._bare: list[tuple] = []  # (remove, free, pointer), in the order made
+        super().__init__(config, poses)
+
+    def __del__(self) -> None:
+        self._cp = None
+        bare = getattr(self, "_bare", None)
+        space = getattr(self, "space", None)
+        if not bare or space is None:
+            return
+        cp_space = space._space
+        # the reverse of the order made: a joint goes before the bodies it joins
+        for remove, free, pointer in reversed(bare):
+            remove(cp_space, pointer)
+            free(pointer)
+        self._bare = []
+
+    def _wall(self, static: pymunk.Body, a, b, h: float):
+        wall = _lib.cpSegmentShapeNew(static._body, a, b, h)
+        _lib.cpShapeSetElasticity(wall, self.config.wall_elasticity)
+        _lib.cpShapeSetFriction(wall, self.config.contact_friction)
+        self._bare.append((_lib.cpSpaceRemoveShape, _lib.cpShapeFree, wall))
+        return wall
+
+    def _kinematic(self, x: float, y: float):
+        control = _lib.cpBodyNewKinematic()
+        _lib.cpBodySetPosition(control, (x, y))
+        self._bare.append((_lib.cpSpaceRemoveBody, _lib.cpBodyFree, control))
+        return control
+
+    def _pivot(self, a, b: pymunk.Body, max_force: float):
+        joint = _lib.cpPivotJointNew2(_pointer(a), b._body, (0.0, 0.0), (0.0, 0.0))
+        _lib.cpConstraintSetMaxBias(joint, 0.0)
+        _lib.cpConstraintSetMaxForce(joint, max_force)
+        self._bare.append((_lib.cpSpaceRemoveConstraint, _lib.cpConstraintFree, joint))
+        return joint
+
+    def step(self, noise: list[float]) -> None:
+        """:meth:`World.step`, the control bodies' velocities set by ``cpBodySetVelocity`` (what the setter calls)."""
+        for control, (vx, vy), i in zip(self.controls, self.commands, (0, 2, 4)):
+            _lib.cpBodySetVelocity(control, (vx + noise[i], vy + noise[i + 1]))
+        v = self.ball.velocity
+        self.ball.velocity = (v.x + noise[6], v.y + noise[7])
+        self.space.step(self.config.dt)
 
 
 #: The Chipmunk library under pymunk (its C functions through cffi), for the env's fast step.

@@ -193,3 +193,67 @@ def test_the_body_layout_is_recognised_and_the_call_fallback_gives_the_same_tria
     assert isinstance(env._views[0], physics.CallView)
     assert_same(_scripted(env, 3, 4), fast)
     assert_same(fast, _scripted(SoccerPassSpecEnv(cfg), 3, 4))
+
+
+@pytest.mark.spec("SOC-19", "SOC-3")
+def test_a_world_built_without_space_add_s_checks_is_the_world_space_add_builds(monkeypatch):
+    # physics._add stands for Space.add while a World is built: the space knows the same
+    # objects, and the trials are the same bit for bit
+    from xol.sim.soccer import physics
+
+    start = Poses(CFG.learner_0_start, CFG.learner_1_start, CFG.opponent_start, CFG.ball_start)
+    w = physics.World(CFG, start)
+    assert set(w.space.bodies) == {*w.robots, *w.controls, w.ball}
+    assert len(w.space.shapes) == 8 and len(w.space.constraints) == 4
+    assert all(s.space is w.space for s in w.space.shapes) and all(b.space is w.space for b in w.space.bodies)
+    cfg = make_config(decision_period=5)
+    spec = _scripted(SoccerPassSpecEnv(cfg), 5, 4)
+    monkeypatch.setattr(physics, "_add", lambda space, bodies, shapes, constraints:
+                        space.add(*bodies, *shapes, *constraints))
+    assert_same(_scripted(SoccerPassSpecEnv(cfg), 5, 4), spec)
+
+
+@pytest.mark.spec("SOC-19", "SOC-3", "SOC-4", "SOC-5", "SOC-6")
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 400))
+def test_the_lean_world_steps_as_the_world(seed, steps):
+    # LeanWorld (walls, controls and joints as bare Chipmunk objects) against World, driven
+    # by the same random commands, kicks and noise: the same poses and velocities, bit for bit
+    from xol.sim.soccer.physics import LeanWorld, World
+
+    start = Poses(CFG.learner_0_start, CFG.learner_1_start, CFG.opponent_start, CFG.ball_start)
+    traces = []
+    for cls in (World, LeanWorld):
+        rng = np.random.default_rng(seed)
+        w = cls(CFG, start)
+        trace = []
+        for _ in range(steps):
+            for i in range(3):
+                w.drive(i, *rng.uniform(-0.6, 0.6, 2))
+            if rng.random() < 0.05:
+                w.turn(int(rng.integers(2)), float(rng.uniform(-0.1, 0.1)))
+            if rng.random() < 0.1:
+                w.kick(int(rng.integers(2)), 1.5, float(rng.uniform(-0.1, 0.1)))
+            w.step(rng.uniform(-0.1, 0.1, 8).tolist())
+            trace.append([float.hex(v) for b in (*w.robots, w.ball) for v in (*b.position, *b.velocity, b.angle)])
+        traces.append(trace)
+        del w
+    assert traces[0] == traces[1]
+
+
+@pytest.mark.spec("SOC-3")
+def test_a_lean_world_frees_its_bare_objects_before_pymunk_frees_its_own():
+    # built and dropped many times, and with its space or a robot kept beyond the world
+    from xol.sim.soccer.physics import LeanWorld
+
+    start = Poses(CFG.learner_0_start, CFG.learner_1_start, CFG.opponent_start, CFG.ball_start)
+    kept = []
+    for k in range(200):
+        w = LeanWorld(CFG, start)
+        w.step([0.0] * 8)
+        if k % 50 == 0:
+            kept.append((w.space, w.robots[0]))
+        assert len(w.space.shapes) == 4 and len(w.space.constraints) == 0 and len(w.space.bodies) == 4
+        del w
+    assert len(kept[0][0].shapes) == 4  # the pymunk objects outlive the world; the bare ones went with it
+    kept.clear()
