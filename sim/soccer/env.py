@@ -217,7 +217,9 @@ class SoccerPassEnv(ParallelEnv):
         if not plain:
             a0, a1 = _check_actions(actions, self.agents)
         world = self.world
-        space, r0, r1, r2, _, _, _, ball = world._cp
+        space = world._cp[0]
+        # the bodies' state read and written in place (physics.body_view): p, v, a at P, V, A
+        w0, w1, w2, u0, u1, u2, wb = self._views
         ax, ay, at, bx, by, bt, ox, oy, ot, qx, qy = self._state
         k = self._steps
         rows = self._noise_rows.rows
@@ -227,9 +229,9 @@ class SoccerPassEnv(ParallelEnv):
         # the learners' actions, learner_0 first (SOC-9, SOC-6); stop commands standing still
         c0 = c1 = _STILL
         if a0:
-            c0 = self._act_fast(0, a0, ax, ay, at, qx, qy, noise, r0, ball)
+            c0 = self._act_fast(0, a0, ax, ay, at, qx, qy, noise, w0, wb)
         if a1:
-            c1 = self._act_fast(1, a1, bx, by, bt, qx, qy, noise, r1, ball)
+            c1 = self._act_fast(1, a1, bx, by, bt, qx, qy, noise, w1, wb)
         # the opponent (SOC-8), from the poses before the actions, as the learners
         hypot = math.hypot
         mx, my = (ax + bx) / 2, (ay + by) / 2
@@ -243,14 +245,12 @@ class SoccerPassEnv(ParallelEnv):
         else:
             speed = min(self._opponent_speed, self._opponent_gain * d)
             vx, vy = speed * dx / d, speed * dy / d
+        P, V, A = self._layout
         if vx or vy:
-            chipmunk.cpBodySetAngle(r2, math.atan2(vy, vx))
+            w2[A] = math.atan2(vy, vx)  # as a turn in _act_fast
         world.commands = [c0, c1, (vx, vy)]  # what World.drive records, for inspection
         c0x, c0y = c0
         c1x, c1y = c1
-        # the bodies' state read and written in place (physics.body_view): p, v, a at P, V, A
-        w0, w1, w2, u0, u1, u2, wb = self._views
-        P, V, A = self._layout
         P1, V1 = P + 1, V + 1
         step = chipmunk.cpSpaceStep
         dt, reach_ball, min_pass, timeout, period = self._step_consts
@@ -321,26 +321,32 @@ class SoccerPassEnv(ParallelEnv):
     def _act_fast(self, i, a, x, y, t, qx, qy, noise, body, ball):
         """Action ``a`` (not stop) of learner ``i`` at pose ``(x, y, t)``: turn or kick now, return its drive command.
 
-        The fast form of :meth:`SoccerPassSpecEnv._act` (SOC-9, SOC-6).
+        The fast form of :meth:`SoccerPassSpecEnv._act` (SOC-9, SOC-6).  ``body``
+        and ``ball`` are the views (``physics.body_view``) of the learner and
+        the ball: a turn writes the angle, a kick the ball's velocity, in place.
+        That skips the transform ``cpBodySetAngle`` computes besides, which
+        Chipmunk computes again from the angle when the next step moves the
+        body, before anything reads it.
         """
         cfg = self.config
+        P, V, A = self._layout
         if a == FORWARD:
             return (cfg.forward_speed * math.cos(t), cfg.forward_speed * math.sin(t))
         if a == TURN_LEFT:
-            chipmunk.cpBodySetAngle(body, t + (cfg.turn_angle + noise[_TURN + i]))
+            body[A] = t + (cfg.turn_angle + noise[_TURN + i])
         elif a == TURN_RIGHT:
-            chipmunk.cpBodySetAngle(body, t + (-cfg.turn_angle + noise[_TURN + i]))
+            body[A] = t + (-cfg.turn_angle + noise[_TURN + i])
         elif a == TURN_TO_BALL:
             beta = (math.atan2(qy - y, qx - x) - t + _PI) % _TWO_PI - _PI
-            chipmunk.cpBodySetAngle(body, t + (math.copysign(min(cfg.turn_angle, abs(beta)), beta)
-                                               + noise[_TURN + i]))
+            body[A] = t + (math.copysign(min(cfg.turn_angle, abs(beta)), beta) + noise[_TURN + i])
         else:  # a kick; it connects only with the ball at the feet (ball_at_feet)
             rr, rb, reach, half = self._feet
             beta = (math.atan2(qy - y, qx - x) - t + _PI) % _TWO_PI - _PI
             if math.hypot(x - qx, y - qy) - rr - rb <= reach and abs(beta) <= half:
                 speed = cfg.dribble_speed if a == DRIBBLE_KICK else cfg.pass_speed
                 direction = t + noise[_KICK + i]
-                chipmunk.cpBodySetVelocity(ball, (speed * math.cos(direction), speed * math.sin(direction)))
+                ball[V] = speed * math.cos(direction)
+                ball[V + 1] = speed * math.sin(direction)
         return _STILL
 
     # --- state and rendering --------------------------------------------------------

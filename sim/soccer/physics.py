@@ -327,10 +327,12 @@ chipmunk = _lib
 # struct is opaque to pymunk's cffi, so the offsets are found once at import
 # by setting known values through the API and locating them (and checked
 # with a second set); if they are not found, :data:`BODY_LAYOUT` is None and
-# the env calls Chipmunk instead.  Writing ``v`` directly skips what
-# ``cpBodySetVelocity`` does besides (``cpBodyActivate``: resetting sleep
-# timers, which nothing reads while sleeping is off, as it is here: the
-# space's ``sleep_time_threshold`` stays infinite).
+# the env calls Chipmunk instead.  Writing ``v`` or ``a`` directly skips what
+# ``cpBodySetVelocity`` and ``cpBodySetAngle`` do besides: ``cpBodyActivate``
+# (resetting sleep timers, which nothing reads while sleeping is off, as it is
+# here: the space's ``sleep_time_threshold`` stays infinite) and, for the
+# angle, the body's transform, which the next step recomputes from ``p`` and
+# ``a`` when it moves the body, before any shape or joint reads it.
 _PROBE_DOUBLES = 24
 
 
@@ -366,8 +368,8 @@ def body_view(cp_body) -> memoryview:
 class CallView:
     """What :func:`body_view` gives, through ``cpBodyGet*`` and ``cpBodySet*`` calls: the fallback.
 
-    Indexed by :attr:`LAYOUT`: 0 and 1 the position, 2 and 3 the velocity,
-    4 the angle (read only).
+    Indexed by :attr:`LAYOUT`: 0 and 1 the position (read only), 2 and 3 the
+    velocity, 4 the angle.
     """
 
     __slots__ = ("_body",)
@@ -384,8 +386,11 @@ class CallView:
         return v.y if i % 2 else v.x
 
     def __setitem__(self, i: int, value: float) -> None:
+        if i == 4:
+            _lib.cpBodySetAngle(self._body, value)
+            return
         if i not in (2, 3):
-            raise IndexError("only the velocity is written through a view")
+            raise IndexError("the position is not written through a view")
         v = _lib.cpBodyGetVelocity(self._body)
         _lib.cpBodySetVelocity(self._body, (v.x, value) if i == 3 else (value, v.y))
 
