@@ -64,10 +64,13 @@ def _add(space: pymunk.Space, bodies: tuple, shapes: tuple, constraints: tuple) 
         for obj in objects:
             if isinstance(obj, kind):
                 if kind is not pymunk.Constraint:  # a constraint keeps no reference to its space
-                    obj._space = ref
+                    _set_attribute(obj, "_space", ref)  # obj._space = ref, past pymunk's Python __setattr__
                 known[obj] = None
                 obj = getattr(obj, pointer)
             add(cp_space, obj)
+
+
+_set_attribute = object.__setattr__
 
 
 def _pointer(obj):
