@@ -207,6 +207,10 @@ def unflatten(index: int) -> tuple[int, int, int, int, int]:
 _PI = math.pi
 _EIGHTH = math.pi / 4
 _TENTH = math.pi / 5
+# ``int(x // width) % n`` of quadrant and pentant, looked up: ``x`` lies in [0, 2π] (Python's float
+# ``%`` by 2π), so ``x // width`` is one of the floats 0.0 … n (n when x rounds to 2π itself).
+_SECTOR4 = {float(k): k % 4 for k in range(5)}
+_SECTOR5 = {float(k): k % 5 for k in range(6)}
 
 
 def observation_constants(config: SoccerConfig) -> tuple[float, ...]:
@@ -237,21 +241,22 @@ def observe_pair(ax: float, ay: float, at: float, bx: float, by: float, bt: floa
     """
     rr, rb, reach, half, near, min_pass, aligned = consts
     atan2, hypot, pi, two_pi, q, e, f, t = math.atan2, math.hypot, _PI, TWO_PI, _QUARTER, _EIGHTH, _FIFTH, _TENTH
+    sector4, sector5 = _SECTOR4, _SECTOR5
     # the learners' distance and the direction of each from the other: mate and self_from_mate
     if hypot(ax - bx, ay - by) <= min_pass:
         ma = mb = 0
     else:
-        ma = 1 + int((((atan2(by - ay, bx - ax) - at + pi) % two_pi - pi + e) % two_pi) // q) % 4
-        mb = 1 + int((((atan2(ay - by, ax - bx) - bt + pi) % two_pi - pi + e) % two_pi) // q) % 4
+        ma = 1 + sector4[(((atan2(by - ay, bx - ax) - at + pi) % two_pi - pi + e) % two_pi) // q]
+        mb = 1 + sector4[(((atan2(ay - by, ax - bx) - bt + pi) % two_pi - pi + e) % two_pi) // q]
     # learner_0: ball (9), opponent (10), destination (4)
     d = hypot(ax - qx, ay - qy)
     beta = (atan2(qy - ay, qx - ax) - at + pi) % two_pi - pi
     if d - rr - rb <= reach and abs(beta) <= half:
         b0 = 0
     else:
-        b0 = 1 + 2 * (int(((beta + e) % two_pi) // q) % 4) + (0 if d < near else 1)
+        b0 = 1 + 2 * sector4[((beta + e) % two_pi) // q] + (0 if d < near else 1)
     beta = (atan2(oy - ay, ox - ax) - at + pi) % two_pi - pi
-    o0 = 2 * (int(((beta + t) % two_pi) // f) % 5) + (0 if hypot(ax - ox, ay - oy) < near else 1)
+    o0 = 2 * sector5[((beta + t) % two_pi) // f] + (0 if hypot(ax - ox, ay - oy) < near else 1)
     delta = (atan2(by - qy, bx - qx) - at + pi) % two_pi - pi
     if abs(delta) <= aligned:
         d0 = 0
@@ -265,9 +270,9 @@ def observe_pair(ax: float, ay: float, at: float, bx: float, by: float, bt: floa
     if d - rr - rb <= reach and abs(beta) <= half:
         b1 = 0
     else:
-        b1 = 1 + 2 * (int(((beta + e) % two_pi) // q) % 4) + (0 if d < near else 1)
+        b1 = 1 + 2 * sector4[((beta + e) % two_pi) // q] + (0 if d < near else 1)
     beta = (atan2(oy - by, ox - bx) - bt + pi) % two_pi - pi
-    o1 = 2 * (int(((beta + t) % two_pi) // f) % 5) + (0 if hypot(bx - ox, by - oy) < near else 1)
+    o1 = 2 * sector5[((beta + t) % two_pi) // f] + (0 if hypot(bx - ox, by - oy) < near else 1)
     delta = (atan2(ay - qy, ax - qx) - bt + pi) % two_pi - pi
     if abs(delta) <= aligned:
         d1 = 0

@@ -257,3 +257,17 @@ def test_a_lean_world_frees_its_bare_objects_before_pymunk_frees_its_own():
         del w
     assert len(kept[0][0].shapes) == 4  # the pymunk objects outlive the world; the bare ones went with it
     kept.clear()
+
+
+@pytest.mark.spec("SOC-19", "SOC-10")
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(st.floats(-20.0, 20.0), st.sampled_from([0.0, -0.0, -1e-300, -1e-17, 2 * math.pi, math.nextafter(2 * math.pi, 0)])))
+def test_the_sector_tables_equal_int_floor_mod(beta):
+    # observe_pair looks up int(x // width) % n of x = (beta + offset) % 2π in a table
+    from xol.sim.soccer.observation import _FIFTH, _QUARTER, _SECTOR4, _SECTOR5, TWO_PI
+
+    x = (beta + math.pi / 4) % TWO_PI
+    assert _SECTOR4[x // _QUARTER] == int(x // _QUARTER) % 4
+    x = (beta + math.pi / 5) % TWO_PI
+    assert _SECTOR5[x // _FIFTH] == int(x // _FIFTH) % 5
+    assert _SECTOR4[beta % TWO_PI // _QUARTER] == int(beta % TWO_PI // _QUARTER) % 4
