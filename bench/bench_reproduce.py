@@ -54,9 +54,11 @@ def learner_share(method: str = "improved_parp", gamma: float | None = 0.8, tria
 
     learners = cumulative(("act", "end_episode", "reset_episode"), "reference")
     env = cumulative(("step", "reset"), os.path.join("soccer", "env.py"))
+    # the job's own loop: run_job's own time and the dict of actions it builds each decision
+    loop = sum(v[2] for k, v in stats.items() if k[2] in ("run_job", "<dictcomp>") and k[0].endswith("jobs.py"))
     print(f"{method} (gamma {gamma}), {trials} trials, a decision every physics step: {rate:,.0f} decisions/s per core "
           f"(target for the whole sweep {TARGET:,}); under cProfile the learners take {learners / total:.0%} "
-          f"(act, end_episode), the soccer env {env / total:.0%} (step, reset)")
+          f"(act, end_episode), the soccer env {env / total:.0%} (step, reset), the job's loop {loop / total:.0%}")
 
 
 def main() -> None:

@@ -13,7 +13,9 @@ Rows:
   counted in: the fast env (target >= 120,000), the spec env (the readable
   form, what the env ran before the fast form), and bare pymunk stepping the
   same bodies (the floor: no observation, no actions);
-* reset time, fast and spec (target <= 0.2 ms);
+* reset time, fast and spec (target <= 0.2 ms), beside the world alone:
+  building (and dropping) the spec's pymunk ``World`` and the fast env's
+  ``LeanWorld``;
 * one 12 s TimeOut trial (4000 steps), reset included (SOC-18: <= 0.2 s);
 * a profile of the fast env: where the remaining time goes.
 """
@@ -30,7 +32,7 @@ import numpy as np
 
 from xol.sim.soccer import Poses, SoccerConfig
 from xol.sim.soccer.env import SoccerPassEnv, SoccerPassSpecEnv
-from xol.sim.soccer.physics import World
+from xol.sim.soccer.physics import LeanWorld, World
 
 STEPS = 40_000
 REPEATS = 5
@@ -77,6 +79,16 @@ def reset_ms(env_class, resets: int = 300) -> float:
     for k in range(resets):
         env.reset(seed=k)
     return (time.process_time() - start) / resets * 1e3
+
+
+def world_ms(world_class, builds: int = 300) -> float:
+    """CPU milliseconds to build (and drop) one world of the initial poses: most of a reset."""
+    cfg = SoccerConfig()
+    start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
+    t0 = time.process_time()
+    for _ in range(builds):
+        world_class(cfg, start)
+    return (time.process_time() - t0) / builds * 1e3
 
 
 def timeout_trial_seconds(repeats: int = 5) -> float:
@@ -131,10 +143,12 @@ def main() -> None:
     print(f"  target >= {TARGET_STEPS:,} steps/s, i.e. {scaled:.3f} x bare pymunk ({TARGET_STEPS:,} / {ISSUE_BARE:,}); "
           f"here {'met' if f >= TARGET_STEPS else 'missed'} as a rate, "
           f"{'met' if f / b >= scaled else 'missed'} as a ratio ({f / b:.3f})")
-    rf = statistics.median(reset_ms(SoccerPassEnv) for _ in range(3))
-    rs = statistics.median(reset_ms(SoccerPassSpecEnv) for _ in range(3))
+    rows = [(reset_ms(SoccerPassEnv), reset_ms(SoccerPassSpecEnv), world_ms(LeanWorld), world_ms(World))
+            for _ in range(REPEATS)]  # interleaved
+    rf, rs, wl, ws = (statistics.median(col) for col in zip(*rows))
     print(f"soccer reset: fast {rf:.3f} ms, spec {rs:.3f} ms ({rs / rf:.1f} x); target <= {TARGET_RESET_MS} ms: "
           f"{'met' if rf <= TARGET_RESET_MS else 'missed'}")
+    print(f"  of which the world: LeanWorld {wl:.3f} ms (fast env), World {ws:.3f} ms (spec env), built and dropped")
     seconds = timeout_trial_seconds()
     print(f"one 12 s timeout trial (4000 steps), fast env: {seconds:.3f} s CPU, median of 5 "
           f"(target <= {TARGET_TRIAL_S} s): {'met' if seconds <= TARGET_TRIAL_S else 'missed'}")
