@@ -239,7 +239,7 @@ class World:
         ``(learner_0, learner_1, opponent, control_0, control_1, control_2,
         ball)``, each :func:`body_view` of its body, indexed as
         :data:`BODY_LAYOUT` says; where that is None (a pymunk build whose
-        layout was not recognised), :class:`CallView` objects, which do the
+        layout was not recognised), ``CallView`` objects, which do the
         same through Chipmunk calls.  The same rules as for :meth:`handles`:
         only while this world lives, never kept.
         """
@@ -266,7 +266,7 @@ class LeanWorld(World):
     data pointer is not set: Chipmunk never reads it), in the same order, so
     the simulation is the same bit for bit (the tests run it against
     :class:`World`).  The space, the static body, the robots and the ball
-    are pymunk objects as in :class:`World`; :attr:`controls` holds the bare
+    are pymunk objects as in :class:`World`; ``controls`` holds the bare
     ``cpBody`` pointers, and ``space.shapes``, ``space.bodies`` and
     ``space.constraints`` list the pymunk objects only.  The bare objects are
     removed and freed with the world, before pymunk frees its own.
