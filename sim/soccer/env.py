@@ -28,7 +28,10 @@ Arguments
     :class:`~xol.sim.soccer.config.SoccerConfig`.
 Speed
     :class:`SoccerPassEnv` is the fast form: one step is written out over
-    plain floats and calls Chipmunk directly.  :class:`SoccerPassSpecEnv`
+    plain floats and reads and writes the bodies' state in place
+    (:func:`~xol.sim.soccer.physics.body_view`), and its world is a
+    :class:`~xol.sim.soccer.physics.LeanWorld` (walls, control bodies and
+    joints as bare Chipmunk objects).  :class:`SoccerPassSpecEnv`
     is the readable form, step by step as the clauses say (``World.step``,
     ``World.poses``, ``learner_observation``, ``judge_outcome``, the whole
     noise table at reset); the tests hold the two equal bit for bit.
@@ -64,7 +67,7 @@ from .noise import NoiseRows, noise_bounds, noise_table_spec
 from .observation import N_OBSERVATIONS, _flatten, learner_observation, observation_constants, observe_pair
 from .opponent import opponent_velocity
 from .outcome import PENALTIES, judge_outcome
-from .physics import World, chipmunk
+from .physics import LeanWorld, World, chipmunk
 
 __all__ = ["SoccerPassEnv", "SoccerPassSpecEnv", "RENDER_MODES", "make_env"]
 
@@ -114,7 +117,10 @@ class SoccerPassEnv(ParallelEnv):
         self._action_space = spaces.Discrete(len(ACTIONS))
         self._rng: np.random.Generator | None = None
         self._noise_rows: NoiseRows | None = None
-        #: The physics of the current trial (:class:`~xol.sim.soccer.physics.World`), None before ``reset``.
+        self._views: tuple | None = None  # World.views() of the current world, and their layout
+        self._layout: tuple[int, int, int] | None = None
+        #: The physics of the current trial (:class:`~xol.sim.soccer.physics.World`; a
+        #: :class:`~xol.sim.soccer.physics.LeanWorld` in the fast env), None before ``reset``.
         self.world: World | None = None
         #: How the trial ended (``success``, ``intercept``, ``timeout``, ``short_pass``; SOC-12), None while it runs.
         self.outcome: str | None = None
@@ -160,7 +166,8 @@ class SoccerPassEnv(ParallelEnv):
         rng = self._new_generator(seed)
         cfg = self.config
         start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
-        self.world = World(cfg, start)
+        self.world = LeanWorld(cfg, start)
+        self._views, self._layout = self.world.views()
         self._closed = False
         self._noise_rows = NoiseRows(rng, cfg, self._noise_bounds)
         (ax, ay, at), (bx, by, bt), (ox, oy, ot), (qx, qy) = start
@@ -210,7 +217,9 @@ class SoccerPassEnv(ParallelEnv):
         if not plain:
             a0, a1 = _check_actions(actions, self.agents)
         world = self.world
-        space, r0, r1, r2, k0, k1, k2, ball = world._cp
+        space = world._cp[0]
+        # the bodies' state read and written in place (physics.body_view): p, v, a at P, V, A
+        w0, w1, w2, u0, u1, u2, wb = self._views
         ax, ay, at, bx, by, bt, ox, oy, ot, qx, qy = self._state
         k = self._steps
         rows = self._noise_rows.rows
@@ -220,9 +229,9 @@ class SoccerPassEnv(ParallelEnv):
         # the learners' actions, learner_0 first (SOC-9, SOC-6); stop commands standing still
         c0 = c1 = _STILL
         if a0:
-            c0 = self._act_fast(0, a0, ax, ay, at, qx, qy, noise, r0, ball)
+            c0 = self._act_fast(0, a0, ax, ay, at, qx, qy, noise, w0, wb)
         if a1:
-            c1 = self._act_fast(1, a1, bx, by, bt, qx, qy, noise, r1, ball)
+            c1 = self._act_fast(1, a1, bx, by, bt, qx, qy, noise, w1, wb)
         # the opponent (SOC-8), from the poses before the actions, as the learners
         hypot = math.hypot
         mx, my = (ax + bx) / 2, (ay + by) / 2
@@ -236,26 +245,36 @@ class SoccerPassEnv(ParallelEnv):
         else:
             speed = min(self._opponent_speed, self._opponent_gain * d)
             vx, vy = speed * dx / d, speed * dy / d
-        lib = chipmunk
+        P, V, A = self._layout
         if vx or vy:
-            lib.cpBodySetAngle(r2, math.atan2(vy, vx))
+            w2[A] = math.atan2(vy, vx)  # as a turn in _act_fast
         world.commands = [c0, c1, (vx, vy)]  # what World.drive records, for inspection
         c0x, c0y = c0
         c1x, c1y = c1
-        getpos, setvel, getvel, step = lib.cpBodyGetPosition, lib.cpBodySetVelocity, lib.cpBodyGetVelocity, lib.cpSpaceStep
+        P1, V1 = P + 1, V + 1
+        step = chipmunk.cpSpaceStep
         dt, reach_ball, min_pass, timeout, period = self._step_consts
         outcome = None
         while True:
             # SOC-7: each drive command and the ball's velocity, perturbed; then one step (World.step)
-            setvel(k0, (c0x + noise[0], c0y + noise[1]))
-            setvel(k1, (c1x + noise[2], c1y + noise[3]))
-            setvel(k2, (vx + noise[4], vy + noise[5]))
-            v = getvel(ball)
-            setvel(ball, (v.x + noise[6], v.y + noise[7]))
+            u0[V] = c0x + noise[0]
+            u0[V1] = c0y + noise[1]
+            u1[V] = c1x + noise[2]
+            u1[V1] = c1y + noise[3]
+            u2[V] = vx + noise[4]
+            u2[V1] = vy + noise[5]
+            wb[V] = wb[V] + noise[6]
+            wb[V1] = wb[V1] + noise[7]
             step(space, dt)
             k += 1
-            p, q, o, b = getpos(r0), getpos(r1), getpos(r2), getpos(ball)
-            ax, ay, bx, by, ox, oy, qx, qy = p.x, p.y, q.x, q.y, o.x, o.y, b.x, b.y
+            ax = w0[P]
+            ay = w0[P1]
+            bx = w1[P]
+            by = w1[P1]
+            ox = w2[P]
+            oy = w2[P1]
+            qx = wb[P]
+            qy = wb[P1]
             # SOC-12, in judge_outcome's order
             if hypot(ox - qx, oy - qy) <= reach_ball:
                 outcome = "intercept"
@@ -272,8 +291,7 @@ class SoccerPassEnv(ParallelEnv):
             if k >= len(rows):
                 rows = self._noise_rows.more(k)
             noise = rows[k]
-        get_angle = lib.cpBodyGetAngle
-        at, bt, ot = get_angle(r0), get_angle(r1), get_angle(r2)
+        at, bt, ot = w0[A], w1[A], w2[A]
         self._state = (ax, ay, at, bx, by, bt, ox, oy, ot, qx, qy)
         self._poses = None
         self._steps = k
@@ -303,26 +321,32 @@ class SoccerPassEnv(ParallelEnv):
     def _act_fast(self, i, a, x, y, t, qx, qy, noise, body, ball):
         """Action ``a`` (not stop) of learner ``i`` at pose ``(x, y, t)``: turn or kick now, return its drive command.
 
-        The fast form of :meth:`SoccerPassSpecEnv._act` (SOC-9, SOC-6).
+        The fast form of :meth:`SoccerPassSpecEnv._act` (SOC-9, SOC-6).  ``body``
+        and ``ball`` are the views (``physics.body_view``) of the learner and
+        the ball: a turn writes the angle, a kick the ball's velocity, in place.
+        That skips the transform ``cpBodySetAngle`` computes besides, which
+        Chipmunk computes again from the angle when the next step moves the
+        body, before anything reads it.
         """
         cfg = self.config
+        P, V, A = self._layout
         if a == FORWARD:
             return (cfg.forward_speed * math.cos(t), cfg.forward_speed * math.sin(t))
         if a == TURN_LEFT:
-            chipmunk.cpBodySetAngle(body, t + (cfg.turn_angle + noise[_TURN + i]))
+            body[A] = t + (cfg.turn_angle + noise[_TURN + i])
         elif a == TURN_RIGHT:
-            chipmunk.cpBodySetAngle(body, t + (-cfg.turn_angle + noise[_TURN + i]))
+            body[A] = t + (-cfg.turn_angle + noise[_TURN + i])
         elif a == TURN_TO_BALL:
             beta = (math.atan2(qy - y, qx - x) - t + _PI) % _TWO_PI - _PI
-            chipmunk.cpBodySetAngle(body, t + (math.copysign(min(cfg.turn_angle, abs(beta)), beta)
-                                               + noise[_TURN + i]))
+            body[A] = t + (math.copysign(min(cfg.turn_angle, abs(beta)), beta) + noise[_TURN + i])
         else:  # a kick; it connects only with the ball at the feet (ball_at_feet)
             rr, rb, reach, half = self._feet
             beta = (math.atan2(qy - y, qx - x) - t + _PI) % _TWO_PI - _PI
             if math.hypot(x - qx, y - qy) - rr - rb <= reach and abs(beta) <= half:
                 speed = cfg.dribble_speed if a == DRIBBLE_KICK else cfg.pass_speed
                 direction = t + noise[_KICK + i]
-                chipmunk.cpBodySetVelocity(ball, (speed * math.cos(direction), speed * math.sin(direction)))
+                ball[V] = speed * math.cos(direction)
+                ball[V + 1] = speed * math.sin(direction)
         return _STILL
 
     # --- state and rendering --------------------------------------------------------
@@ -364,6 +388,7 @@ class SoccerPassEnv(ParallelEnv):
 
     def close(self) -> None:
         """Release the world and the window; ``step`` then raises until the next ``reset``."""
+        self._views = None
         self.world = None
         self.agents = []
         self._closed = True
