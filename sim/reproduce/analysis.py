@@ -23,7 +23,7 @@ from .experiment import Experiment, gamma_text, method_label
 from .jobs import OUTCOME_KINDS
 
 __all__ = ["RATES", "Rates", "collect", "summary_csv", "blocks_csv", "late", "early", "paired",
-           "Comparison", "MARGIN", "CLAIMS", "evaluate_claims", "Claim", "final_table", "throughput",
+           "Comparison", "MARGIN", "CLAIMS", "SeedSpread", "seed_spread", "LEARNED", "evaluate_claims", "Claim", "final_table", "throughput",
            "memory_table"]
 
 #: The rates of each block, by their name in tables and plots, and the outcome counted (REP-6).
@@ -132,6 +132,49 @@ def late(a: np.ndarray) -> np.ndarray:
     """Per seed, the mean of the last ``K = max(1, ceil(B / 4))`` blocks (REP-15)."""
     k = max(1, math.ceil(a.shape[1] / 4))
     return _row_means(a[:, -k:])
+
+
+@dataclass(frozen=True)
+class SeedSpread:
+    """How one arm's late success is spread over its seeds (REP-17a).
+
+    Outcomes per seed are close to all-or-nothing in this task, so a mean
+    alone hides whether every seed learned a little or some seeds learned
+    fully and others not at all.
+    """
+
+    #: Seeds with a finished job.
+    n: int
+    #: Mean and median of the seeds' late success, in %.
+    mean: float
+    median: float
+    #: Seeds whose late success is at least 90 % ("learned") and at most 10 % ("stuck").
+    learned: int
+    stuck: int
+    #: ``(seed, late success)`` of every finished seed, in seed order.
+    values: tuple
+
+
+#: A seed's late success at or above this is "learned", at or below 100 minus it "stuck" (REP-17a).
+LEARNED = 90.0
+
+
+def seed_spread(rates: Rates, arm: tuple) -> SeedSpread:
+    """The per-seed distribution of ``arm``'s late success (REP-17a).
+
+    >>> import numpy as np
+    >>> from xol.sim.reproduce.experiment import PRESETS
+    >>> r = Rates(PRESETS["test"], (0, 1, 2), {("random", None): {"success": np.array([[0., 100.], [0., 0.], [50., 95.]])}}, {})
+    >>> seed_spread(r, ("random", None))
+    SeedSpread(n=3, mean=65.0, median=95.0, learned=2, stuck=1, values=((0, 100.0), (1, 0.0), (2, 95.0)))
+    """
+    v = late(rates.values[arm]["success"])
+    known = [(seed, float(x)) for seed, x in zip(rates.seeds, v.tolist()) if not math.isnan(x)]
+    xs = np.array([x for _, x in known])
+    if not len(xs):
+        return SeedSpread(0, math.nan, math.nan, 0, 0, ())
+    return SeedSpread(len(xs), float(xs.mean()), float(np.median(xs)), int((xs >= LEARNED).sum()),
+                      int((xs <= 100.0 - LEARNED).sum()), tuple(known))
 
 
 def early(a: np.ndarray) -> np.ndarray:

@@ -13,10 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis import Rates
+from .analysis import LEARNED, Rates, seed_spread
 from .experiment import departures, method_label
 
-__all__ = ["write_figures", "FIGURES", "BAND"]
+__all__ = ["write_figures", "FIGURES", "BAND", "SEEDS_FIGURE"]
+
+#: The per-seed distribution of late success (REP-17a).
+SEEDS_FIGURE = "late_success_by_seed.png"
 
 #: What the shaded band is.
 BAND = "the band is ±1 standard error of the mean across seeds"
@@ -124,5 +127,51 @@ def write_figures(rates: Rates, folder: Path | str) -> list[Path]:
         plt.close(fig)
         tmp.replace(path)
         written.append(path)
+    seeds = _write_seed_strip(rates, folder, plt)
+    if seeds is not None:
+        written.append(seeds)
     return written
+
+
+def _write_seed_strip(rates: Rates, folder: Path, plt) -> Path | None:
+    """One dot per seed of each arm's late success, with its mean and median (REP-17a)."""
+    arms = [a for a in rates.values if seed_spread(rates, a).n]
+    if not arms:
+        return None
+    exp = rates.exp
+    k = max(1, math.ceil(exp.job.blocks / 4))
+    cap = (f"Each dot is one seed's late success: its mean over the last {k} of {exp.job.blocks} blocks "
+           f"({k * exp.job.block} trials). Bar: mean; diamond: median. Dots are spread sideways by seed only "
+           f"to keep them apart. Above the dashed line at {LEARNED:g} % a seed counts as learned, below "
+           f"{100 - LEARNED:g} % as stuck; above each column: seeds learned (↑) and stuck (↓) of those finished.")
+    cap = "\n".join(textwrap.wrap(cap, 105))
+    cap_h = 0.17 * (cap.count("\n") + 1) + 0.1
+    fig_h = 4.6 + cap_h
+    fig, ax = plt.subplots(figsize=(7.5, fig_h))
+    golden = (math.sqrt(5) - 1) / 2
+    for i, arm in enumerate(arms):
+        sp = seed_spread(rates, arm)
+        offsets = np.array([((j * golden) % 1.0 - 0.5) * 0.6 for j in range(sp.n)])
+        ys = np.array([v for _, v in sp.values])
+        colour = plt.get_cmap("tab10")(i % 10)
+        ax.scatter(i + offsets, ys, s=14, color=colour, alpha=0.7, linewidths=0)
+        ax.hlines(sp.mean, i - 0.38, i + 0.38, color="black", lw=1.6)
+        ax.plot([i], [sp.median], marker="D", color="black", ms=5, mfc="white")
+        ax.text(i, 104, f"{sp.learned}/{sp.n} ↑\n{sp.stuck}/{sp.n} ↓", ha="center", va="bottom", fontsize=7)
+    ax.axhline(LEARNED, color="grey", ls="--", lw=0.8)
+    ax.axhline(100 - LEARNED, color="grey", ls="--", lw=0.8)
+    ax.set_xticks(range(len(arms)), [method_label(*a) for a in arms], rotation=30, ha="right", fontsize=8)
+    ax.set_ylim(-2, 116)
+    ax.set_yticks(range(0, 101, 20))
+    ax.set_ylabel("late success rate (%)")
+    ax.set_title("Late success per seed", pad=4)
+    ax.grid(alpha=0.3, axis="y")
+    fig.subplots_adjust(bottom=(cap_h + 1.2) / fig_h, top=1 - 0.35 / fig_h, left=0.09, right=0.98)
+    fig.text(0.01, 0.01, cap, fontsize=9, va="bottom", ha="left", family="sans-serif")
+    path = folder / SEEDS_FIGURE
+    tmp = folder / f".tmp-{SEEDS_FIGURE}"
+    fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+    tmp.replace(path)
+    return path
 

@@ -10,7 +10,9 @@ import math
 import os
 from pathlib import Path
 
-from .analysis import MARGIN, Rates, collect, evaluate_claims, final_table, late, memory_table, throughput
+from .analysis import (
+    LEARNED, MARGIN, Rates, collect, evaluate_claims, final_table, late, memory_table, seed_spread, throughput,
+)
 from .experiment import PRESETS, departures, method_label
 from .figures import BAND
 from .store import finished_jobs
@@ -88,6 +90,19 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
         lines.append(f"| {label} | {n} | " + " | ".join(_pct(*st[k]) for k in
                                                        ("success", "timeout", "miss", "short_pass", "early_success"))
                      + " |")
+    lines += ["", "## Late success per seed", "",
+              "Outcomes per seed are close to all-or-nothing, so the mean alone can hide a split: some seeds "
+              f"learn the pass fully and others not at all. *Learned*: late success ≥ {LEARNED:g} %; *stuck*: "
+              f"≤ {100 - LEARNED:g} % (figure `late_success_by_seed.png`).", "",
+              "| method | seeds | mean | median | learned | stuck | in between |", "|---|---|---|---|---|---|---|"]
+    for arm in exp.arms():
+        if arm not in rates.values:
+            continue
+        sp = seed_spread(rates, arm)
+        if not sp.n:
+            continue
+        lines.append(f"| {method_label(*arm)} | {sp.n} | {sp.mean:.1f} | {sp.median:.1f} | {sp.learned} | "
+                     f"{sp.stuck} | {sp.n - sp.learned - sp.stuck} |")
     lines += ["", "## Figures", "", f"In the style of the paper's figures; mean line, {BAND}.", ""]
     for f in figures:
         rel = os.path.relpath(f, out)
