@@ -119,14 +119,7 @@ def write_figures(rates: Rates, folder: Path | str) -> list[Path]:
         ax.set_title(title)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=9, loc="best")
-        fig.subplots_adjust(bottom=(cap_h + 0.55) / fig_h, top=1 - 0.35 / fig_h, left=0.09, right=0.98)
-        fig.text(0.01, 0.01, cap, fontsize=9, va="bottom", ha="left", family="sans-serif")
-        path = folder / name
-        tmp = folder / f".tmp-{name}"
-        fig.savefig(tmp, dpi=110, format="png")
-        plt.close(fig)
-        tmp.replace(path)
-        written.append(path)
+        written.append(_save(fig, plt, folder, name, cap, (cap_h + 0.55) / fig_h, 1 - 0.35 / fig_h))
     seeds = _write_seed_strip(rates, folder, plt)
     if seeds is not None:
         written.append(seeds)
@@ -166,10 +159,15 @@ def _write_seed_strip(rates: Rates, folder: Path, plt) -> Path | None:
     ax.set_ylabel("late success rate (%)")
     ax.set_title("Late success per seed", pad=4)
     ax.grid(alpha=0.3, axis="y")
-    fig.subplots_adjust(bottom=(cap_h + 1.2) / fig_h, top=1 - 0.35 / fig_h, left=0.09, right=0.98)
+    return _save(fig, plt, folder, SEEDS_FIGURE, cap, (cap_h + 1.2) / fig_h, 1 - 0.35 / fig_h)
+
+
+def _save(fig, plt, folder: Path, name: str, cap: str, bottom: float, top: float) -> Path:
+    """Lay out, caption and write a figure, atomically (a half-written file is never left under its name)."""
+    fig.subplots_adjust(bottom=bottom, top=top, left=0.09, right=0.98)
     fig.text(0.01, 0.01, cap, fontsize=9, va="bottom", ha="left", family="sans-serif")
-    path = folder / SEEDS_FIGURE
-    tmp = folder / f".tmp-{SEEDS_FIGURE}"
+    path = folder / name
+    tmp = folder / f".tmp-{name}"
     fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
     tmp.replace(path)
