@@ -29,7 +29,11 @@ def main() -> None:
     t0 = time.perf_counter()
     suite = load_suite()
     print(f"{'load and check the vectors':40s} {time.perf_counter() - t0:6.2f} s  {len(suite.vectors)} vectors")
-    _time("reference adapter, child process", SubprocessTransport([sys.executable, "-m", "xol.conformance.adapter"]), suite)
+    _time(
+        "reference adapter, child process",
+        SubprocessTransport([sys.executable, "-m", "xol.conformance.adapter"]),
+        suite,
+    )
     from xol.conformance.adapter import factory
 
     _time("reference adapter, in-process", InProcessTransport(factory), suite)

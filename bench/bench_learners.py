@@ -32,10 +32,17 @@ import time
 import numpy as np
 
 import xol
-from xol.sim.compare import (MEMORY_AGENTS, fit_exponent, known_agents, make_agent, memory_task, sparse_world,
-                             traced_bytes)
-from xol.tables import nbytes
+from xol.sim.compare import (
+    MEMORY_AGENTS,
+    fit_exponent,
+    known_agents,
+    make_agent,
+    memory_task,
+    sparse_world,
+    traced_bytes,
+)
 from xol.sim.worlds import run_trial
+from xol.tables import nbytes
 
 from .dict_baseline import DictImprovedPARP
 
@@ -133,7 +140,7 @@ def profile_loop(make, top: int = 8) -> str:
     pstats.Stats(prof, stream=out).strip_dirs().sort_stats("tottime").print_stats(top)
     lines = [ln for ln in out.getvalue().splitlines() if ln.strip()]
     start = next(i for i, ln in enumerate(lines) if ln.lstrip().startswith("ncalls"))
-    return "\n".join("      " + ln for ln in lines[start:start + top + 1])
+    return "\n".join("      " + ln for ln in lines[start : start + top + 1])
 
 
 def loop_rows(runs: int = RUNS) -> dict:
@@ -145,8 +152,10 @@ def loop_rows(runs: int = RUNS) -> dict:
         for name, make in makers.items():
             rates[name].append(loop_rate(make(), states, outcomes))
     base = next(iter(makers))
-    print(f"act + end of episode, M={LOOP_M}, {LOOP_N:,} declared states, {LOOP_W}-decision episodes, "
-          f"{LOOP_EPISODES * LOOP_W:,} decisions a run, median of {runs} runs, CPU time of one process:")
+    print(
+        f"act + end of episode, M={LOOP_M}, {LOOP_N:,} declared states, {LOOP_W}-decision episodes, "
+        f"{LOOP_EPISODES * LOOP_W:,} decisions a run, median of {runs} runs, CPU time of one process:"
+    )
     print(f"  {'learner':26s} {'decisions/s':>12s} {'target':>10s} {'x yardstick':>12s}  verdict")
     result = {}
     for name, values in rates.items():
@@ -154,11 +163,17 @@ def loop_rows(runs: int = RUNS) -> dict:
         ratio = statistics.median(v / b for v, b in zip(values, rates[base]))
         target = TARGETS.get(name)
         verdict = "yardstick" if name == base else ("met" if rate >= target else f"missed by {target - rate:,.0f}/s")
-        print(f"  {name:26s} {rate:12,.0f} {target or 0:10,} {ratio:11.2f}x  {verdict}"
-              .replace(f" {0:10,} ", f" {'-':>10s} "))
+        print(
+            f"  {name:26s} {rate:12,.0f} {target or 0:10,} {ratio:11.2f}x  {verdict}".replace(
+                f" {0:10,} ", f" {'-':>10s} "
+            )
+        )
         result[name] = {"rate": rate, "ratio": ratio, "target": target, "spread": (min(values), max(values))}
-    print(f"  (spread min..max: " + ", ".join(f"{n} {r['spread'][0]:,.0f}..{r['spread'][1]:,.0f}"
-                                             for n, r in result.items()) + ")")
+    print(
+        "  (spread min..max: "
+        + ", ".join(f"{n} {r['spread'][0]:,.0f}..{r['spread'][1]:,.0f}" for n, r in result.items())
+        + ")"
+    )
     print(f"  the yardstick selects the same actions as xol.ImprovedPARP: {'yes' if same_actions() else 'NO'}")
     for name, r in result.items():
         if r["target"] and r["rate"] < r["target"]:
@@ -176,13 +191,19 @@ def bytes_rows() -> None:
     loop_rate(ag, states, outcomes)
     m = ag.memory()
     derived = nbytes([getattr(ag, name) for name in ("_walks", "_rational", "_penalised", "_subsets")])
-    print(f"Improved PARP bytes per rule (target <= {BYTES_TARGET}; {LOOP_N:,} declared states, M={LOOP_M}, "
-          f"after {len(states):,} episodes of the loop):")
+    print(
+        f"Improved PARP bytes per rule (target <= {BYTES_TARGET}; {LOOP_N:,} declared states, M={LOOP_M}, "
+        f"after {len(states):,} episodes of the loop):"
+    )
     print(f"  table layout {layout} ({cells}): {'met' if layout <= BYTES_TARGET else 'missed'}")
-    print(f"  memory(): {m['bytes'] / m['rules']:.2f} ({m['bytes']:,} bytes, {m['rules']:,} rules); "
-          f"tracemalloc {traced_bytes(ag) / m['rules']:.2f}")
-    print(f"  the fast path's derived data (walks, rational actions, flags; not learned state, not in memory()): "
-          f"{derived / m['rules']:.2f} bytes per rule")
+    print(
+        f"  memory(): {m['bytes'] / m['rules']:.2f} ({m['bytes']:,} bytes, {m['rules']:,} rules); "
+        f"tracemalloc {traced_bytes(ag) / m['rules']:.2f}"
+    )
+    print(
+        f"  the fast path's derived data (walks, rational actions, flags; not learned state, not in memory()): "
+        f"{derived / m['rules']:.2f} bytes per rule"
+    )
 
 
 def world_rows() -> None:
@@ -201,8 +222,10 @@ def world_rows() -> None:
     for _ in range(2000):
         run_trial(world, ag, rng, 200)
     m = ag.memory()
-    print(f"Improved PARP bytes per rule (declared N={N}, M=4, after 2000 trials): "
-          f"{m['bytes'] / m['rules']:.2f} own accounting, {traced_bytes(ag) / m['rules']:.2f} tracemalloc")
+    print(
+        f"Improved PARP bytes per rule (declared N={N}, M=4, after 2000 trials): "
+        f"{m['bytes'] / m['rules']:.2f} own accounting, {traced_bytes(ag) / m['rules']:.2f} tracemalloc"
+    )
 
     sizes = [10, 20, 40, 80, 160]
     rows = [r for n in sizes for r in memory_task((n, 0))]
@@ -212,8 +235,10 @@ def world_rows() -> None:
         own = fit_exponent([r["n_states"] for r in rs], [r["bytes"] for r in rs])
         traced = fit_exponent([r["n_states"] for r in rs], [r["traced_bytes"] for r in rs])
         net = fit_exponent([r["n_states"] for r in rs], [r["traced_net_bytes"] for r in rs])
-        print(f"  {name:14s} bytes {[r['bytes'] for r in rs]}  exponent {own:.2f} "
-              f"(tracemalloc {traced:.2f}; minus the fixed overhead {net:.2f})")
+        print(
+            f"  {name:14s} bytes {[r['bytes'] for r in rs]}  exponent {own:.2f} "
+            f"(tracemalloc {traced:.2f}; minus the fixed overhead {net:.2f})"
+        )
 
 
 def main() -> None:

@@ -25,8 +25,9 @@ DECISIONS = 20_000
 
 def world():
     """The 10,000-state, M = 7 world of the benchmark."""
-    return generate_world(n_states=N, n_actions=M, branching=3, n_reward=N // 50, n_penalty=N // 20,
-                          n_traps=N // 50, seed=0)
+    return generate_world(
+        n_states=N, n_actions=M, branching=3, n_reward=N // 50, n_penalty=N // 20, n_traps=N // 50, seed=0
+    )
 
 
 def run(w, decisions: int, full: bool) -> tuple[float, int, xol.PARP]:
@@ -48,12 +49,15 @@ def main() -> None:
     full_s, full_n, full = run(w, DECISIONS, full=True)
     same = (inc.penalty_rules, inc.penalty_states) == (full.penalty_rules, full.penalty_states)
     print(f"PARP on a {N:,}-state world, M = {M}, {inc_n:,} decisions, learning and world included, one process:")
-    print(f"  incremental judgment (PARP-6): {inc_n / inc_s:10,.0f} decisions/s "
-          f"({inc.revisited:,} states revisited)")
-    print(f"  full PRJ recomputation:        {full_n / full_s:10,.0f} decisions/s "
-          f"({full.recomputations:,} recomputations)")
-    print(f"  speed-up {full_s / inc_s:.1f}x; same final judgment: {same}; "
-          f"{len(inc.penalty_rules):,} penalty rules of {len(inc.transitions):,} known")
+    print(f"  incremental judgment (PARP-6): {inc_n / inc_s:10,.0f} decisions/s ({inc.revisited:,} states revisited)")
+    print(
+        f"  full PRJ recomputation:        {full_n / full_s:10,.0f} decisions/s "
+        f"({full.recomputations:,} recomputations)"
+    )
+    print(
+        f"  speed-up {full_s / inc_s:.1f}x; same final judgment: {same}; "
+        f"{len(inc.penalty_rules):,} penalty rules of {len(inc.transitions):,} known"
+    )
 
 
 if __name__ == "__main__":

@@ -67,10 +67,14 @@ def main() -> None:
         gc.unfreeze()
         j = xol.prj(T, pen, irr)
         per[n], per_frozen[n] = t / size, t_frozen / size
-        print(f"  {n:>9,} transitions ({size:,} rules+transitions): {t:7.3f} s = {per[n] * 1e9:4.0f} ns each, "
-              f"frozen {per_frozen[n] * 1e9:4.0f} ns; {len(j.rules):,} penalty rules, {len(j.states):,} penalty states")
+        print(
+            f"  {n:>9,} transitions ({size:,} rules+transitions): {t:7.3f} s = {per[n] * 1e9:4.0f} ns each, "
+            f"frozen {per_frozen[n] * 1e9:4.0f} ns; {len(j.rules):,} penalty rules, {len(j.states):,} penalty states"
+        )
     for name, d in (("default GC", per), ("frozen", per_frozen)):
-        print(f"  {name}: max/min time per rule+transition across sizes = {max(d.values()) / min(d.values()):.2f} (target <= 1.5)")
+        print(
+            f"  {name}: max/min time per rule+transition across sizes = {max(d.values()) / min(d.values()):.2f} (target <= 1.5)"
+        )
 
     T, pen, irr = graph(10**5)
     t_fast = best_of(lambda: xol.prj(T, pen, irr))

@@ -26,8 +26,13 @@ TARGET = 80_000
 
 #: Improved PARP (gamma 0.8) and random, 4 seeds, 100 trials at a decision every 30 ms: 8 jobs of a
 #: few CPU seconds each, so that 2 workers are not left waiting on one long job.
-SWEEP = Experiment("bench", ("improved_parp", "random"), (PAPER_GAMMA,), (0, 1, 2, 3),
-                   JobConfig(trials=100, soccer=(("decision_period", 10),)))
+SWEEP = Experiment(
+    "bench",
+    ("improved_parp", "random"),
+    (PAPER_GAMMA,),
+    (0, 1, 2, 3),
+    JobConfig(trials=100, soccer=(("decision_period", 10),)),
+)
 
 
 def sweep_seconds(workers: int, exp: Experiment = SWEEP) -> tuple[float, dict]:
@@ -57,9 +62,11 @@ def learner_share(method: str = "improved_parp", gamma: float | None = PAPER_GAM
     env = cumulative(("step", "reset"), os.path.join("soccer", "env.py"))
     # the job's own loop: run_job's own time and the dict of actions it builds each decision
     loop = sum(v[2] for k, v in stats.items() if k[2] in ("run_job", "<dictcomp>") and k[0].endswith("jobs.py"))
-    print(f"{method} (gamma {gamma}), {trials} trials, a decision every physics step: {rate:,.0f} decisions/s per core "
-          f"(target for the whole sweep {TARGET:,}); under cProfile the learners take {learners / total:.0%} "
-          f"(act, end_episode), the soccer env {env / total:.0%} (step, reset), the job's loop {loop / total:.0%}")
+    print(
+        f"{method} (gamma {gamma}), {trials} trials, a decision every physics step: {rate:,.0f} decisions/s per core "
+        f"(target for the whole sweep {TARGET:,}); under cProfile the learners take {learners / total:.0%} "
+        f"(act, end_episode), the soccer env {env / total:.0%} (step, reset), the job's loop {loop / total:.0%}"
+    )
 
 
 def main() -> None:
@@ -67,14 +74,18 @@ def main() -> None:
         learner_share(method, gamma)
     load = os.getloadavg()[0]
     w1, tp = sweep_seconds(1)
-    print(f"sweep of {tp['jobs']} jobs, {tp['decisions']:,} decisions: "
-          f"{tp['decisions_per_cpu_s']:,.0f} decisions/s per core ({tp['steps_per_cpu_s']:,.0f} physics steps/s)")
+    print(
+        f"sweep of {tp['jobs']} jobs, {tp['decisions']:,} decisions: "
+        f"{tp['decisions_per_cpu_s']:,.0f} decisions/s per core ({tp['steps_per_cpu_s']:,.0f} physics steps/s)"
+    )
     w2, tp2 = sweep_seconds(2)
     print(f"wall time: 1 worker {w1:.1f} s, 2 workers {w2:.1f} s: speed-up {w1 / w2:.2f}x")
     # How much of a core each worker got: near 1 on an idle machine; far below it, the
     # speed-up measures the machine's other work, not the executor.
-    print(f"CPU share per worker: {tp['cpu_s'] / w1:.2f} (1 worker), {tp2['cpu_s'] / (2 * w2):.2f} (2 workers); "
-          f"load average before {load:.1f}, after {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
+    print(
+        f"CPU share per worker: {tp['cpu_s'] / w1:.2f} (1 worker), {tp2['cpu_s'] / (2 * w2):.2f} (2 workers); "
+        f"load average before {load:.1f}, after {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
+    )
 
 
 if __name__ == "__main__":

@@ -122,8 +122,10 @@ def profile_rows(steps: int = 20_000, top: int = 10) -> list[tuple[float, str]]:
     profiler.runcall(loop)
     stats = pstats.Stats(profiler).stats
     total = sum(v[2] for v in stats.values())
-    rows = sorted(((v[2] / total, f"{os.path.basename(k[0])}:{k[2]}" if k[0] != "~" else k[2])
-                   for k, v in stats.items()), reverse=True)
+    rows = sorted(
+        ((v[2] / total, f"{os.path.basename(k[0])}:{k[2]}" if k[0] != "~" else k[2]) for k, v in stats.items()),
+        reverse=True,
+    )
     return rows[:top]
 
 
@@ -140,18 +142,26 @@ def main() -> None:
     print(f"  spec env     {s:10,.0f} steps/s   {s / b:5.3f} x bare pymunk")
     print(f"  bare pymunk  {b:10,.0f} steps/s   (the floor: Space.step on the same bodies)")
     scaled = TARGET_STEPS / ISSUE_BARE
-    print(f"  target >= {TARGET_STEPS:,} steps/s, i.e. {scaled:.3f} x bare pymunk ({TARGET_STEPS:,} / {ISSUE_BARE:,}); "
-          f"here {'met' if f >= TARGET_STEPS else 'missed'} as a rate, "
-          f"{'met' if f / b >= scaled else 'missed'} as a ratio ({f / b:.3f})")
-    rows = [(reset_ms(SoccerPassEnv), reset_ms(SoccerPassSpecEnv), world_ms(LeanWorld), world_ms(World))
-            for _ in range(REPEATS)]  # interleaved
+    print(
+        f"  target >= {TARGET_STEPS:,} steps/s, i.e. {scaled:.3f} x bare pymunk ({TARGET_STEPS:,} / {ISSUE_BARE:,}); "
+        f"here {'met' if f >= TARGET_STEPS else 'missed'} as a rate, "
+        f"{'met' if f / b >= scaled else 'missed'} as a ratio ({f / b:.3f})"
+    )
+    rows = [
+        (reset_ms(SoccerPassEnv), reset_ms(SoccerPassSpecEnv), world_ms(LeanWorld), world_ms(World))
+        for _ in range(REPEATS)
+    ]  # interleaved
     rf, rs, wl, ws = (statistics.median(col) for col in zip(*rows))
-    print(f"soccer reset: fast {rf:.3f} ms, spec {rs:.3f} ms ({rs / rf:.1f} x); target <= {TARGET_RESET_MS} ms: "
-          f"{'met' if rf <= TARGET_RESET_MS else 'missed'}")
+    print(
+        f"soccer reset: fast {rf:.3f} ms, spec {rs:.3f} ms ({rs / rf:.1f} x); target <= {TARGET_RESET_MS} ms: "
+        f"{'met' if rf <= TARGET_RESET_MS else 'missed'}"
+    )
     print(f"  of which the world: LeanWorld {wl:.3f} ms (fast env), World {ws:.3f} ms (spec env), built and dropped")
     seconds = timeout_trial_seconds()
-    print(f"one 12 s timeout trial (4000 steps), fast env: {seconds:.3f} s CPU, median of 5 "
-          f"(target <= {TARGET_TRIAL_S} s): {'met' if seconds <= TARGET_TRIAL_S else 'missed'}")
+    print(
+        f"one 12 s timeout trial (4000 steps), fast env: {seconds:.3f} s CPU, median of 5 "
+        f"(target <= {TARGET_TRIAL_S} s): {'met' if seconds <= TARGET_TRIAL_S else 'missed'}"
+    )
     print("profile of the fast env's step loop (share of its own time, cProfile, which inflates small calls):")
     for share, name in profile_rows():
         print(f"  {share:6.1%}  {name}")

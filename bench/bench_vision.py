@@ -54,12 +54,16 @@ def main() -> None:
     print(f"vision at 640 x 480, one thread, pid {os.getpid()}")
     for noise in ("none", "low", "high"):
         wall, cpu = measure_rate(noise)
-        print(f"  measure, noise {noise:4s}: {wall:7.0f} frames/s wall ({1000 / wall:.2f} ms), "
-              f"{cpu:7.0f} frames/s CPU ({1000 / cpu:.2f} ms)")
+        print(
+            f"  measure, noise {noise:4s}: {wall:7.0f} frames/s wall ({1000 / wall:.2f} ms), "
+            f"{cpu:7.0f} frames/s CPU ({1000 / cpu:.2f} ms)"
+        )
     for noise in ("none", "low"):
         wall, cpu = render_rate(noise)
-        print(f"  render,  noise {noise:4s}: {wall:7.0f} frames/s wall ({1000 / wall:.2f} ms), "
-              f"{cpu:7.0f} frames/s CPU ({1000 / cpu:.2f} ms)")
+        print(
+            f"  render,  noise {noise:4s}: {wall:7.0f} frames/s wall ({1000 / wall:.2f} ms), "
+            f"{cpu:7.0f} frames/s CPU ({1000 / cpu:.2f} ms)"
+        )
 
 
 if __name__ == "__main__":

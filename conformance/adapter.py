@@ -56,7 +56,9 @@ class ReferenceAdapter:
         if cmd == "start":
             # The reference speaks version 2 and, for --protocol 1, version 1 (CONF-16).
             return {
-                "version": message.get("version") if message.get("version") in (1, PROTOCOL_VERSION) else PROTOCOL_VERSION,
+                "version": message.get("version")
+                if message.get("version") in (1, PROTOCOL_VERSION)
+                else PROTOCOL_VERSION,
                 "implementation": {
                     "name": self.name,
                     "language": "python",

@@ -143,7 +143,4 @@ def decode_map(value: Any, path: str, key: str = "rule") -> dict:
 def decode_transitions(value: Any, path: str) -> dict:
     """``[[rule, [state, ...]], ...]`` as ``{rule: frozenset(states)}`` (PRJ-1, VEC-9)."""
     raw = decode_map(value, path, key="rule")
-    return {
-        r: frozenset(decode_atoms(states, f"{path}[{i}][1]"))
-        for i, (r, states) in enumerate(raw.items())
-    }
+    return {r: frozenset(decode_atoms(states, f"{path}[{i}][1]")) for i, (r, states) in enumerate(raw.items())}

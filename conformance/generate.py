@@ -220,7 +220,12 @@ def _penalty_level(rng) -> Iterator[tuple]:
             f"counts-{j:03d}",
             clauses,
             f"N and Np increments of an episode of {len(ep)} rules, counting {counting}",
-            {"operation": "episode_counts", "episode": _ep_json(ep), "judged": encode_set(judged), "counting": counting},
+            {
+                "operation": "episode_counts",
+                "episode": _ep_json(ep),
+                "judged": encode_set(judged),
+                "counting": counting,
+            },
         )
 
 
@@ -230,7 +235,9 @@ def _selection(rng) -> Iterator[tuple]:
         actions = list(LETTER_ACTIONS + ("d",))[:n_a] if k % 4 else list(range(n_a))
         rational = _subset(rng, actions, 0.5)
         penalty = _subset(rng, actions, 0.3)
-        weights = {a: float(rng.choice([0.0, 0.5, 1.0, 2.0, float(rng.random())])) for a in actions if rng.random() < 0.8}
+        weights = {
+            a: float(rng.choice([0.0, 0.5, 1.0, 2.0, float(rng.random())])) for a in actions if rng.random() < 0.8
+        }
         denom = int(rng.integers(1, 6))
         levels = {a: int(rng.integers(0, denom + 1)) / denom for a in actions if rng.random() < 0.7}
         mode = "rpm" if k % 8 == 7 else "ps"
@@ -301,7 +308,13 @@ def _ps_credits(rng) -> Iterator[tuple]:
             f"reinforce-{j:03d}",
             ["PS-1", "PS-5"],
             f"reinforce an episode of {len(ep)} rules",
-            {"operation": "reinforce", "weights": encode_map(weights), "episode": _ep_json(ep), "reward": 1.0, "ratio": 0.5},
+            {
+                "operation": "reinforce",
+                "weights": encode_map(weights),
+                "episode": _ep_json(ep),
+                "reward": 1.0,
+                "ratio": 0.5,
+            },
         )
 
 
@@ -320,7 +333,9 @@ CORE_GENERATORS: dict[str, tuple[Callable, dict]] = {
 
 def _compare_for(family: str, operation: str) -> dict:
     if family == "ps_credits":
-        return {"satisfies_rationality": EXACT, "reinforce": dict(TOLERANCE, maps=["weights"])}.get(operation, TOLERANCE)
+        return {"satisfies_rationality": EXACT, "reinforce": dict(TOLERANCE, maps=["weights"])}.get(
+            operation, TOLERANCE
+        )
     if (family, operation) in (("selection", "sample"), ("penalty_level", "penalty_level")):
         return EXACT
     return CORE_GENERATORS[family][1]
@@ -337,7 +352,9 @@ def core_vector_files() -> dict[str, dict]:
             operation = input_.pop("operation", family)
             compare = _compare_for(family, operation)
             vectors.append(make_vector(family, operation, vid, clauses, description, input_, compare, info))
-        files[f"{family}/generated.json"] = vector_file(family, f"Vectors of {family} generated from the reference.", vectors)
+        files[f"{family}/generated.json"] = vector_file(
+            family, f"Vectors of {family} generated from the reference.", vectors
+        )
     return files
 
 

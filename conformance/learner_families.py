@@ -37,13 +37,13 @@ __all__ = [
 ]
 
 
-
 def learner_families() -> dict[str, xol.LearnerEntry]:
     """Family -> registry entry: ``learner_<key>`` for every learner of :data:`xol.registry.LEARNERS` (REG-1).
 
     The learner's name in ``create`` requests is its class's name.
     """
     return {f"learner_{e.key}": e for e in xol.LEARNERS.values()}
+
 
 #: The core clauses every learner run exercises: episodes end at an outcome
 #: and restart empty, the policy is the exact distribution, the runner's walk.
@@ -54,8 +54,24 @@ LEARNER_CLAUSES = {
     "RPM": ["RPM-1", "RPM-2", "RPM-3", "RAT-2", "RAT-3", "RAT-5"],
     "PARP": ["PARP-1", "PARP-2", "PARP-3", "PARP-4", "PARP-5", "PRJ-2", "PEN-1", "PEN-2", "RAT-5"],
     "PAPS": ["PAPS-1", "PAPS-2", "PAPS-3", "PAPS-4", "PRJE-1", "PRJE-2", "PRJE-3", "PS-5", "RAT-5"],
-    "ImprovedPARP": ["IPARP-1", "IPARP-2", "IPARP-3", "IPARP-4", "PRJE-1", "PRJE-2", "PRJE-3", "PRJE-4",
-                     "PL-1", "PL-3", "PL-5", "PL-6", "SEL-2", "SEL-3", "SEL-5", "RAT-5"],
+    "ImprovedPARP": [
+        "IPARP-1",
+        "IPARP-2",
+        "IPARP-3",
+        "IPARP-4",
+        "PRJE-1",
+        "PRJE-2",
+        "PRJE-3",
+        "PRJE-4",
+        "PL-1",
+        "PL-3",
+        "PL-5",
+        "PL-6",
+        "SEL-2",
+        "SEL-3",
+        "SEL-5",
+        "RAT-5",
+    ],
     "QLearning": ["QL-2", "QL-3", "QL-4"],
     "RandomAgent": ["RND-1"],
 }
@@ -67,8 +83,28 @@ SEED = 4200
 #: Small worlds: (name, WorldConfig fields, world seed, episodes, max steps).
 WORLDS = (
     ("mdp-6x2", {"n_states": 6, "n_actions": 2, "branching": 2, "n_reward": 1, "n_penalty": 2}, 29, 14, 12),
-    ("mdp-8x3-trap", {"n_states": 8, "n_actions": 3, "branching": 2, "n_reward": 1, "n_penalty": 1, "n_traps": 1}, 12, 12, 16),
-    ("pomdp-8x2", {"n_states": 8, "n_actions": 2, "branching": 2, "n_reward": 1, "n_penalty": 2, "n_traps": 1, "n_observations": 5}, 13, 12, 16),
+    (
+        "mdp-8x3-trap",
+        {"n_states": 8, "n_actions": 3, "branching": 2, "n_reward": 1, "n_penalty": 1, "n_traps": 1},
+        12,
+        12,
+        16,
+    ),
+    (
+        "pomdp-8x2",
+        {
+            "n_states": 8,
+            "n_actions": 2,
+            "branching": 2,
+            "n_reward": 1,
+            "n_penalty": 2,
+            "n_traps": 1,
+            "n_observations": 5,
+        },
+        13,
+        12,
+        16,
+    ),
 )
 
 #: family -> [(run name, config overrides, clauses added)], one run per world each.
@@ -167,30 +203,38 @@ def learner_vector_files(learners: dict | None = None) -> dict[str, dict]:
                 config = _config_json(cls, overrides)
                 actions = list(range(world.n_actions))
                 seed = SEED + 100 * k + w
-                trace, steps = record_run(cls(actions, cls.Config(**config)), world, np.random.default_rng(seed), episodes, max_steps)
+                trace, steps = record_run(
+                    cls(actions, cls.Config(**config)), world, np.random.default_rng(seed), episodes, max_steps
+                )
                 ends = [e["outcome"] for e in trace if "outcome" in e]
-                vectors.append({
-                    "id": f"{family}/{run_name}-{world_name}",
-                    "family": family,
-                    "operation": "run",
-                    "clauses": list(dict.fromkeys(COMMON_CLAUSES + LEARNER_CLAUSES[name] + extra)),
-                    "description": (
-                        f"{name} ({run_name}) for {episodes} episodes on the generated world {world_name}: "
-                        f"{len(steps)} steps, {ends.count('reward')} rewards, {ends.count('penalty')} penalties"
-                    ),
-                    "input": {
-                        "learner": name,
-                        "config": config,
-                        "actions": actions,
-                        "world": {"generator": "xol.sim.worlds.generate_world", "config": world_fields, "seed": world_seed,
-                                  "max_steps": max_steps},
-                        "trace": trace,
-                    },
-                    "expected": {"output": {"steps": steps}},
-                    "compare": TOLERANCE,
-                    "format_version": FORMAT_VERSION,
-                    "generator": {"name": GENERATOR_NAME, "version": xol.__version__, "seed": seed},
-                })
+                vectors.append(
+                    {
+                        "id": f"{family}/{run_name}-{world_name}",
+                        "family": family,
+                        "operation": "run",
+                        "clauses": list(dict.fromkeys(COMMON_CLAUSES + LEARNER_CLAUSES[name] + extra)),
+                        "description": (
+                            f"{name} ({run_name}) for {episodes} episodes on the generated world {world_name}: "
+                            f"{len(steps)} steps, {ends.count('reward')} rewards, {ends.count('penalty')} penalties"
+                        ),
+                        "input": {
+                            "learner": name,
+                            "config": config,
+                            "actions": actions,
+                            "world": {
+                                "generator": "xol.sim.worlds.generate_world",
+                                "config": world_fields,
+                                "seed": world_seed,
+                                "max_steps": max_steps,
+                            },
+                            "trace": trace,
+                        },
+                        "expected": {"output": {"steps": steps}},
+                        "compare": TOLERANCE,
+                        "format_version": FORMAT_VERSION,
+                        "generator": {"name": GENERATOR_NAME, "version": xol.__version__, "seed": seed},
+                    }
+                )
         files[f"{family}/generated.json"] = vector_file(
             family, f"Whole seeded runs of {name} on small generated worlds, recorded as steps and outcomes.", vectors
         )

@@ -59,8 +59,7 @@ def _classify(core, x: dict) -> dict:
     # Every episode goes in with its outcome: only reward-ended ones may
     # classify (RAT-5), and that is the implementation's to get right.
     pairs = [
-        (decode_episode(e["rules"], f"$.input.episodes[{i}].rules"), e["outcome"])
-        for i, e in enumerate(x["episodes"])
+        (decode_episode(e["rules"], f"$.input.episodes[{i}].rules"), e["outcome"]) for i, e in enumerate(x["episodes"])
     ]
     c = core.classify_outcomes(pairs)
     return {"rational": encode_set(c.rational), "irrational": encode_set(c.irrational)}
@@ -179,7 +178,6 @@ CORE_FAMILIES = (
 )
 
 
-
 def evaluate(family: str, operation: str, input_: dict, core: Any = None) -> dict:
     """Run one operation of the reference (or of ``core``) on a vector input."""
     if core is None:
@@ -192,8 +190,18 @@ def reference_core():
     from types import SimpleNamespace
 
     names = [
-        "detour_free_path", "detours", "rational_rules", "classify_outcomes", "prj", "prj_episode",
-        "penalty_level", "is_penalty_rule", "np_increments", "penalty_avoiding_policy",
-        "ps_credits", "satisfies_rationality", "reinforce",
+        "detour_free_path",
+        "detours",
+        "rational_rules",
+        "classify_outcomes",
+        "prj",
+        "prj_episode",
+        "penalty_level",
+        "is_penalty_rule",
+        "np_increments",
+        "penalty_avoiding_policy",
+        "ps_credits",
+        "satisfies_rationality",
+        "reinforce",
     ]
     return SimpleNamespace(**{n: getattr(xol, n) for n in names}, sample_walk=sample_walk)

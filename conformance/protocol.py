@@ -121,12 +121,7 @@ def reply_fault(reply: dict, definition: str) -> tuple[str, str] | None:
 def _plain_result(reply: dict) -> bool:
     """Whether ``reply`` is ``{"seq": n, "result": {...}}``, as the schema's ``result`` says."""
     seq = reply.get("seq")
-    return (
-        len(reply) == 2
-        and isinstance(reply.get("result"), dict)
-        and is_whole(seq)
-        and seq >= 0
-    )
+    return len(reply) == 2 and isinstance(reply.get("result"), dict) and is_whole(seq) and seq >= 0
 
 
 #: Transports with a live child, so that :func:`kill_all` can end them (CONF-15).
@@ -234,7 +229,10 @@ class SubprocessTransport:
                 if left <= 0:
                     self.kill()
                     if view:
-                        raise TransportFault("timeout", f"the request was not read within {timeout:g} s ({len(view)} of {len(data)} bytes unwritten: the implementation does not read its stdin)")
+                        raise TransportFault(
+                            "timeout",
+                            f"the request was not read within {timeout:g} s ({len(view)} of {len(data)} bytes unwritten: the implementation does not read its stdin)",
+                        )
                     raise TransportFault("timeout", f"no reply within {timeout:g} s")
                 for key, _ in sel.select(min(left, 1.0)):
                     if key.data == "in":
@@ -272,7 +270,10 @@ class SubprocessTransport:
         if len(self._out) > self.max_line + 1:
             self.kill()
             what = "lines not asked for" if b"\n" in self._out[: self.max_line + 1] else "a reply line longer than that"
-            raise TransportFault("oversize", f"more than {self.max_line} bytes written at once ({what}; the --max-line limit), read no further")
+            raise TransportFault(
+                "oversize",
+                f"more than {self.max_line} bytes written at once ({what}; the --max-line limit), read no further",
+            )
 
     def _read_err(self, sel) -> None:
         try:
@@ -297,7 +298,9 @@ class SubprocessTransport:
             del self._out[: i + 1]
             if len(line) > self.max_line:
                 self.kill()
-                raise TransportFault("oversize", f"a reply line longer than {self.max_line} bytes (the --max-line limit)")
+                raise TransportFault(
+                    "oversize", f"a reply line longer than {self.max_line} bytes (the --max-line limit)"
+                )
             if line.strip():
                 return line
 

@@ -58,11 +58,17 @@ def verdict(run, strict: bool = False) -> tuple[int, str]:
     required = [r for r in run.results if _bad(r) and r.required]
     if required:
         first = required[0]
-        return 1, f"{len(required)} required vector(s) failed or errored; first: {first.vector_id or first.file}: {first.message}"
+        return (
+            1,
+            f"{len(required)} required vector(s) failed or errored; first: {first.vector_id or first.file}: {first.message}",
+        )
     if strict:
         optional = [r for r in run.results if _bad(r)]
         if optional:
-            return 1, f"--strict: {len(optional)} optional vector(s) failed; first: {optional[0].vector_id}: {optional[0].message}"
+            return (
+                1,
+                f"--strict: {len(optional)} optional vector(s) failed; first: {optional[0].vector_id}: {optional[0].message}",
+            )
         skipped = [r for r in run.results if r.status == "skip"]
         if skipped:
             return 1, f"--strict: {len(skipped)} vector(s) skipped; first: {skipped[0].vector_id}: {skipped[0].message}"
@@ -83,17 +89,34 @@ def format_table(run, max_failures: int = 20, strict: bool = False) -> str:
         by_family.setdefault(r.family, []).append(r)
     for family, c in family_counts(run).items():
         totals.update(c)
-        rows.append((family, *(str(c[s]) for s in ("pass", "fail", "error", "skip")), str(sum(c.values())), _family_verdict(by_family[family])))
-    rows.append(("all", *(str(totals[s]) for s in ("pass", "fail", "error", "skip")), str(sum(totals.values())), _family_verdict(run.results)))
+        rows.append(
+            (
+                family,
+                *(str(c[s]) for s in ("pass", "fail", "error", "skip")),
+                str(sum(c.values())),
+                _family_verdict(by_family[family]),
+            )
+        )
+    rows.append(
+        (
+            "all",
+            *(str(totals[s]) for s in ("pass", "fail", "error", "skip")),
+            str(sum(totals.values())),
+            _family_verdict(run.results),
+        )
+    )
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     lines = [head]
     if limits is not None:
         lines.append(
             f"limits: --timeout {limits.timeout:g} s, --budget {limits.budget:g} s, --max-line {limits.max_line} bytes, "
-            f"--echo {limits.echo} characters, protocol {limits.protocol}" + (" (legacy: any error passes a rejection)" if limits.protocol == 1 else "")
+            f"--echo {limits.echo} characters, protocol {limits.protocol}"
+            + (" (legacy: any error passes a rejection)" if limits.protocol == 1 else "")
         )
     for k, row in enumerate(rows):
-        lines.append("  ".join(cell.ljust(w) if i == 0 else cell.rjust(w) for i, (cell, w) in enumerate(zip(row, widths))))
+        lines.append(
+            "  ".join(cell.ljust(w) if i == 0 else cell.rjust(w) for i, (cell, w) in enumerate(zip(row, widths)))
+        )
         if k == 0 or k == len(rows) - 2:
             lines.append("  ".join("-" * w for w in widths))
     reasons = Counter((r.family, r.message) for r in run.results if r.status == "skip")
@@ -155,11 +178,24 @@ def write_junit(run, path: str | Path) -> None:
         results = by_family[family]
         c = Counter(r.status for r in results)
         suite = ET.SubElement(
-            root, "testsuite", name=family, tests=str(len(results)), failures=str(c["fail"]),
-            errors=str(c["error"]), skipped=str(c["skip"]), time=f"{sum(r.seconds for r in results):.3f}",
+            root,
+            "testsuite",
+            name=family,
+            tests=str(len(results)),
+            failures=str(c["fail"]),
+            errors=str(c["error"]),
+            skipped=str(c["skip"]),
+            time=f"{sum(r.seconds for r in results):.3f}",
         )
         for r in results:
-            case = ET.SubElement(suite, "testcase", classname=f"{impl}.{family}", name=r.vector_id or r.file, file=r.file, time=f"{r.seconds:.4f}")
+            case = ET.SubElement(
+                suite,
+                "testcase",
+                classname=f"{impl}.{family}",
+                name=r.vector_id or r.file,
+                file=r.file,
+                time=f"{r.seconds:.4f}",
+            )
             text = f"{r.path or '$'}: {r.message}"
             if r.status == "fail":
                 ET.SubElement(case, "failure", message=r.message).text = text

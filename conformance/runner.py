@@ -45,8 +45,16 @@ from .protocol import (
 from .vectors import VECTOR_DIR, Problem, Suite, is_optional, load_suite
 
 __all__ = [
-    "Result", "Run", "Limits", "run_suite", "main", "run_demo", "speaks_only_protocol_1",
-    "MAX_CONSECUTIVE_FAULTS", "DEFAULT_TIMEOUT", "DEFAULT_BUDGET",
+    "Result",
+    "Run",
+    "Limits",
+    "run_suite",
+    "main",
+    "run_demo",
+    "speaks_only_protocol_1",
+    "MAX_CONSECUTIVE_FAULTS",
+    "DEFAULT_TIMEOUT",
+    "DEFAULT_BUDGET",
 ]
 
 #: The default seconds each request may take, its write and its reply together (CONF-5).
@@ -198,7 +206,9 @@ class Session:
             if exc.kind == "timeout" and timeout < self.limits.timeout:
                 self.spent = True
                 self._fault(str(exc))
-                raise _Fail("error", f"the run's budget of {self.limits.budget:g} s (--budget) ran out during this request") from None
+                raise _Fail(
+                    "error", f"the run's budget of {self.limits.budget:g} s (--budget) ran out during this request"
+                ) from None
             raise
 
     def _handshake(self) -> None:
@@ -207,9 +217,15 @@ class Session:
         reply = self._call({"cmd": "start", "version": version})
         fault = reply_fault(reply, "start_reply")
         if fault is None and reply["version"] != version:
-            fault = ("$.version", f"the runner speaks protocol version {version}, the implementation {reply['version']!r}")
+            fault = (
+                "$.version",
+                f"the runner speaks protocol version {version}, the implementation {reply['version']!r}",
+            )
         if fault:
-            raise TransportFault("garbage", f"bad handshake reply at {clip(fault[0], self.limits.echo)}: {clip(fault[1], self.limits.echo)}")
+            raise TransportFault(
+                "garbage",
+                f"bad handshake reply at {clip(fault[0], self.limits.echo)}: {clip(fault[1], self.limits.echo)}",
+            )
         declared = reply["implementation"].get("families")
         self.families = list(declared) if isinstance(declared, list) else None
         self.implementation = _sanitised(reply["implementation"], self.limits.echo)
@@ -277,10 +293,20 @@ def _unwrap(reply: dict, clause: str | None = None, protocol: int = PROTOCOL_VER
             if named == clause or protocol == 1:
                 return {}
             said = f"names {named!r}" if named is not None else "names no clause"
-            raise _Fail("fail", f"the input must be rejected citing {clause}, but the error {said}: {reply['error']['message']}", "$.error.clause")
-        raise _Fail("fail", "the implementation replied with an error: " + reply["error"]["message"] + (f" [{named}]" if named else ""), "$.error")
+            raise _Fail(
+                "fail",
+                f"the input must be rejected citing {clause}, but the error {said}: {reply['error']['message']}",
+                "$.error.clause",
+            )
+        raise _Fail(
+            "fail",
+            "the implementation replied with an error: " + reply["error"]["message"] + (f" [{named}]" if named else ""),
+            "$.error",
+        )
     if clause is not None:
-        raise _Fail("fail", f"this input must be rejected with an error citing {clause}, but a result was returned", "$.result")
+        raise _Fail(
+            "fail", f"this input must be rejected with an error citing {clause}, but a result was returned", "$.result"
+        )
     return reply["result"]
 
 
@@ -299,12 +325,20 @@ def _run_learner(session: Session, vector: dict) -> None:
     x, steps = vector["input"], vector["expected"]["output"]["steps"]
     agent = vector["id"]
     actions = x["actions"]
-    _unwrap(session.request({"cmd": "create", "agent": agent, "learner": x["learner"], "config": x["config"], "actions": actions}))
+    _unwrap(
+        session.request(
+            {"cmd": "create", "agent": agent, "learner": x["learner"], "config": x["config"], "actions": actions}
+        )
+    )
     k = 0
     for i, event in enumerate(x["trace"]):
         where = f"trace[{i}] (step {k})"
         if "observation" not in event:
-            _unwrap(session.request({"cmd": "end_episode", "agent": agent, "outcome": event["outcome"], "kind": event.get("kind")}))
+            _unwrap(
+                session.request(
+                    {"cmd": "end_episode", "agent": agent, "outcome": event["outcome"], "kind": event.get("kind")}
+                )
+            )
             continue
         want = steps[k]
         ask = {"cmd": "policy", "agent": agent, "observation": event["observation"]}
@@ -313,7 +347,9 @@ def _run_learner(session: Session, vector: dict) -> None:
         # Asked twice: the policy must not change the agent (AG-2, PROTO-8).
         again = _unwrap(session.request(ask)).get("distribution")
         if again != dist:
-            raise _Fail("fail", f"{where}: asking for the policy again gave {again!r} after {dist!r}", "$.result.distribution")
+            raise _Fail(
+                "fail", f"{where}: asking for the policy again gave {again!r} after {dist!r}", "$.result.distribution"
+            )
         diff = first_difference(want["distribution"], dist, vector["compare"], "$.result.distribution")
         if diff:
             raise _Fail("fail", f"{where}: {diff[1]}", diff[0])
@@ -321,7 +357,11 @@ def _run_learner(session: Session, vector: dict) -> None:
         # u, by the SEL-7 walk (PROTO-9): no language's generator is involved.
         action = sample_walk(dict(zip(actions, dist)), event["u"])
         if action != want["action"]:
-            raise _Fail("fail", f"{where}: sampled {action!r} where the reference took {want['action']!r}", "$.result.distribution")
+            raise _Fail(
+                "fail",
+                f"{where}: sampled {action!r} where the reference took {want['action']!r}",
+                "$.result.distribution",
+            )
         _unwrap(session.request({"cmd": "take", "agent": agent, "observation": event["observation"], "action": action}))
         k += 1
 
@@ -362,8 +402,10 @@ def run_suite(
     if suite is None:
         suite = load_suite(vectors_dir, families)
     elif families is not None:
-        suite = Suite([fv for fv in suite.vectors if fv[1]["family"] in families],
-                      [p for p in suite.problems if p.file.split("/")[0] in families])
+        suite = Suite(
+            [fv for fv in suite.vectors if fv[1]["family"] in families],
+            [p for p in suite.problems if p.file.split("/")[0] in families],
+        )
     run = Run(limits=limits)
     for p in suite.problems:
         run.results.append(_problem_result(p))
@@ -371,7 +413,9 @@ def run_suite(
     try:
         for file, vector in suite.vectors:
             required = not is_optional(vector)
-            res = Result(vector["family"], vector["id"], file, "pass", required, rejection="error" in vector["expected"])
+            res = Result(
+                vector["family"], vector["id"], file, "pass", required, rejection="error" in vector["expected"]
+            )
             t = time.perf_counter()
             try:
                 session.ensure()
@@ -461,17 +505,55 @@ def _main(argv: list[str] | None) -> int:
     target = parser.add_mutually_exclusive_group(required=True)
     target.add_argument("--impl", metavar="COMMAND", help="run COMMAND as a child process speaking the protocol")
     target.add_argument("--python", metavar="MODULE:FACTORY", help="drive FACTORY() in this process")
-    parser.add_argument("--family", action="append", default=None, metavar="NAME", help="run only this family (repeat, or comma-separate)")
+    parser.add_argument(
+        "--family",
+        action="append",
+        default=None,
+        metavar="NAME",
+        help="run only this family (repeat, or comma-separate)",
+    )
     parser.add_argument("--vectors", default=str(VECTOR_DIR), metavar="DIR", help="the vector directory")
-    parser.add_argument("--timeout", type=_number(float), default=DEFAULT_TIMEOUT, metavar="S", help="seconds per request, its write and its reply (default %(default)s)")
-    parser.add_argument("--budget", type=_number(float), default=DEFAULT_BUDGET, metavar="S", help="seconds for the whole run (default %(default)s)")
-    parser.add_argument("--max-line", type=_number(int), default=MAX_LINE, metavar="BYTES", help="longest reply line accepted (default %(default)s)")
-    parser.add_argument("--echo", type=_number(int), default=ECHO, metavar="CHARS", help="characters of the implementation's text kept in messages (default %(default)s)")
-    parser.add_argument("--protocol", type=_number(int), default=PROTOCOL_VERSION, metavar="N", help="protocol version: %(default)s, or 1 for old adapters (CONF-16)")
+    parser.add_argument(
+        "--timeout",
+        type=_number(float),
+        default=DEFAULT_TIMEOUT,
+        metavar="S",
+        help="seconds per request, its write and its reply (default %(default)s)",
+    )
+    parser.add_argument(
+        "--budget",
+        type=_number(float),
+        default=DEFAULT_BUDGET,
+        metavar="S",
+        help="seconds for the whole run (default %(default)s)",
+    )
+    parser.add_argument(
+        "--max-line",
+        type=_number(int),
+        default=MAX_LINE,
+        metavar="BYTES",
+        help="longest reply line accepted (default %(default)s)",
+    )
+    parser.add_argument(
+        "--echo",
+        type=_number(int),
+        default=ECHO,
+        metavar="CHARS",
+        help="characters of the implementation's text kept in messages (default %(default)s)",
+    )
+    parser.add_argument(
+        "--protocol",
+        type=_number(int),
+        default=PROTOCOL_VERSION,
+        metavar="N",
+        help="protocol version: %(default)s, or 1 for old adapters (CONF-16)",
+    )
     parser.add_argument("--junit", metavar="PATH", help="also write a JUnit XML report")
     parser.add_argument("--json", metavar="PATH", help="also write a JSON report")
     parser.add_argument("--strict", action="store_true", help="a skipped vector or a failed optional one fails the run")
-    parser.add_argument("--failures", type=_number(int), default=20, metavar="N", help="list at most N failures (default %(default)s)")
+    parser.add_argument(
+        "--failures", type=_number(int), default=20, metavar="N", help="list at most N failures (default %(default)s)"
+    )
     args = parser.parse_args(argv)
     try:
         limits = Limits(args.timeout, args.budget, args.max_line, args.echo, args.protocol).check()
@@ -515,7 +597,9 @@ def run_demo(suite: Suite | None = None) -> int:
     """
     code = 0
     suite = load_suite() if suite is None else suite
-    runs = [("reference adapter (python -m xol.conformance.adapter)", [sys.executable, "-m", "xol.conformance.adapter"])]
+    runs = [
+        ("reference adapter (python -m xol.conformance.adapter)", [sys.executable, "-m", "xol.conformance.adapter"])
+    ]
     node = shutil.which("node")
     if node:
         runs.append((f"JavaScript example ({js_example().name})", [node, str(js_example())]))
@@ -536,10 +620,14 @@ def run_demo(suite: Suite | None = None) -> int:
 
 def speaks_only_protocol_1(run: Run) -> bool:
     """Whether every vector failed at a handshake that answered protocol version 1."""
-    return bool(run.results) and all(
-        r.status == "error" and "the implementation 1" in r.message or r.message.startswith("not run:")
-        for r in run.results
-    ) and any("the implementation 1" in r.message for r in run.results)
+    return (
+        bool(run.results)
+        and all(
+            r.status == "error" and "the implementation 1" in r.message or r.message.startswith("not run:")
+            for r in run.results
+        )
+        and any("the implementation 1" in r.message for r in run.results)
+    )
 
 
 if __name__ == "__main__":  # pragma: no cover

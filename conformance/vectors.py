@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache, lru_cache
 from pathlib import Path
 
 from xol import clauses as _clauses
@@ -95,7 +95,7 @@ def _registry():
     return Registry().with_resources(resources)
 
 
-@lru_cache(maxsize=None)
+@cache
 def validator(schema_id: str):
     """A Draft 2020-12 validator for the schema with ``$id`` ``schema_id``."""
     from jsonschema import Draft202012Validator
@@ -170,7 +170,9 @@ def load_suite(directory: Path | str = VECTOR_DIR, families: list[str] | None = 
         if families is not None and family not in families:
             continue
         if content["format_version"].split(".")[0] != SUPPORTED_MAJOR:
-            suite.problems.append(Problem(rel, None, "$.format_version", f"unsupported format version {content['format_version']!r}"))
+            suite.problems.append(
+                Problem(rel, None, "$.format_version", f"unsupported format version {content['format_version']!r}")
+            )
             continue
         for i, vector in enumerate(content["vectors"]):
             prefix = f"$.vectors[{i}]"
@@ -185,7 +187,9 @@ def load_suite(directory: Path | str = VECTOR_DIR, families: list[str] | None = 
                 suite.problems.append(Problem(rel, vid, *fault))
                 continue
             if vector["family"] != family:
-                suite.problems.append(Problem(rel, vid, f"{prefix}.family", f"vector of family {vector['family']!r} in a {family!r} file"))
+                suite.problems.append(
+                    Problem(rel, vid, f"{prefix}.family", f"vector of family {vector['family']!r} in a {family!r} file")
+                )
                 continue
             if vid in seen:
                 suite.problems.append(Problem(rel, vid, f"{prefix}.id", f"id already used in {seen[vid]}"))

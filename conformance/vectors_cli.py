@@ -50,7 +50,9 @@ def stale_files(directory: Path | str = VECTOR_DIR) -> dict[str, str]:
         path = directory / rel
         current = path.read_text(encoding="utf-8") if path.exists() else ""
         if current != text:
-            diff = difflib.unified_diff(current.splitlines(), text.splitlines(), f"{rel} (on disk)", f"{rel} (regenerated)", lineterm="", n=1)
+            diff = difflib.unified_diff(
+                current.splitlines(), text.splitlines(), f"{rel} (on disk)", f"{rel} (regenerated)", lineterm="", n=1
+            )
             stale[rel] = "\n".join(list(diff)[:40])
     return stale
 

@@ -42,9 +42,9 @@ import argparse
 import functools
 import html
 import html.parser
+import http.server
 import io
 import json
-import http.server
 import re
 import shutil
 import subprocess
@@ -88,8 +88,13 @@ SEARCHES = {
 
 
 #: Pages photographed at desktop and phone width (``docs/_build/screenshots/``).
-SCREENSHOTS = ("index.html", "tutorials/first-run.html", "reference/spec/core.html",
-               "reproduction/index.html", "reference/api/index.html")
+SCREENSHOTS = (
+    "index.html",
+    "tutorials/first-run.html",
+    "reference/spec/core.html",
+    "reproduction/index.html",
+    "reference/api/index.html",
+)
 
 
 def clause_ids() -> set[str]:
@@ -154,11 +159,13 @@ class _QuietHandler(http.server.SimpleHTTPRequestHandler):
 
     def send_head(self):
         if self.path.startswith("/_phone/"):  # the page at phone width, in a frame (see PHONE)
-            page = html.escape(self.path[len("/_phone/"):], quote=True)
+            page = html.escape(self.path[len("/_phone/") :], quote=True)
             width, height = PHONE.split(",")
-            body = (f'<!doctype html><html><head><title>phone</title></head><body style="margin:0">'
-                    f'<iframe src="/{page}" style="border:0;width:{width}px;height:{height}px"></iframe>'
-                    f"</body></html>").encode()
+            body = (
+                f'<!doctype html><html><head><title>phone</title></head><body style="margin:0">'
+                f'<iframe src="/{page}" style="border:0;width:{width}px;height:{height}px"></iframe>'
+                f"</body></html>"
+            ).encode()
             self.send_response(200)
             self.send_header("Content-type", "text/html; charset=utf-8")
             self.send_header("Content-Length", str(len(body)))
@@ -255,8 +262,10 @@ def missing_assets(site: Path, rel: str, dom: str) -> list[str]:
     page_dir = (site / rel).parent
     out = []
     for ref in _ASSET.findall(dom):
-        if "://" in ref or ref.startswith(("data:", "mailto:")) or not ref.endswith(
-            (".png", ".jpg", ".gif", ".svg", ".css", ".js")
+        if (
+            "://" in ref
+            or ref.startswith(("data:", "mailto:"))
+            or not ref.endswith((".png", ".jpg", ".gif", ".svg", ".css", ".js"))
         ):
             continue
         target = (page_dir / ref).resolve()
@@ -296,8 +305,10 @@ def overflow_problems(figures: dict | None) -> list[str]:
     if figures is None:
         return ["the page's measurements did not run"]
     if figures["scrollWidth"] > figures["width"] + 1 or figures["wide"]:
-        return [f"overflows at {figures['width']} px: {figures['scrollWidth']} px wide"
-                + (f" ({', '.join(figures['wide'])})" if figures["wide"] else "")]
+        return [
+            f"overflows at {figures['width']} px: {figures['scrollWidth']} px wide"
+            + (f" ({', '.join(figures['wide'])})" if figures["wide"] else "")
+        ]
     return []
 
 
@@ -403,9 +414,13 @@ def main(argv: list[str] | None = None) -> int:
                 except (RuntimeError, subprocess.TimeoutExpired) as exc:
                     return [str(exc)]
                 unlinked = unlinked_clauses((args.site / rel).read_text(encoding="utf-8"), ids)
-                return (check_page(dom) + missing_assets(args.site, rel, dom) + copy_problems(probe(dom))
-                        + overflow_problems(probe(phone))
-                        + ([f"clause ids not linked: {', '.join(unlinked[:8])}"] if unlinked else []))
+                return (
+                    check_page(dom)
+                    + missing_assets(args.site, rel, dom)
+                    + copy_problems(probe(dom))
+                    + overflow_problems(probe(phone))
+                    + ([f"clause ids not linked: {', '.join(unlinked[:8])}"] if unlinked else [])
+                )
 
             # A few browsers at a time: each page is its own process.
             with ThreadPoolExecutor(max_workers=args.jobs) as pool:
@@ -435,8 +450,10 @@ def main(argv: list[str] | None = None) -> int:
                 if not (args.site / rel).exists():
                     failures.append(f"screenshot: {rel} is not in the site")
                     continue
-                for label, url, size in (("desktop", base + rel, DESKTOP),
-                                         ("phone", f"{base}_phone/{rel}", PHONE_WINDOW)):
+                for label, url, size in (
+                    ("desktop", base + rel, DESKTOP),
+                    ("phone", f"{base}_phone/{rel}", PHONE_WINDOW),
+                ):
                     out = shots / f"{rel.replace('/', '-').removesuffix('.html')}-{label}.png"
                     browser.screenshot(url, out, size=size)
             print(f"screenshots at {DESKTOP} and {PHONE}: {shots}/ ({2 * len(SCREENSHOTS)} files)")

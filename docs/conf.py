@@ -65,9 +65,17 @@ extensions = [
 
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
-exclude_patterns = ["_build", "_intersphinx", "_ext", "Thumbs.db", ".DS_Store", "README.md", "**/README.md",
-                    # included by reproduction/index.md, written by _ext/xol_results.py
-                    "reproduction/runs.md"]
+exclude_patterns = [
+    "_build",
+    "_intersphinx",
+    "_ext",
+    "Thumbs.db",
+    ".DS_Store",
+    "README.md",
+    "**/README.md",
+    # included by reproduction/index.md, written by _ext/xol_results.py
+    "reproduction/runs.md",
+]
 nitpicky = True
 suppress_warnings = [
     # spec/conformance.md shows a learner vector abridged with "..." in a json
@@ -175,6 +183,8 @@ html_static_path = ["_static"]
 html_css_files = ["xol.css"]
 html_extra_path: list[str] = []
 html_last_updated_fmt = None
+
+
 def _source_repository() -> str:
     """The public repository of the source, from pyproject's ``[project.urls] Source``, if it names one."""
     import tomllib

@@ -20,25 +20,25 @@ of the Improved Penalty Avoiding Rational Policy Making Algorithm".
 from .agent import Agent, AgentConfig, Outcome
 from .detours import detour_free_path, detours
 from .errors import ConfigError, ObservationError, ProtocolError, SpecError
-from .penalty_level import check_gamma, is_penalty_rule, np_increments, penalty_level
-from .prj import Judgment, prj
-from .prj_episode import episode_transitions, prj_episode
-from .profit_sharing import ps_credits, rational_ratio, reinforce, satisfies_rationality
-from .rationality import Classification, classify, classify_outcomes, rational_rules, rule_class
-from .rules import OUTCOMES, check_episode, check_rule, split_episodes
-from .selection import least, penalty_avoiding_policy, roulette, sample, uniform
 
 # The learners (spec/learners.md), all behind the interface of xol.agent.
 from .improved_parp import PAPER_GAMMA, ImprovedPARP, ImprovedPARPConfig
 from .paps import PAPS, PAPSConfig
 from .parp import PARP, PARPConfig
+from .penalty_level import check_gamma, is_penalty_rule, np_increments, penalty_level
+from .prj import Judgment, prj
+from .prj_episode import episode_transitions, prj_episode
+from .profit_sharing import ps_credits, rational_ratio, reinforce, satisfies_rationality
 from .profit_sharing_agent import ProfitSharing, ProfitSharingConfig
 from .q_learning import QLearning, QLearningConfig
 from .random_agent import RandomAgent, RandomConfig
-from .rpm import RPM, RPMConfig
+from .rationality import Classification, classify, classify_outcomes, rational_rules, rule_class
 
 # One table of them (spec/learners.md, REG-1).
 from .registry import LEARNERS, LearnerEntry, make_learner
+from .rpm import RPM, RPMConfig
+from .rules import OUTCOMES, check_episode, check_rule, split_episodes
+from .selection import least, penalty_avoiding_policy, roulette, sample, uniform
 
 __version__ = "0.1.0"
 

@@ -85,15 +85,18 @@ def stated_fields(config: Any) -> dict:
     >>> "kinds" in stated_fields(ImprovedPARPConfig()), "kinds" in stated_fields(ImprovedPARPConfig(kinds=("a",)))
     (False, True)
     """
-    return {f.name: getattr(config, f.name) for f in fields(config)
-            if not (f.metadata.get("neutral") and getattr(config, f.name) == f.default)}
+    return {
+        f.name: getattr(config, f.name)
+        for f in fields(config)
+        if not (f.metadata.get("neutral") and getattr(config, f.name) == f.default)
+    }
 
 
 @dataclass(frozen=True)
 class AgentConfig:
     """Base of the learners' frozen configurations; subclasses validate in ``__post_init__``."""
 
-    def replace(self, **changes: Any) -> "AgentConfig":
+    def replace(self, **changes: Any) -> AgentConfig:
         """A copy with some fields changed (and validated again)."""
         names = {f.name for f in fields(self)}
         unknown = set(changes) - names
@@ -268,8 +271,9 @@ class Agent:
         """
         outcome = check_outcome(outcome)
         if not self._trace:
-            raise SpecError("AG-5", "end_episode with no episode under way (no action since the last outcome)",
-                            outcome.value)
+            raise SpecError(
+                "AG-5", "end_episode with no episode under way (no action since the last outcome)", outcome.value
+            )
         self.last_kind = kind
         self._learn(outcome, kind)
         self._trace = []
@@ -355,4 +359,3 @@ class Agent:
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(actions={self.actions!r}, config={self.config!r})"
-

@@ -98,8 +98,10 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     mode = argv[0] if argv else "check"
     if mode in ("-h", "--help"):
-        print("usage: xol spec-index [write|check]\n\nwrite regenerates reference/clauses.json from spec/; "
-              "check (the default) exits 1 if it is stale")
+        print(
+            "usage: xol spec-index [write|check]\n\nwrite regenerates reference/clauses.json from spec/; "
+            "check (the default) exits 1 if it is stale"
+        )
         return 0
     fresh = _dump(build_index())
     if mode == "write":

@@ -51,6 +51,7 @@ def whole(low: int = 0):
     >>> whole(1)("3")
     3
     """
+
     def parse(text: str) -> int:
         try:
             value = int(text)
@@ -71,6 +72,7 @@ def finite(low: float = -math.inf, high: float = math.inf):
     >>> finite(0, 1)("0.25")
     0.25
     """
+
     def parse(text: str) -> float:
         try:
             value = float(text)
@@ -113,8 +115,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     name, rest = argv[0], argv[1:]
     if name not in SUBCOMMANDS:
-        print(f"xol: unknown command {show(name)}; choose from {', '.join(SUBCOMMANDS)} (see xol --help)",
-              file=sys.stderr)
+        print(
+            f"xol: unknown command {show(name)}; choose from {', '.join(SUBCOMMANDS)} (see xol --help)", file=sys.stderr
+        )
         return 2
     target, _ = SUBCOMMANDS[name]
     module_name, func_name = target.split(":")

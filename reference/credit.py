@@ -48,7 +48,9 @@ def add_credits(weights: np.ndarray, trace: Sequence[tuple[int, int]], magnitude
     np.add.at(weights, (np.asarray(rows), np.asarray(ais)), np.asarray(credits))
 
 
-def classify_reward_episode(cls: np.ndarray, trace: Sequence[tuple[int, int]]) -> list[tuple[tuple[int, int], int, int]]:
+def classify_reward_episode(
+    cls: np.ndarray, trace: Sequence[tuple[int, int]]
+) -> list[tuple[tuple[int, int], int, int]]:
     """Update a ``cls`` table with one reward-ended episode (RAT-2, RAT-3, as :meth:`Classification.add`).
 
     Rules on the detour-free path become ``RATIONAL``; the other rules of

@@ -27,8 +27,18 @@ def _rules(rs) -> str:
 
 def fig1(out=print) -> None:
     """Print the Fig. 1 episodes with their path, detours and rational rules."""
-    history = [("x", "b"), ("x", "a"), ("y", "a"), ("z", "a"), ("y", "b"), "reward",
-               ("x", "a"), ("z", "a"), ("y", "b"), "reward"]
+    history = [
+        ("x", "b"),
+        ("x", "a"),
+        ("y", "a"),
+        ("z", "a"),
+        ("y", "b"),
+        "reward",
+        ("x", "a"),
+        ("z", "a"),
+        ("y", "b"),
+        "reward",
+    ]
     out("Fig. 1 (paper §2.1): the selections xb xa ya za yb (reward) xa za yb (reward)")
     episodes = [e for e, _ in split_episodes(history)]
     for k, ep in enumerate(episodes, 1):
@@ -38,10 +48,12 @@ def fig1(out=print) -> None:
         out(f"  episode {k}: {text}")
         out(f"    states            {' '.join(str(s) for s, _ in ep)}")
         out(f"    detour-free path  positions {path} = {'·'.join(_rule(ep[p]) for p in path)}   (DET-1..3)")
-        out(f"    detours           {ds} = {[ '·'.join(map(_rule, ep[i:j])) for i, j in ds]}   (DET-4)")
+        out(f"    detours           {ds} = {['·'.join(map(_rule, ep[i:j])) for i, j in ds]}   (DET-4)")
         out(f"    rational rules    {_rules(rational_rules(ep))}   (RAT-1)")
         c = classify(episodes[:k])
-        out(f"    after {k} episode(s): rational {_rules(c.rational)}, irrational {_rules(c.irrational)}   (RAT-2, RAT-3)")
+        out(
+            f"    after {k} episode(s): rational {_rules(c.rational)}, irrational {_rules(c.irrational)}   (RAT-2, RAT-3)"
+        )
     out("")
 
 
@@ -74,8 +86,10 @@ PARTS = [
 def main(argv: list[str] | None = None) -> int:
     """Run every part of the demo; exit non-zero if a part fails.  ``--help`` only prints what it does (CLI-2)."""
     parser = argparse.ArgumentParser(
-        prog="xol demo", description="Print the worked examples of spec/core.md, then run the conformance suite "
-        "against the reference and the quick reproduction (minutes; it writes results/ in the current folder).")
+        prog="xol demo",
+        description="Print the worked examples of spec/core.md, then run the conformance suite "
+        "against the reference and the quick reproduction (minutes; it writes results/ in the current folder).",
+    )
     parser.parse_args(sys.argv[1:] if argv is None else argv)
     print("xol demo: the worked examples of spec/core.md\n")
     fig1()

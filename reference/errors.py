@@ -179,8 +179,9 @@ def check_real(value: Any, clause: str, what: str, *, error: type[SpecError] = S
     return value
 
 
-def check_magnitude(value: Any, clause: str, what: str, *, limit: float = MAX_MAGNITUDE,
-                    error: type[SpecError] = SpecError) -> float:
+def check_magnitude(
+    value: Any, clause: str, what: str, *, limit: float = MAX_MAGNITUDE, error: type[SpecError] = SpecError
+) -> float:
     """Return ``value`` as a float if it is a finite real with ``|value| <= limit``, else raise (AG-9a).
 
     >>> check_magnitude(1e308, "AG-9a", "reward")
@@ -194,8 +195,9 @@ def check_magnitude(value: Any, clause: str, what: str, *, limit: float = MAX_MA
     return float(value)
 
 
-def check_iterable(value: Any, clause: str, what: str, *, ordered: bool = False,
-                   error: type[SpecError] = SpecError) -> Any:
+def check_iterable(
+    value: Any, clause: str, what: str, *, ordered: bool = False, error: type[SpecError] = SpecError
+) -> Any:
     """Return ``value`` if it is a collection (``ordered``: a sequence) and not a string, else raise (ERR-1).
 
     Used where a function reads a container of rules, episodes or credits:
@@ -262,8 +264,15 @@ def is_whole(value: Any) -> bool:
     return isinstance(value, numbers.Integral) and not isinstance(value, bool)
 
 
-def check_whole(value: Any, clause: str, what: str, *, low: int | None = 0, high: int | None = None,
-                error: type[SpecError] = SpecError) -> int:
+def check_whole(
+    value: Any,
+    clause: str,
+    what: str,
+    *,
+    low: int | None = 0,
+    high: int | None = None,
+    error: type[SpecError] = SpecError,
+) -> int:
     """Return ``value`` as an ``int`` if it is a whole number in ``[low, high]``, else raise ``error`` (ERR-1).
 
     ``bool`` is refused (``True`` is never a count) and so is a float, even
@@ -292,8 +301,9 @@ def check_whole(value: Any, clause: str, what: str, *, low: int | None = 0, high
     return int(value)
 
 
-def check_unit(value: Any, clause: str, what: str, *, open_low: bool = False,
-               error: type[SpecError] = ConfigError) -> float:
+def check_unit(
+    value: Any, clause: str, what: str, *, open_low: bool = False, error: type[SpecError] = ConfigError
+) -> float:
     """Return ``value`` as a float in [0, 1] (``open_low``: in (0, 1]), else raise ``error`` (ERR-1).
 
     >>> check_unit(0.8, "PL-4", "gamma")
@@ -327,8 +337,9 @@ def finite_positive(value: Any, clause: str, what: str, *, error: type[SpecError
     return v
 
 
-def check_positive(value: Any, clause: str, what: str, *, zero: bool = False,
-                   error: type[SpecError] = ConfigError) -> float:
+def check_positive(
+    value: Any, clause: str, what: str, *, zero: bool = False, error: type[SpecError] = ConfigError
+) -> float:
     """Return ``value`` as a float if it is a finite real > 0 (``zero``: >= 0), else raise ``error`` (ERR-1).
 
     Unlike :func:`finite_positive` there is no magnitude bound (AG-9a): for

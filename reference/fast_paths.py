@@ -45,8 +45,13 @@ __all__ = ["flat", "walk_of", "rational_positions", "prj_episode_rows", "spec_pa
 #: Counts (``N``, ``Np``) are held as int32: every count stays below this (IPARP-8).
 COUNT_LIMIT = 2**31 - 1
 
-_FORMATS = {np.dtype(np.float64): "d", np.dtype(np.int32): "i", np.dtype(np.int8): "b",
-            np.dtype(np.bool_): "?", np.dtype(np.int64): "q"}
+_FORMATS = {
+    np.dtype(np.float64): "d",
+    np.dtype(np.int32): "i",
+    np.dtype(np.int8): "b",
+    np.dtype(np.bool_): "?",
+    np.dtype(np.int64): "q",
+}
 
 
 def flat(table: np.ndarray) -> memoryview:

@@ -136,8 +136,12 @@ class ImprovedPARP(FastTables, Agent):
         self.kinds: tuple | None = kinds
         if kinds is not None:  # one Np table per kind instead of n_penalty (KIND-6)
             self._kind_tables = tuple(f"n_penalty_{j}" for j in range(len(kinds)))
-            self.TABLES = {"weights": self.TABLES["weights"], "n": self.TABLES["n"], "cls": self.TABLES["cls"],
-                           **{name: (np.int32, 0) for name in self._kind_tables}}
+            self.TABLES = {
+                "weights": self.TABLES["weights"],
+                "n": self.TABLES["n"],
+                "cls": self.TABLES["cls"],
+                **{name: (np.int32, 0) for name in self._kind_tables},
+            }
         super().__init__(actions, config, seed, observations=observations)
         self._ps = self.config.selection == "ps"
         self._set_cut(self.config.gamma)
@@ -324,7 +328,9 @@ class ImprovedPARP(FastTables, Agent):
             if not penalised:  # no rational rule and every Np 0: uniform
                 walk = self._uniform_walk
             else:  # SEL-5: uniform over the least levels, not kept
-                levels = [0.0 if k == 0 else p / k for p, k in zip(self._pv[b:b + M].tolist(), self._nv[b:b + M].tolist())]
+                levels = [
+                    0.0 if k == 0 else p / k for p, k in zip(self._pv[b : b + M].tolist(), self._nv[b : b + M].tolist())
+                ]
                 lowest = min(levels)
                 return self._even(self._subset(tuple(i for i, v in enumerate(levels) if v == lowest)))
         elif len(cand) == 1:  # w / fsum([w]) is w / w = 1.0, as is 1 / 1 (SEL-3, SEL-4)
@@ -356,8 +362,12 @@ class ImprovedPARP(FastTables, Agent):
         self.n[row, ai] += 1  # PL-5
 
     def _overflow(self, row: int, ai: int) -> SpecError:
-        return SpecError("IPARP-8", f"N of a rule must stay below 2**31 (int32 counts); "
-                         f"rule {(self.index.observation(row), self.actions[ai])!r} is at", COUNT_LIMIT)
+        return SpecError(
+            "IPARP-8",
+            f"N of a rule must stay below 2**31 (int32 counts); "
+            f"rule {(self.index.observation(row), self.actions[ai])!r} is at",
+            COUNT_LIMIT,
+        )
 
     def _learn(self, outcome: Outcome, kind: Hashable | None) -> None:
         if self._views is None:
@@ -375,12 +385,12 @@ class ImprovedPARP(FastTables, Agent):
         live: dict[int, int] = {}  # known rules, neither irrational nor of PL > gamma
         for row in dict.fromkeys(r for r, _ in trace):
             b = row * M
-            ns, cs = nv[b:b + M].tolist(), cv[b:b + M].tolist()
+            ns, cs = nv[b : b + M].tolist(), cv[b : b + M].tolist()
             if not penalised[row] and IRRATIONAL not in cs:
                 live[row] = M - ns.count(0)
             else:
                 count = 0
-                for k, p, c in zip(ns, pv[b:b + M].tolist(), cs):
+                for k, p, c in zip(ns, pv[b : b + M].tolist(), cs):
                     if k and c != IRRATIONAL and not (p and p / k > gamma):
                         count += 1
                 live[row] = count
@@ -433,8 +443,10 @@ class ImprovedPARP(FastTables, Agent):
 
     def _kind_levels(self, row: int) -> list[dict]:
         n = self.n[row].tolist()
-        return [dict(zip(self.actions, (0.0 if k == 0 else p / k for p, k in zip(getattr(self, t)[row].tolist(), n))))
-                for t in self._kind_tables]
+        return [
+            dict(zip(self.actions, (0.0 if k == 0 else p / k for p, k in zip(getattr(self, t)[row].tolist(), n))))
+            for t in self._kind_tables
+        ]
 
     def _policy_kinds_row(self, row: int) -> dict:
         acts = self.actions

@@ -17,7 +17,7 @@ per kind in that order, ``levels`` one ``{action: PL_k}`` mapping per kind.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
@@ -146,5 +146,6 @@ def kinds_policy(
     ranks = lexicographic_ranks(actions, levels)
     top = max(ranks.values()) + 1
     # SEL-5 takes levels in [0, 1]: rank / top keeps the order and the ties, exactly.
-    return penalty_avoiding_policy(actions, rational, penalty, weights,
-                                   {a: Fraction(r, top) for a, r in ranks.items()}, mode=mode)
+    return penalty_avoiding_policy(
+        actions, rational, penalty, weights, {a: Fraction(r, top) for a, r in ranks.items()}, mode=mode
+    )

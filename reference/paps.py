@@ -203,8 +203,11 @@ class PAPS(FastTables, Agent):
         live: dict[int, int] = {}  # known rules, neither irrational nor marked
         for row in dict.fromkeys(r for r, _ in trace):
             b = row * M
-            live[row] = sum(1 for k, m, c in zip(nv[b:b + M].tolist(), kv[b:b + M].tolist(), cv[b:b + M].tolist())
-                            if k and not m and c != IRRATIONAL)
+            live[row] = sum(
+                1
+                for k, m, c in zip(nv[b : b + M].tolist(), kv[b : b + M].tolist(), cv[b : b + M].tolist())
+                if k and not m and c != IRRATIONAL
+            )
         prior: set = set()
         irrational: set = set()
         for rule in set(trace):

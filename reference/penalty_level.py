@@ -8,7 +8,6 @@ section *Penalty level* (PL-*), interpretation I-5.
 
 from __future__ import annotations
 
-import numbers
 from collections import Counter
 from collections.abc import Iterable, Sequence
 

@@ -85,8 +85,11 @@ def _table_names(agent: Agent) -> list[str]:
     names = [name for name, _ in agent._tables()]
     extra = [n for n in names if n not in type(agent).TABLES]
     if extra:
-        raise SpecError("AG-12", f"{type(agent).__name__} holds learned state outside its TABLES, "
-                        "which this format does not save", extra)
+        raise SpecError(
+            "AG-12",
+            f"{type(agent).__name__} holds learned state outside its TABLES, which this format does not save",
+            extra,
+        )
     return list(type(agent).TABLES)
 
 
@@ -99,8 +102,10 @@ def state(agent: Agent, *, rng: bool = True) -> tuple[dict, dict[str, np.ndarray
     if index._identity:
         observations = {"kind": "count", "n": index._identity}
     else:
-        observations = {"kind": "declared" if index.declared else "seen",
-                        "values": [_encode(index.observation(r)) for r in range(index.capacity)]}
+        observations = {
+            "kind": "declared" if index.declared else "seen",
+            "values": [_encode(index.observation(r)) for r in range(index.capacity)],
+        }
     tables = {name: np.asarray(getattr(agent, name)) for name in names}
     meta = {
         "format": FORMAT,
@@ -167,12 +172,15 @@ def load(file: str | Path | IO[bytes], *, seed: Any = None) -> Agent:
             raise SpecError("AG-12", "not an xol agent file", meta.get("format") if isinstance(meta, dict) else meta)
         if meta.get("version") != VERSION:
             raise SpecError("AG-12", f"unsupported agent file version (this is version {VERSION})", meta.get("version"))
-        tables = {name[len("table/"):]: archive[name] for name in archive.files if name.startswith("table/")}
+        tables = {name[len("table/") :]: archive[name] for name in archive.files if name.startswith("table/")}
     cls = _learner(meta.get("learner"))
     config = cls.Config(**{k: _decode(v) for k, v in meta["config"].items()})
     obs = meta["observations"]
-    declared = obs["n"] if obs["kind"] == "count" else (
-        [_decode(v) for v in obs["values"]] if obs["kind"] == "declared" else None)
+    declared = (
+        obs["n"]
+        if obs["kind"] == "count"
+        else ([_decode(v) for v in obs["values"]] if obs["kind"] == "declared" else None)
+    )
     if seed is None and meta.get("rng") is not None:
         rng = np.random.Generator(getattr(np.random, meta["rng"]["bit_generator"])())
         rng.bit_generator.state = meta["rng"]
@@ -185,7 +193,9 @@ def load(file: str | Path | IO[bytes], *, seed: Any = None) -> Agent:
     rows = int(meta["rows"])
     shape = (rows, agent.n_actions)
     if set(tables) != set(cls.TABLES):
-        raise SpecError("AG-12", f"the file's tables do not match {cls.__name__}'s {sorted(cls.TABLES)}", sorted(tables))
+        raise SpecError(
+            "AG-12", f"the file's tables do not match {cls.__name__}'s {sorted(cls.TABLES)}", sorted(tables)
+        )
     if rows < agent.index.capacity:
         raise SpecError("AG-12", "the file's tables hold fewer rows than its observations", rows)
     agent._grow(rows)

@@ -50,8 +50,9 @@ def check_transitions(transitions: Mapping[Rule, Collection[Hashable]]) -> Mappi
     for rule, successors in transitions.items():
         check_rule(rule)
         if isinstance(successors, (str, bytes)) or not isinstance(successors, Collection):
-            raise SpecError("PRJ-1", "the successors of a rule must be a collection of states (not an iterator)",
-                            (rule, successors))
+            raise SpecError(
+                "PRJ-1", "the successors of a rule must be a collection of states (not an iterator)", (rule, successors)
+            )
         for s in successors:
             check_hashable(s, "RULE-2", "a state")
     return transitions
@@ -126,12 +127,19 @@ def prj(
     leads_to: dict[Hashable, list[Rule]] = defaultdict(list)
     plain_types = _PLAIN_TYPES
     for r, successors in transitions.items():
-        if (not isinstance(r, tuple) or len(r) != 2 or type(r[0]) not in plain_types
-                or type(r[1]) not in plain_types or r[0] != r[0] or r[1] != r[1]):
+        if (
+            not isinstance(r, tuple)
+            or len(r) != 2
+            or type(r[0]) not in plain_types
+            or type(r[1]) not in plain_types
+            or r[0] != r[0]
+            or r[1] != r[1]
+        ):
             r = check_rule(r)  # raises RULE-1/2/3, or gives the rule without numpy scalars (RULE-3)
         if isinstance(successors, (str, bytes)) or not isinstance(successors, Collection):
-            raise SpecError("PRJ-1", "the successors of a rule must be a collection of states (not an iterator)",
-                            (r, successors))
+            raise SpecError(
+                "PRJ-1", "the successors of a rule must be a collection of states (not an iterator)", (r, successors)
+            )
         live[r[0]] += r not in irr
         for s2 in successors:
             if type(s2) not in plain_types:
@@ -174,9 +182,7 @@ def prj(
     return Judgment(rules=frozenset(penalty_rules), states=frozenset(marked))
 
 
-def penalty_states(
-    known: Iterable[Rule], penalty: frozenset, irrational: frozenset
-) -> frozenset:
+def penalty_states(known: Iterable[Rule], penalty: frozenset, irrational: frozenset) -> frozenset:
     """The states whose known rules are all penalty or irrational (PEN-2, PEN-3)."""
     at: dict[Hashable, list[Rule]] = defaultdict(list)
     for r in known:

@@ -60,14 +60,14 @@ class Classification:
         object.__setattr__(self, "irrational", irrational)
 
     @classmethod
-    def _of(cls, rational: frozenset, irrational: frozenset) -> "Classification":
+    def _of(cls, rational: frozenset, irrational: frozenset) -> Classification:
         # Sets built by `add` from checked rules: disjoint by construction.
         c = object.__new__(cls)
         object.__setattr__(c, "rational", rational)
         object.__setattr__(c, "irrational", irrational)
         return c
 
-    def add(self, episode: Sequence[Rule]) -> "Classification":
+    def add(self, episode: Sequence[Rule]) -> Classification:
         """Return the classification after one more reward-ended episode (RAT-2)."""
         rules = check_episode(episode)
         rational = self.rational | rational_rules(rules)
@@ -153,8 +153,11 @@ def rule_class(rule: Rule, classification: Classification) -> str:
     if not isinstance(classification, Classification):
         raise SpecError("RAT-6", "expected a Classification", classification)
     if not classification.rational.isdisjoint(classification.irrational):
-        raise SpecError("RAT-6", "a rule cannot be both rational and irrational",
-                        sorted(classification.rational & classification.irrational, key=repr))
+        raise SpecError(
+            "RAT-6",
+            "a rule cannot be both rational and irrational",
+            sorted(classification.rational & classification.irrational, key=repr),
+        )
     if rule in classification.rational:
         return "rational"
     if rule in classification.irrational:
@@ -176,9 +179,6 @@ def classify_spec(episodes: Iterable[Sequence[Rule]]) -> Classification:
     appeared = {r for e in episodes for r in e}
     rational = {r for r in appeared if any(r in rational_rules_spec(e) for e in episodes)}
     irrational = {
-        r
-        for r in appeared
-        if any(r in e for e in episodes)
-        and all(r not in rational_rules_spec(e) for e in episodes)
+        r for r in appeared if any(r in e for e in episodes) and all(r not in rational_rules_spec(e) for e in episodes)
     }
     return Classification(frozenset(rational), frozenset(irrational))

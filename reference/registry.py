@@ -28,7 +28,7 @@ from typing import Any
 
 from .agent import Agent
 from .errors import ConfigError
-from .improved_parp import PAPER_GAMMA, ImprovedPARP
+from .improved_parp import ImprovedPARP
 from .paps import PAPS
 from .parp import PARP
 from .profit_sharing_agent import ProfitSharing
@@ -36,8 +36,7 @@ from .q_learning import QLearning
 from .random_agent import RandomAgent
 from .rpm import RPM
 
-__all__ = ["LearnerEntry", "LEARNERS", "learner", "make_learner", "register", "unregister",
-           "registered"]
+__all__ = ["LearnerEntry", "LEARNERS", "learner", "make_learner", "register", "unregister", "registered"]
 
 
 @dataclass(frozen=True)
@@ -85,15 +84,18 @@ class LearnerEntry:
 
 
 # The order is the one of spec/learners.md; the codes are the ones REP-4 fixes.
-_LEARNERS: dict[str, LearnerEntry] = {e.key: e for e in (
-    LearnerEntry("profit_sharing", ProfitSharing, "PS"),
-    LearnerEntry("rpm", RPM, "RPM"),
-    LearnerEntry("parp", PARP, "PARP", code=3),
-    LearnerEntry("paps", PAPS, "PAPS", code=2),
-    LearnerEntry("improved_parp", ImprovedPARP, "Improved PARP", code=1),
-    LearnerEntry("q_learning", QLearning, "Q-learning", code=4),
-    LearnerEntry("random", RandomAgent, "random", code=5),
-)}
+_LEARNERS: dict[str, LearnerEntry] = {
+    e.key: e
+    for e in (
+        LearnerEntry("profit_sharing", ProfitSharing, "PS"),
+        LearnerEntry("rpm", RPM, "RPM"),
+        LearnerEntry("parp", PARP, "PARP", code=3),
+        LearnerEntry("paps", PAPS, "PAPS", code=2),
+        LearnerEntry("improved_parp", ImprovedPARP, "Improved PARP", code=1),
+        LearnerEntry("q_learning", QLearning, "Q-learning", code=4),
+        LearnerEntry("random", RandomAgent, "random", code=5),
+    )
+}
 
 #: Key -> :class:`LearnerEntry`, read-only; :func:`register` adds to it.
 LEARNERS = MappingProxyType(_LEARNERS)
@@ -136,8 +138,12 @@ def register(entry: LearnerEntry) -> LearnerEntry:
     if not isinstance(entry, LearnerEntry):
         raise ConfigError("REG-1", "register takes a LearnerEntry", entry)
     for other in _LEARNERS.values():
-        for what, mine, theirs in (("key", entry.key, other.key), ("class name", entry.cls.__name__, other.cls.__name__),
-                                   ("name", entry.name, other.name), ("stream code", entry.code, other.code)):
+        for what, mine, theirs in (
+            ("key", entry.key, other.key),
+            ("class name", entry.cls.__name__, other.cls.__name__),
+            ("name", entry.name, other.name),
+            ("stream code", entry.code, other.code),
+        ):
             if mine is not None and mine == theirs:
                 raise ConfigError("REG-1", f"the {what} is taken by learner {other.key!r}", mine)
     _LEARNERS[entry.key] = entry

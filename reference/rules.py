@@ -15,8 +15,17 @@ import numpy as np
 
 from .errors import SpecError, check_iterable
 
-__all__ = ["Rule", "Episode", "OUTCOMES", "check_rule", "check_episode", "states_of", "check_hashable",
-           "plain", "split_episodes"]
+__all__ = [
+    "Rule",
+    "Episode",
+    "OUTCOMES",
+    "check_rule",
+    "check_episode",
+    "states_of",
+    "check_hashable",
+    "plain",
+    "split_episodes",
+]
 
 #: A rule is the pair ``(state, action)`` (RULE-1).
 Rule: TypeAlias = tuple[Hashable, Hashable]
@@ -71,8 +80,7 @@ def check_hashable(value: Any, clause: str, what: str) -> None:
     except TypeError:
         raise SpecError(clause, f"{what} must be hashable", value) from None
     except Exception as exc:
-        raise SpecError("RULE-3", f"{what} must hash without error (hash raised {type(exc).__name__})",
-                        value) from None
+        raise SpecError("RULE-3", f"{what} must hash without error (hash raised {type(exc).__name__})", value) from None
     if type(value) in _PLAIN_TYPES:
         if value != value:
             raise SpecError(clause, f"{what} must be equal to itself (NaN is not)", value)
@@ -82,8 +90,7 @@ def check_hashable(value: Any, clause: str, what: str) -> None:
         ok = same is True or same is False or isinstance(same, np.bool_)
         truth = bool(same) if ok else None
     except Exception as exc:
-        raise SpecError("RULE-3", f"{what} must compare with == without error ({type(exc).__name__})",
-                        value) from None
+        raise SpecError("RULE-3", f"{what} must compare with == without error ({type(exc).__name__})", value) from None
     if not ok:
         raise SpecError("RULE-3", f"{what} must compare with == to True or False", value)
     if not truth:

@@ -50,9 +50,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
 import xol
-from xol.tables import RATIONAL
 from xol.sim.compare import interval, sparse_world
+from xol.tables import RATIONAL
 
 __all__ = ["Case", "CASES", "main", "run_case", "summarise", "verdict", "penalty_rules", "report", "run"]
 
@@ -224,12 +225,22 @@ def run_case(args: tuple) -> list[dict]:
             acc["same"] += tee.main_rules == tee.shadow_rules
             acc["diff"] += len(tee.main_rules ^ tee.shadow_rules) / known
             if t % block == 0 or t == trials:
-                rows.append({"world": case.name, "seed": seed, "learner": main_name, "trial": t,
-                             "success_rate": acc["success"] / acc["n"], "penalty_fraction": acc["own"] / acc["n"],
-                             "same_sets": acc["same"] / acc["n"], "set_difference": acc["diff"] / acc["n"],
-                             "fallback_share": tee.fallbacks / max(1, tee.decisions),
-                             "state_agreement": tee.state_agree / max(1, tee.decisions),
-                             "policy_checks": tee.policy_checks, "policy_mismatches": tee.policy_mismatches})
+                rows.append(
+                    {
+                        "world": case.name,
+                        "seed": seed,
+                        "learner": main_name,
+                        "trial": t,
+                        "success_rate": acc["success"] / acc["n"],
+                        "penalty_fraction": acc["own"] / acc["n"],
+                        "same_sets": acc["same"] / acc["n"],
+                        "set_difference": acc["diff"] / acc["n"],
+                        "fallback_share": tee.fallbacks / max(1, tee.decisions),
+                        "state_agreement": tee.state_agree / max(1, tee.decisions),
+                        "policy_checks": tee.policy_checks,
+                        "policy_mismatches": tee.policy_mismatches,
+                    }
+                )
                 acc = dict.fromkeys(acc, 0)
                 tee.decisions = tee.fallbacks = tee.state_agree = tee.policy_checks = tee.policy_mismatches = 0
     return rows
@@ -243,16 +254,23 @@ def summarise(rows: list[dict]) -> list[dict]:
         curves = {}
         for name in LEARNERS:
             mine = [r for r in rs if r["learner"] == name]
-            curves[name] = [interval([r["success_rate"] for r in mine if r["trial"] == t])
-                            for t in sorted({r["trial"] for r in mine})]
+            curves[name] = [
+                interval([r["success_rate"] for r in mine if r["trial"] == t])
+                for t in sorted({r["trial"] for r in mine})
+            ]
         overlap = [max(a[1], b[1]) <= min(a[2], b[2]) + 1e-12 for a, b in zip(*curves.values())]
-        row = {"world": world, "seeds": len({r["seed"] for r in rs}), "blocks_agreeing": sum(overlap),
-               "blocks": len(overlap), "curves_agree": all(overlap),
-               "same_sets": float(np.mean([r["same_sets"] for r in rs])),
-               "set_difference": float(np.mean([r["set_difference"] for r in rs])),
-               "state_agreement": float(np.mean([r["state_agreement"] for r in rs])),
-               "policy_checks": sum(r["policy_checks"] for r in rs),
-               "policy_mismatches": sum(r["policy_mismatches"] for r in rs)}
+        row = {
+            "world": world,
+            "seeds": len({r["seed"] for r in rs}),
+            "blocks_agreeing": sum(overlap),
+            "blocks": len(overlap),
+            "curves_agree": all(overlap),
+            "same_sets": float(np.mean([r["same_sets"] for r in rs])),
+            "set_difference": float(np.mean([r["set_difference"] for r in rs])),
+            "state_agreement": float(np.mean([r["state_agreement"] for r in rs])),
+            "policy_checks": sum(r["policy_checks"] for r in rs),
+            "policy_mismatches": sum(r["policy_mismatches"] for r in rs),
+        }
         for name, key in zip(LEARNERS, ("parp", "iparp0")):
             mine = [r for r in rs if r["learner"] == name]
             row[f"{key}_success"] = curves[name][-1][0]
@@ -286,32 +304,44 @@ def verdict(row: dict) -> str:
 def _reason(r: dict) -> str:
     parts = []
     if "penalty rules differ" in r["verdict"]:
-        parts.append(f"full PRJ judges {r['parp_penalty_fraction']:.0%} of known rules, PRJ[episode] "
-                     f"{r['iparp0_penalty_fraction']:.0%}; on the same experience the two judgments differ at the "
-                     f"state of {1 - r['state_agreement']:.0%} of decisions and somewhere at "
-                     f"{1 - r['same_sets']:.0%} of trial ends, by {r['set_difference']:.0%} of known rules")
+        parts.append(
+            f"full PRJ judges {r['parp_penalty_fraction']:.0%} of known rules, PRJ[episode] "
+            f"{r['iparp0_penalty_fraction']:.0%}; on the same experience the two judgments differ at the "
+            f"state of {1 - r['state_agreement']:.0%} of decisions and somewhere at "
+            f"{1 - r['same_sets']:.0%} of trial ends, by {r['set_difference']:.0%} of known rules"
+        )
     if "penalty levels differ" in r["verdict"]:
-        parts.append(f"{r['parp_fallback_share']:.0%} of PARP's and {r['iparp0_fallback_share']:.0%} of "
-                     f"Improved PARP's decisions have no candidate, so the penalty level (PARP-4, PL-1) chooses")
+        parts.append(
+            f"{r['parp_fallback_share']:.0%} of PARP's and {r['iparp0_fallback_share']:.0%} of "
+            f"Improved PARP's decisions have no candidate, so the penalty level (PARP-4, PL-1) chooses"
+        )
     return "; ".join(parts)
 
 
 def report(worlds: list[dict], config: dict) -> str:
     """The Markdown table of :func:`summarise`'s rows."""
-    head = ("| world | seeds | PARP success (95 % CI) | Improved PARP γ=0 (95 % CI) | blocks agreeing | "
-            "penalty rules / known: PARP, γ=0 | judgments agree at state | no-candidate decisions: PARP, γ=0 | "
-            "verdict |")
-    lines = ["# §3.3: Improved PARP at γ = 0 against PARP", "",
-             f"Trials: {config['trials']} (generated), {config['toy_trials']} (toy text); success rate over "
-             f"the last tenth; blocks of a tenth agree when their 95 % intervals overlap.", "", head,
-             "|" + "---|" * (head.count("|") - 1)]
+    head = (
+        "| world | seeds | PARP success (95 % CI) | Improved PARP γ=0 (95 % CI) | blocks agreeing | "
+        "penalty rules / known: PARP, γ=0 | judgments agree at state | no-candidate decisions: PARP, γ=0 | "
+        "verdict |"
+    )
+    lines = [
+        "# §3.3: Improved PARP at γ = 0 against PARP",
+        "",
+        f"Trials: {config['trials']} (generated), {config['toy_trials']} (toy text); success rate over "
+        f"the last tenth; blocks of a tenth agree when their 95 % intervals overlap.",
+        "",
+        head,
+        "|" + "---|" * (head.count("|") - 1),
+    ]
     for r in worlds:
         lines.append(
             f"| {r['world']} | {r['seeds']} | {r['parp_success']:.2f} ({r['parp_success_low']:.2f}–"
             f"{r['parp_success_high']:.2f}) | {r['iparp0_success']:.2f} ({r['iparp0_success_low']:.2f}–"
             f"{r['iparp0_success_high']:.2f}) | {r['blocks_agreeing']}/{r['blocks']} | "
             f"{r['parp_penalty_fraction']:.2f}, {r['iparp0_penalty_fraction']:.2f} | {r['state_agreement']:.2f} | "
-            f"{r['parp_fallback_share']:.2f}, {r['iparp0_fallback_share']:.2f} | {r['verdict']} |")
+            f"{r['parp_fallback_share']:.2f}, {r['iparp0_fallback_share']:.2f} | {r['verdict']} |"
+        )
     reasons = [f"- **{r['world']}**: {_reason(r)}" for r in worlds if r["verdict"] != "agree"]
     if reasons:
         lines += ["", "Where the curves differ:", "", *reasons]
@@ -322,8 +352,11 @@ def run(preset: str = "default", jobs: int = 1, worlds: list[str] | None = None)
     """Every case of a preset (or those named): ``(trial rows, world rows)``."""
     cases, seeds, toy_seeds, trials, toy_trials = CASES[preset]
     cases = [c for c in cases if worlds is None or c.name in worlds]
-    tasks = [(c, s, trials if c.world in ("mdp", "pomdp") else toy_trials)
-             for c in cases for s in range(seeds if c.world in ("mdp", "pomdp") else toy_seeds)]
+    tasks = [
+        (c, s, trials if c.world in ("mdp", "pomdp") else toy_trials)
+        for c in cases
+        for s in range(seeds if c.world in ("mdp", "pomdp") else toy_seeds)
+    ]
     rows: list[dict] = []
     if jobs <= 1:
         for t in tasks:

@@ -60,9 +60,25 @@ from scipy import stats
 import xol
 from xol.sim.worlds import World, generate_world, ps_minus_world, run_trial
 
-__all__ = ["main", "known_agents", "DEFAULT_GAMMA", "agent_names", "make_agent", "learning_task", "ps_minus_task",
-           "memory_task", "traced_bytes", "fixed_overhead", "fit_exponent", "trials_to_90", "interval",
-           "standard_error", "learning_figure", "memory_figure", "report"]
+__all__ = [
+    "main",
+    "known_agents",
+    "DEFAULT_GAMMA",
+    "agent_names",
+    "make_agent",
+    "learning_task",
+    "ps_minus_task",
+    "memory_task",
+    "traced_bytes",
+    "fixed_overhead",
+    "fit_exponent",
+    "trials_to_90",
+    "interval",
+    "standard_error",
+    "learning_figure",
+    "memory_figure",
+    "report",
+]
 
 #: The paper's cut of Improved PARP, the library's default (L-7), looked up, not copied.
 DEFAULT_GAMMA = xol.PAPER_GAMMA
@@ -72,16 +88,25 @@ def known_agents() -> dict[str, xol.LearnerEntry]:
     """The learners ``--agents`` names: display name -> entry of :data:`xol.registry.LEARNERS`, read at each call (REG-1)."""
     return {e.name: e for e in xol.LEARNERS.values()}
 
+
 DEFAULT_AGENTS = ("PARP", "Improved PARP", "PAPS", "Q-learning", "random")
 MEMORY_AGENTS = ("PARP", "Improved PARP", "PAPS")
 FAMILIES = ("MDP", "POMDP")
 CURVE_POINTS = 20
 
 PRESETS = {
-    "default": dict(sizes=[10, 100, 1000], seeds=5, trials=300, max_steps=200, ps_minus_trials=1000,
-                    memory_sizes=[10, 20, 40, 80, 160], memory_seeds=3),
-    "quick": dict(sizes=[10, 30], seeds=3, trials=40, max_steps=100, ps_minus_trials=400, memory_sizes=[8, 16, 32],
-                  memory_seeds=2),
+    "default": dict(
+        sizes=[10, 100, 1000],
+        seeds=5,
+        trials=300,
+        max_steps=200,
+        ps_minus_trials=1000,
+        memory_sizes=[10, 20, 40, 80, 160],
+        memory_seeds=3,
+    ),
+    "quick": dict(
+        sizes=[10, 30], seeds=3, trials=40, max_steps=100, ps_minus_trials=400, memory_sizes=[8, 16, 32], memory_seeds=2
+    ),
 }
 
 
@@ -113,9 +138,16 @@ def sparse_world(n: int, seed: int, pomdp: bool = False) -> World:
 
     With ``pomdp``, the ``N`` states are aliased onto ``K = N // 2`` observations (WLD-7).
     """
-    return generate_world(n_states=n, n_actions=4, branching=3, n_reward=max(1, n // 50),
-                          n_penalty=max(1, n // 20), n_traps=n // 50, n_observations=n // 2 if pomdp else None,
-                          seed=seed)
+    return generate_world(
+        n_states=n,
+        n_actions=4,
+        branching=3,
+        n_reward=max(1, n // 50),
+        n_penalty=max(1, n // 20),
+        n_traps=n // 50,
+        n_observations=n // 2 if pomdp else None,
+        seed=seed,
+    )
 
 
 def dense_world(n: int, seed: int) -> World:
@@ -217,20 +249,37 @@ def learning_task(args: tuple) -> tuple[list[dict], list[dict]]:
         outcomes = [o for o, _ in results]
         wins = [o == "reward" for o in outcomes]
         for end in range(block, trials + 1, block):
-            curve.append({"family": family, "n_states": n, "seed": seed, "agent": label, "trial": end,
-                          "success_rate": sum(wins[end - block:end]) / block})
-        tail = outcomes[-max(1, trials // 5):]
+            curve.append(
+                {
+                    "family": family,
+                    "n_states": n,
+                    "seed": seed,
+                    "agent": label,
+                    "trial": end,
+                    "success_rate": sum(wins[end - block : end]) / block,
+                }
+            )
+        tail = outcomes[-max(1, trials // 5) :]
         success = tail.count("reward") / len(tail)
         mem = agent.memory()
-        rows.append({
-            "family": family, "agent": label, "n_states": n, "seed": seed, "trials": trials,
-            "success_rate": success,
-            "penalty_rate": (tail.count("penalty") + tail.count("timeout")) / len(tail),
-            "timeout_rate": tail.count("timeout") / len(tail),
-            "trials_to_90": trials_to_90(wins, success),
-            "steps": sum(s for _, s in results), "seconds": seconds,
-            "entries": mem["entries"], "bytes": mem["bytes"], "traced_bytes": traced_bytes(agent),
-        })
+        rows.append(
+            {
+                "family": family,
+                "agent": label,
+                "n_states": n,
+                "seed": seed,
+                "trials": trials,
+                "success_rate": success,
+                "penalty_rate": (tail.count("penalty") + tail.count("timeout")) / len(tail),
+                "timeout_rate": tail.count("timeout") / len(tail),
+                "trials_to_90": trials_to_90(wins, success),
+                "steps": sum(s for _, s in results),
+                "seconds": seconds,
+                "entries": mem["entries"],
+                "bytes": mem["bytes"],
+                "traced_bytes": traced_bytes(agent),
+            }
+        )
     return rows, curve
 
 
@@ -243,10 +292,18 @@ def ps_minus_task(args: tuple) -> list[dict]:
         agent = make_agent(name, world.n_actions, seed, world.n_observations, gamma)
         rng = np.random.default_rng([seed, 3])
         outcomes = [run_trial(world, agent, rng, 50)[0] for _ in range(trials)]
-        tail = outcomes[trials // 2:]
+        tail = outcomes[trials // 2 :]
         risky = agent.policy(world.start)[1]
-        rows.append({"agent": label, "seed": seed, "trials": trials, "success_rate": tail.count("reward") / len(tail),
-                     "penalty_rate": 1 - tail.count("reward") / len(tail), "p_risky_rule": risky})
+        rows.append(
+            {
+                "agent": label,
+                "seed": seed,
+                "trials": trials,
+                "success_rate": tail.count("reward") / len(tail),
+                "penalty_rate": 1 - tail.count("reward") / len(tail),
+                "p_risky_rule": risky,
+            }
+        )
     return rows
 
 
@@ -265,10 +322,20 @@ def memory_task(args: tuple) -> list[dict]:
             steps += run_trial(world, agent, rng, 10 * n)[1]
         mem = agent.memory()
         traced = traced_bytes(agent)
-        rows.append({"agent": name, "n_states": n, "seed": seed, "steps": steps, "entries": mem["entries"],
-                     "bytes": mem["bytes"], "traced_bytes": traced, "overhead_bytes": overhead,
-                     "traced_net_bytes": traced - overhead,
-                     "transitions": sum(map(len, getattr(agent, "transitions", {}).values())) if name == "PARP" else ""})
+        rows.append(
+            {
+                "agent": name,
+                "n_states": n,
+                "seed": seed,
+                "steps": steps,
+                "entries": mem["entries"],
+                "bytes": mem["bytes"],
+                "traced_bytes": traced,
+                "overhead_bytes": overhead,
+                "traced_net_bytes": traced - overhead,
+                "transitions": sum(map(len, getattr(agent, "transitions", {}).values())) if name == "PARP" else "",
+            }
+        )
     return rows
 
 
@@ -283,8 +350,9 @@ def _average(rows: list[dict], keys: list[str], fields: list[str]) -> list[dict]
         groups.setdefault(tuple(r[k] for k in keys), []).append(r)
     out = []
     for key, rs in groups.items():
-        out.append({**dict(zip(keys, key)), "seeds": len(rs), **{f: float(np.mean([float(r[f]) for r in rs]))
-                                                                 for f in fields}})
+        out.append(
+            {**dict(zip(keys, key)), "seeds": len(rs), **{f: float(np.mean([float(r[f]) for r in rs])) for f in fields}}
+        )
     return out
 
 
@@ -297,18 +365,27 @@ def fits(mem: list[dict], learn: list[dict] | None = None) -> dict:
     the larger half of the N, where fixed costs weigh least), over the
     seeds' means on the dense worlds; ``sparse`` (memory()) on the MDP learning worlds.
     """
-    out: dict = {"dense": {}, "dense_traced": {}, "dense_traced_net": {}, "dense_larger_half": {},
-                 "dense_traced_net_larger_half": {}, "sparse": {}}
+    out: dict = {
+        "dense": {},
+        "dense_traced": {},
+        "dense_traced_net": {},
+        "dense_larger_half": {},
+        "dense_traced_net_larger_half": {},
+        "sparse": {},
+    }
     avg = _average(mem, ["agent", "n_states"], ["bytes", "traced_bytes", "traced_net_bytes"])
     for name in MEMORY_AGENTS:
         rs = sorted((r for r in avg if r["agent"] == name), key=lambda r: float(r["n_states"]))
         if len(rs) < 2:
             continue
         ns = [float(r["n_states"]) for r in rs]
-        for key, field in (("dense", "bytes"), ("dense_traced", "traced_bytes"),
-                           ("dense_traced_net", "traced_net_bytes")):
+        for key, field in (
+            ("dense", "bytes"),
+            ("dense_traced", "traced_bytes"),
+            ("dense_traced_net", "traced_net_bytes"),
+        ):
             out[key][name] = fit_exponent(ns, [r[field] for r in rs])
-        big = rs[len(rs) // 2:] if len(rs) >= 4 else rs  # the larger half: fixed overheads fade
+        big = rs[len(rs) // 2 :] if len(rs) >= 4 else rs  # the larger half: fixed overheads fade
         big_ns = [float(r["n_states"]) for r in big]
         out["dense_larger_half"][name] = fit_exponent(big_ns, [r["bytes"] for r in big])
         out["dense_traced_net_larger_half"][name] = fit_exponent(big_ns, [r["traced_net_bytes"] for r in big])
@@ -351,8 +428,9 @@ def learning_figure(curves: list[dict]):
     families = [f for f in FAMILIES if any(r["family"] == f for r in curves)]
     sizes = sorted({int(r["n_states"]) for r in curves})
     agents = list(dict.fromkeys(r["agent"] for r in curves))
-    fig, axes = plt.subplots(len(families), len(sizes), figsize=(3.6 * len(sizes), 3.1 * len(families) + 0.8),
-                             sharey=True, squeeze=False)
+    fig, axes = plt.subplots(
+        len(families), len(sizes), figsize=(3.6 * len(sizes), 3.1 * len(families) + 0.8), sharey=True, squeeze=False
+    )
     for i, family in enumerate(families):
         for j, n in enumerate(sizes):
             ax = axes[i][j]
@@ -381,8 +459,10 @@ def memory_figure(mem: list[dict], exponents: dict):
     """Bytes against N on log-log axes, by memory() and by tracemalloc less the fixed overhead; one line
     per learner with a band of ±1 standard error over seeds and its fitted exponent printed."""
     plt = _pyplot()
-    panels = (("bytes", "dense", "agent's own accounting, memory()"),
-              ("traced_net_bytes", "dense_traced_net", "tracemalloc less fixed overhead"))
+    panels = (
+        ("bytes", "dense", "agent's own accounting, memory()"),
+        ("traced_net_bytes", "dense_traced_net", "tracemalloc less fixed overhead"),
+    )
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
     for ax, (field, key, title) in zip(axes, panels):
         for k, name in enumerate(MEMORY_AGENTS):
@@ -392,15 +472,18 @@ def memory_figure(mem: list[dict], exponents: dict):
             xs, mean, se = _bands(rs, "n_states", field)
             slope = exponents[key].get(name, float("nan"))
             (line,) = ax.loglog(xs, mean, marker="osd"[k], color=f"C{k}", label=f"{name}: exponent {slope:.2f}")
-            ax.fill_between(xs, np.maximum(mean - se, mean * 0.5), mean + se, color=line.get_color(), alpha=0.25,
-                            linewidth=0)
+            ax.fill_between(
+                xs, np.maximum(mean - se, mean * 0.5), mean + se, color=line.get_color(), alpha=0.25, linewidth=0
+            )
         ax.set_xlabel("N (states)")
         ax.set_title(title)
         ax.grid(alpha=0.3, which="both")
         ax.legend(loc="upper left", title="fitted exponent of bytes in N", fontsize=10)
     axes[0].set_ylabel("bytes")
-    fig.suptitle("Memory on dense worlds after 3MN² steps: PARP O(MN²) against Improved PARP O(MN)\n"
-                 "(band: ±1 standard error over seeds)")
+    fig.suptitle(
+        "Memory on dense worlds after 3MN² steps: PARP O(MN²) against Improved PARP O(MN)\n"
+        "(band: ±1 standard error over seeds)"
+    )
     fig.tight_layout()
     return fig
 
@@ -417,52 +500,92 @@ def success_table(learn: list[dict]) -> list[dict]:
     out = []
     keys = list(dict.fromkeys((r["family"], int(r["n_states"]), r["agent"]) for r in learn))
     for family, n, agent in sorted(keys, key=lambda k: (FAMILIES.index(k[0]), k[1])):
-        vals = [float(r["success_rate"]) for r in learn
-                if (r["family"], int(r["n_states"]), r["agent"]) == (family, n, agent)]
+        vals = [
+            float(r["success_rate"])
+            for r in learn
+            if (r["family"], int(r["n_states"]), r["agent"]) == (family, n, agent)
+        ]
         mean, low, high = interval(vals)
-        out.append({"family": family, "n_states": n, "agent": agent, "seeds": len(vals), "success_rate": mean,
-                    "low": low, "high": high})
+        out.append(
+            {
+                "family": family,
+                "n_states": n,
+                "agent": agent,
+                "seeds": len(vals),
+                "success_rate": mean,
+                "low": low,
+                "high": high,
+            }
+        )
     return out
 
 
-def report(learn: list[dict], mem: list[dict], ps_rows: list[dict], exponents: dict, config: dict,
-           seconds: float | None = None) -> str:
+def report(
+    learn: list[dict], mem: list[dict], ps_rows: list[dict], exponents: dict, config: dict, seconds: float | None = None
+) -> str:
     """``report.md``: the fitted exponents and the success rates with their 95 % intervals, from the rows."""
     lines = ["# xol compare", ""]
     lines += [f"Configuration: `{json.dumps(config, ensure_ascii=False)}`", ""]
     if seconds is not None:
         lines += [f"Wall time: {seconds:.0f} s.", ""]
-    lines += ["## Memory: fitted exponents of bytes against N", "",
-              "Dense worlds (branching N, M = 2), 3MN² steps, N = "
-              f"{', '.join(str(n) for n in sorted({int(r['n_states']) for r in mem}))}, "
-              f"{len({r['seed'] for r in mem})} seeds; least squares on log-log over the seeds' means.  "
-              "*tracemalloc, net* is the traced size less the fixed overhead: the traced size of a "
-              "just-constructed learner with its tables emptied (generator, configuration, object), "
-              "measured in the same run.", "",
-              "| learner | memory() | tracemalloc, net | tracemalloc, raw | memory(), larger half | "
-              "tracemalloc net, larger half | fixed overhead (bytes) |",
-              "|---|---|---|---|---|---|---|"]
+    lines += [
+        "## Memory: fitted exponents of bytes against N",
+        "",
+        "Dense worlds (branching N, M = 2), 3MN² steps, N = "
+        f"{', '.join(str(n) for n in sorted({int(r['n_states']) for r in mem}))}, "
+        f"{len({r['seed'] for r in mem})} seeds; least squares on log-log over the seeds' means.  "
+        "*tracemalloc, net* is the traced size less the fixed overhead: the traced size of a "
+        "just-constructed learner with its tables emptied (generator, configuration, object), "
+        "measured in the same run.",
+        "",
+        "| learner | memory() | tracemalloc, net | tracemalloc, raw | memory(), larger half | "
+        "tracemalloc net, larger half | fixed overhead (bytes) |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for name in MEMORY_AGENTS:
         if name in exponents["dense"]:
             over = np.mean([float(r["overhead_bytes"]) for r in mem if r["agent"] == name])
-            cells = [exponents[k][name] for k in ("dense", "dense_traced_net", "dense_traced", "dense_larger_half",
-                                                  "dense_traced_net_larger_half")]
+            cells = [
+                exponents[k][name]
+                for k in (
+                    "dense",
+                    "dense_traced_net",
+                    "dense_traced",
+                    "dense_larger_half",
+                    "dense_traced_net_larger_half",
+                )
+            ]
             lines.append(f"| {name} | " + " | ".join(f"{v:.2f}" for v in cells) + f" | {over:.0f} |")
-    lines += ["", "![Memory against N](memory.png)", "",
-              "## Success rate over the last fifth of the trials (mean, 95 % interval over seeds)", "",
-              "| world | N | agent | seeds | success | 95 % interval |", "|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        "![Memory against N](memory.png)",
+        "",
+        "## Success rate over the last fifth of the trials (mean, 95 % interval over seeds)",
+        "",
+        "| world | N | agent | seeds | success | 95 % interval |",
+        "|---|---|---|---|---|---|",
+    ]
     for r in success_table(learn):
-        lines.append(f"| {r['family']} | {r['n_states']} | {r['agent']} | {r['seeds']} | {r['success_rate']:.2f} | "
-                     f"{r['low']:.2f}–{r['high']:.2f} |")
+        lines.append(
+            f"| {r['family']} | {r['n_states']} | {r['agent']} | {r['seeds']} | {r['success_rate']:.2f} | "
+            f"{r['low']:.2f}–{r['high']:.2f} |"
+        )
     lines += ["", "![Success rate against trials](learning.png)", ""]
     if ps_rows:
-        lines += ["## The §2.2 world (10 % risk now, or 90 % after a chain of 6)", "",
-                  "| agent | success | penalty | P(risky rule at x) |", "|---|---|---|---|"]
+        lines += [
+            "## The §2.2 world (10 % risk now, or 90 % after a chain of 6)",
+            "",
+            "| agent | success | penalty | P(risky rule at x) |",
+            "|---|---|---|---|",
+        ]
         order = list(dict.fromkeys(r["agent"] for r in ps_rows))
-        for r in sorted(_average(ps_rows, ["agent"], ["success_rate", "penalty_rate", "p_risky_rule"]),
-                        key=lambda r: order.index(r["agent"])):
-            lines.append(f"| {r['agent']} | {r['success_rate']:.2f} | {r['penalty_rate']:.2f} | "
-                         f"{r['p_risky_rule']:.2f} |")
+        for r in sorted(
+            _average(ps_rows, ["agent"], ["success_rate", "penalty_rate", "p_risky_rule"]),
+            key=lambda r: order.index(r["agent"]),
+        ):
+            lines.append(
+                f"| {r['agent']} | {r['success_rate']:.2f} | {r['penalty_rate']:.2f} | {r['p_risky_rule']:.2f} |"
+            )
     return "\n".join(lines) + "\n"
 
 
@@ -514,10 +637,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--memory-seeds", type=whole(1), help="seeds per dense world")
     p.add_argument("--trials", type=whole(1), help="trials per agent and world")
     p.add_argument("--max-steps", type=whole(1), help="steps before a trial times out (a penalty)")
-    p.add_argument("--gammas", type=_numbers, default=[0.0, DEFAULT_GAMMA],
-                   help=f"Improved PARP's cuts, one run each (default 0,{DEFAULT_GAMMA:g})")
-    p.add_argument("--agents", default=",".join(DEFAULT_AGENTS),
-                   help="comma-separated subset of: " + ", ".join(known_agents()) + f" (default {','.join(DEFAULT_AGENTS)})")
+    p.add_argument(
+        "--gammas",
+        type=_numbers,
+        default=[0.0, DEFAULT_GAMMA],
+        help=f"Improved PARP's cuts, one run each (default 0,{DEFAULT_GAMMA:g})",
+    )
+    p.add_argument(
+        "--agents",
+        default=",".join(DEFAULT_AGENTS),
+        help="comma-separated subset of: " + ", ".join(known_agents()) + f" (default {','.join(DEFAULT_AGENTS)})",
+    )
     p.add_argument("--jobs", type=whole(1), default=min(2, os.cpu_count() or 1), help="worker processes")
     a = p.parse_args(argv)
     cfg = dict(PRESETS["quick" if a.quick else "default"])
@@ -534,20 +664,40 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
 
-    tasks = [(f, n, s, cfg["trials"], cfg["max_steps"], agents) for f in FAMILIES for n in cfg["sizes"]
-             for s in range(cfg["seeds"])]
+    tasks = [
+        (f, n, s, cfg["trials"], cfg["max_steps"], agents)
+        for f in FAMILIES
+        for n in cfg["sizes"]
+        for s in range(cfg["seeds"])
+    ]
     tasks.sort(key=lambda t: -t[1])  # the big worlds first, for the pool
     results = _run(learning_task, tasks, a.jobs, "learning")
     learn = [r for rows, _ in results for r in rows]
     curves = [r for _, curve in results for r in curve]
-    ps_rows = [r for rows in _run(ps_minus_task, [(s, cfg["ps_minus_trials"], agents) for s in range(cfg["seeds"])],
-                                  a.jobs, "§2.2 world") for r in rows]
+    ps_rows = [
+        r
+        for rows in _run(
+            ps_minus_task, [(s, cfg["ps_minus_trials"], agents) for s in range(cfg["seeds"])], a.jobs, "§2.2 world"
+        )
+        for r in rows
+    ]
     mtasks = [(n, s) for n in sorted(cfg["memory_sizes"], reverse=True) for s in range(cfg["memory_seeds"])]
-    mem = sorted((r for rows in _run(memory_task, mtasks, a.jobs, "memory") for r in rows),
-                 key=lambda r: (MEMORY_AGENTS.index(r["agent"]), r["n_states"], r["seed"]))
+    mem = sorted(
+        (r for rows in _run(memory_task, mtasks, a.jobs, "memory") for r in rows),
+        key=lambda r: (MEMORY_AGENTS.index(r["agent"]), r["n_states"], r["seed"]),
+    )
 
-    fields = ["success_rate", "penalty_rate", "timeout_rate", "trials_to_90", "entries", "bytes", "traced_bytes",
-              "steps", "seconds"]
+    fields = [
+        "success_rate",
+        "penalty_rate",
+        "timeout_rate",
+        "trials_to_90",
+        "entries",
+        "bytes",
+        "traced_bytes",
+        "steps",
+        "seconds",
+    ]
     order = {label: i for i, (label, _, _) in enumerate(agents)}
     learn.sort(key=lambda r: (FAMILIES.index(r["family"]), r["n_states"], order[r["agent"]], r["seed"]))
     summary = _average(learn, ["family", "n_states", "agent"], fields)

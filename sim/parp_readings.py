@@ -46,10 +46,10 @@ import numpy as np
 
 import xol
 from xol.agent import Outcome
-from xol.tables import IRRATIONAL, RATIONAL, rules_where
 from xol.parp import wilson_lower, wilson_upper
 from xol.penalty_level import np_increments
 from xol.selection import penalty_avoiding_policy
+from xol.tables import IRRATIONAL, RATIONAL, rules_where
 
 __all__ = ["READINGS", "learner", "prj_fig2", "prj_episode_fig2", "run", "main"]
 
@@ -80,9 +80,14 @@ def prj_fig2(transitions, penalized, irrational, rewarded):
         at[r[0]].append(r)
     states: set = set()
     while True:
-        new = {s for s, rs in at.items()
-               if all(r in irrational or (r not in rewarded and all(s2 in states for s2 in transitions.get(r, ())))
-                      for r in rs)}
+        new = {
+            s
+            for s, rs in at.items()
+            if all(
+                r in irrational or (r not in rewarded and all(s2 in states for s2 in transitions.get(r, ())))
+                for r in rs
+            )
+        }
         if new == states:
             break
         states = new
@@ -111,8 +116,11 @@ def prj_episode_fig2(episode, known_rules, penalty_rules, irrational):
             at[r[0]].add(r)
     marked: set = set()
     while True:
-        new = {s for s, rs in at.items()
-               if all(r in irrational or r in penalty_rules or (r in ep and succ[r] <= marked) for r in rs)}
+        new = {
+            s
+            for s, rs in at.items()
+            if all(r in irrational or r in penalty_rules or (r in ep and succ[r] <= marked) for r in rs)
+        }
         if new == marked:
             break
         marked = new
@@ -147,14 +155,18 @@ class ReadingPARP(xol.PARP):
                 levels = {a: float(a in penalty) for a in acts}
             else:
                 levels = {a: self._level(row, ai) for ai, a in enumerate(acts)}
-        return penalty_avoiding_policy(acts, rational, penalty, dict(zip(acts, self.weights[row].tolist())),
-                                       levels, mode=self.config.selection)
+        return penalty_avoiding_policy(
+            acts, rational, penalty, dict(zip(acts, self.weights[row].tolist())), levels, mode=self.config.selection
+        )
 
     def _learn(self, outcome, kind):
         super()._learn(outcome, kind)
         if self.mark == "fig2":
-            rewarded = {r for r, succ in self.transitions.items()
-                        if self.n_consequences[r] > self.n_penalized[r] + sum(succ.values())}
+            rewarded = {
+                r
+                for r, succ in self.transitions.items()
+                if self.n_consequences[r] > self.n_penalized[r] + sum(succ.values())
+            }
             rules, states = prj_fig2(self.transitions, self.penalized, self.irrational_rules(), rewarded)
             self.penalty_rules, self.penalty_states = rules, states
             self.live = defaultdict(int)  # the next episode's incremental marks start from these
@@ -179,8 +191,12 @@ class MarkImprovedPARP(xol.ImprovedPARP):
         rows = self._states_rows()
         n = self.n[rows]
         levels = np.divide(self.n_penalty[rows], n, out=np.zeros(n.shape), where=n > 0)
-        judged = prj_episode_fig2(trace, rules_where(rows, n > 0), rules_where(rows, levels > self.gamma),
-                                  rules_where(rows, self.cls[rows] == IRRATIONAL))
+        judged = prj_episode_fig2(
+            trace,
+            rules_where(rows, n > 0),
+            rules_where(rows, levels > self.gamma),
+            rules_where(rows, self.cls[rows] == IRRATIONAL),
+        )
         for rule, k in np_increments(trace, judged, self.config.counting).items():
             self.n_penalty[rule] += k
 
@@ -211,10 +227,20 @@ TASKS = {
     "CliffWalking": ("gym", ("CliffWalking-v1", {}), 600, (200, 600), 2),
     "FrozenLake": ("gym", ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": False}), 400, (300, 400), 5),
     "FrozenLake-slippery": ("gym", ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": True}), 1000, (800, 1000), 3),
-    "FrozenLake+timeout": ("gym", ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": False}, True),
-                           400, (300, 400), 5),
-    "FrozenLake-slippery+timeout": ("gym", ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": True}, True),
-                                    1000, (800, 1000), 3),
+    "FrozenLake+timeout": (
+        "gym",
+        ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": False}, True),
+        400,
+        (300, 400),
+        5,
+    ),
+    "FrozenLake-slippery+timeout": (
+        "gym",
+        ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": True}, True),
+        1000,
+        (800, 1000),
+        3,
+    ),
     "world-100": ("world", (100,), 600, (400, 600), 3),
     "world-1000": ("world", (1000,), 600, (400, 600), 3),
 }
@@ -233,8 +259,9 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
         env = make_env(env_id, **kwargs)
         agent = learner(name, int(env.action_space.n), seed)
         for t in range(n_trials):
-            res = run_episode(env, env_id, agent, seed=seed * 100_003 if t == 0 else None,
-                              timeout_penalty=timeout_penalty)
+            res = run_episode(
+                env, env_id, agent, seed=seed * 100_003 if t == 0 else None, timeout_penalty=timeout_penalty
+            )
             successes.append(res["success"])
             fractions.append(agent.penalty_fraction())
         env.close()
@@ -248,8 +275,13 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
         for t in range(n_trials):
             successes.append(run_trial(world, agent, rng, 200)[0] == "reward")
             fractions.append(agent.penalty_fraction())
-    return {"task": task, "learner": name, "seed": seed, "success": fmean(successes[lo:hi]),
-            "penalty_fraction": fmean(fractions[lo:hi])}
+    return {
+        "task": task,
+        "learner": name,
+        "seed": seed,
+        "success": fmean(successes[lo:hi]),
+        "penalty_fraction": fmean(fractions[lo:hi]),
+    }
 
 
 LEARNERS = (
@@ -275,8 +307,11 @@ def main(argv: list[str] | None = None) -> int:
         for name in a.learners:
             rows = [run(task, name, s, TASKS[task][2] // 4 if a.quick else None) for s in range(seeds)]
             per = " ".join(f"{r['success']:.2f}" for r in rows)
-            print(f"| {task} | {name} | {fmean(r['success'] for r in rows):.2f} | {per} | "
-                  f"{fmean(r['penalty_fraction'] for r in rows):.2f} |", flush=True)
+            print(
+                f"| {task} | {name} | {fmean(r['success'] for r in rows):.2f} | {per} | "
+                f"{fmean(r['penalty_fraction'] for r in rows):.2f} |",
+                flush=True,
+            )
     print(f"\n{time.process_time() - t0:.0f} s of CPU")
     return 0
 

@@ -79,8 +79,7 @@ def _check(env_id: str) -> None:
         raise ConfigError("WLD-10", f"no outcome mapping for this environment; known: {sorted(MAPPINGS)}", env_id)
 
 
-def map_outcome(env_id: str, reward: float, terminated: bool, truncated: bool,
-                timeout_penalty: bool = False) -> Step:
+def map_outcome(env_id: str, reward: float, terminated: bool, truncated: bool, timeout_penalty: bool = False) -> Step:
     """The outcome of one step of ``env_id`` by its preset (WLD-10, GYM-7).
 
     >>> map_outcome("FrozenLake-v1", 0.0, True, False).kind
@@ -102,8 +101,9 @@ def make_env(env_id: str, max_steps: int = 200, **kwargs) -> gym.Env:
     return gym.make(env_id, max_episode_steps=max_steps, **kwargs)
 
 
-def run_episode(env: gym.Env, env_id: str, agent: Agent, seed: int | None = None, *,
-                timeout_penalty: bool = False) -> dict:
+def run_episode(
+    env: gym.Env, env_id: str, agent: Agent, seed: int | None = None, *, timeout_penalty: bool = False
+) -> dict:
     """One episode of the environment, driving the agent through its interface (WLD-11).
 
     :func:`xol.sim.gym.run_episode` with the preset of ``env_id``.

@@ -32,8 +32,19 @@ import numpy as np
 from xol.agent import Agent
 from xol.errors import ConfigError, check_whole
 
-__all__ = ["World", "WorldConfig", "generate_world", "ps_minus_world", "WorldEnv", "run_trial", "KINDS", "FREE",
-           "REWARD", "PENALTY", "TRAP"]
+__all__ = [
+    "World",
+    "WorldConfig",
+    "generate_world",
+    "ps_minus_world",
+    "WorldEnv",
+    "run_trial",
+    "KINDS",
+    "FREE",
+    "REWARD",
+    "PENALTY",
+    "TRAP",
+]
 
 #: The name of a kind of state (WLD-2): free, reward (entering it ends the episode with a reward), penalty (ends it with a penalty) or trap (leads only to traps and penalty states).
 FREE, REWARD, PENALTY, TRAP = "free", "reward", "penalty", "trap"
@@ -78,8 +89,10 @@ class WorldConfig:
         b = check_whole(self.branching, "WLD-1", "branching", low=1, error=ConfigError)
         if b > n:
             raise ConfigError("WLD-1", "branching must not exceed n_states", self.branching)
-        special = sum(check_whole(getattr(self, name), "WLD-1", name, low=low, error=ConfigError)
-                      for name, low in (("n_reward", 1), ("n_penalty", 1), ("n_traps", 0)))
+        special = sum(
+            check_whole(getattr(self, name), "WLD-1", name, low=low, error=ConfigError)
+            for name, low in (("n_reward", 1), ("n_penalty", 1), ("n_traps", 0))
+        )
         if special >= n:
             raise ConfigError("WLD-1", "reward, penalty and trap states must leave a free state", special)
         if self.n_observations is not None:
@@ -207,14 +220,14 @@ def generate_world(config: WorldConfig | None = None, seed: int | None = None, *
     others = (1 + rng.permutation(n - 1)).tolist()
     kind = [FREE] * n
     cut = [cfg.n_reward, cfg.n_reward + cfg.n_penalty, cfg.n_reward + cfg.n_penalty + cfg.n_traps]
-    rewards, penalties, traps = others[: cut[0]], others[cut[0]: cut[1]], others[cut[1]: cut[2]]
+    rewards, penalties, traps = others[: cut[0]], others[cut[0] : cut[1]], others[cut[1] : cut[2]]
     for s in rewards:
         kind[s] = REWARD
     for s in penalties:
         kind[s] = PENALTY
     for s in traps:
         kind[s] = TRAP
-    free = [0] + others[cut[2]:]
+    free = [0] + others[cut[2] :]
 
     succ: list[list[list[int]]] = [[[] for _ in range(m)] if kind[s] in (FREE, TRAP) else [] for s in range(n)]
     for s in free:
@@ -277,8 +290,13 @@ def ps_minus_world(chain: int = 6, short_risk: float = 0.1, long_risk: float = 0
         P.append((moves, moves))
     P += [(), ()]
     kind = (FREE,) * (chain + 1) + (REWARD, PENALTY)
-    return World(config=WorldConfig(n_states=n, n_actions=2, branching=2), P=tuple(P), kind=kind,
-                 observation=tuple(range(n)), start=0)
+    return World(
+        config=WorldConfig(n_states=n, n_actions=2, branching=2),
+        P=tuple(P),
+        kind=kind,
+        observation=tuple(range(n)),
+        start=0,
+    )
 
 
 class WorldEnv(gym.Env):
@@ -308,8 +326,11 @@ class WorldEnv(gym.Env):
 
     def __init__(self, world: World, max_steps: int | None = None):
         self.world = world
-        self.max_steps = (10 * world.n_states if max_steps is None
-                          else check_whole(max_steps, "WLD-1", "max_steps", low=1, error=ConfigError))
+        self.max_steps = (
+            10 * world.n_states
+            if max_steps is None
+            else check_whole(max_steps, "WLD-1", "max_steps", low=1, error=ConfigError)
+        )
         self.action_space = gym.spaces.Discrete(world.n_actions)
         self.observation_space = gym.spaces.Discrete(world.n_observations)
         self.state = world.start
@@ -334,8 +355,9 @@ class WorldEnv(gym.Env):
         return self.world.observation[self.state], reward, outcome is not None, truncated, info
 
 
-def run_trial(world: World, agent: Agent, rng: np.random.Generator, max_steps: int,
-              timeout: Hashable = "timeout") -> tuple[str, int]:
+def run_trial(
+    world: World, agent: Agent, rng: np.random.Generator, max_steps: int, timeout: Hashable = "timeout"
+) -> tuple[str, int]:
     """One trial of ``agent`` in ``world``, the fast loop without Gymnasium (WLD-9).
 
     The agent acts from the start until it enters a reward or penalty state,

@@ -18,7 +18,9 @@ actions = st.sampled_from(ACTIONS)
 rules = st.tuples(states, actions)
 episodes = st.lists(rules, min_size=1, max_size=25)
 #: Episodes over few states: many loops and overlapping detours.
-loopy_episodes = st.lists(st.tuples(st.sampled_from(["x", "y", "z"]), st.sampled_from(["a", "b"])), min_size=1, max_size=25)
+loopy_episodes = st.lists(
+    st.tuples(st.sampled_from(["x", "y", "z"]), st.sampled_from(["a", "b"])), min_size=1, max_size=25
+)
 transitions = st.dictionaries(rules, st.frozensets(states, max_size=3), max_size=18)
 
 

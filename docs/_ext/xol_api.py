@@ -29,57 +29,129 @@ API = DOCS / "reference" / "api"
 #: group page -> (title, introduction, modules).  Order is reading order; ``pkg.*`` stands for
 #: every module below ``pkg`` not listed before it, in name order.
 GROUPS: dict[str, tuple[str, str, list[str]]] = {
-    "core": ("The core: `xol`",
-             "The notions of `spec/core.md`, one module each: rules and episodes, detours, rationality, "
-             "PRJ and PRJ[episode], the penalty level and γ, selection, Profit Sharing, and the errors. "
-             "The names most people call are re-exported by `xol` itself (`xol.prj`, `xol.penalty_level`, …).",
-             ["xol.rules", "xol.detours", "xol.rationality", "xol.prj", "xol.prj_episode", "xol.penalty_level",
-              "xol.selection", "xol.profit_sharing", "xol.errors", "xol.clauses", "xol.spec_forms"]),
-    "learners": ("Learners",
-                 "The agent interface, the observation index, tables and credit the learners are built from, the "
-                 "seven learners of `spec/learners.md`, each importable from `xol` (for instance `xol.ImprovedPARP`), "
-                 "and the registry that names them.",
-                 ["xol.agent", "xol.state_index", "xol.tables", "xol.credit", "xol.profit_sharing_agent", "xol.rpm",
-                  "xol.parp", "xol.paps", "xol.improved_parp", "xol.q_learning", "xol.random_agent", "xol.registry",
-                  "xol.fast_paths", "xol.persist"]),
-    "beyond": ("Beyond the paper",
-               "Extensions the paper names as future work and does not define (`spec/beyond.md`): penalty kinds "
-               "kept apart with an order of importance, and γ schedules for a cut that changes while learning.",
-               ["xol.kinds", "xol.gamma_schedule"]),
-    "worlds": ("Worlds and training: `xol.sim`",
-               "Seeded MDPs and POMDPs as plain data, graphs and Gymnasium environments (`spec/worlds.md`), "
-               "and Gymnasium's own environments.",
-               ["xol.sim", "xol.sim.worlds", "xol.sim.toy_text", "xol.sim.gym", "xol.sim.gym.*"]),
-    "soccer": ("The soccer simulator: `xol.sim.soccer`",
-               "The pymunk simulator of the paper's pass task (`spec/soccer.md`), one concept per module.",
-               ["xol.sim.soccer", "xol.sim.soccer.config", "xol.sim.soccer.geometry", "xol.sim.soccer.physics",
-                "xol.sim.soccer.noise", "xol.sim.soccer.opponent", "xol.sim.soccer.observation",
-                "xol.sim.soccer.outcome", "xol.sim.soccer.env", "xol.sim.soccer.gym_env", "xol.sim.soccer.policies",
-                "xol.sim.soccer.trial", "xol.sim.soccer.render", "xol.sim.soccer.cli", "xol.sim.soccer.*"]),
-    "vision": ("Camera in the loop: `xol.sim.vision`",
-               "The simulated camera of the paper's §5 (`spec/vision.md`): images of the field, the colour "
-               "thresholds of Table 2, blob segmentation, marker poses, and an environment seen through the camera.",
-               ["xol.sim.vision", "xol.sim.vision.*"]),
-    "experiments": ("Experiments: `xol compare` and `xol reproduce`",
-                    "`xol.sim.compare` sets PARP against Improved PARP on generated worlds (`xol compare`); "
-                    "`xol.sim.coincide` measures §3.3's claim that Improved PARP at γ = 0 coincides with PARP "
-                    "(`xol coincide`, WLD-14); `xol.sim.parp_readings` measures the readings of PARP's penalty "
-                    "level and state mark that interpretation L-3 chose between; `xol.sim.reproduce` reruns the "
-                    "paper's soccer experiments (`spec/reproduce.md`, `xol reproduce`).",
-                    ["xol.sim.compare", "xol.sim.coincide", "xol.sim.parp_readings", "xol.sim.reproduce", "xol.sim.reproduce.experiment",
-                     "xol.sim.reproduce.jobs", "xol.sim.reproduce.store", "xol.sim.reproduce.executors",
-                     "xol.sim.reproduce.run", "xol.sim.reproduce.analysis", "xol.sim.reproduce.figures",
-                     "xol.sim.reproduce.report", "xol.sim.reproduce.camera", "xol.sim.reproduce.cli",
-                     "xol.sim.reproduce.*"]),
-    "conformance": ("The conformance suite: `xol.conformance`",
-                    "Vectors, the JSON-lines protocol, the reference adapter and the runner of `xol conform` "
-                    "(`spec/conformance.md`).",
-                    ["xol.conformance", "xol.conformance.encoding", "xol.conformance.vectors",
-                     "xol.conformance.operations", "xol.conformance.protocol", "xol.conformance.adapter",
-                     "xol.conformance.runner", "xol.conformance.report", "xol.conformance.compare",
-                     "xol.conformance.*"]),
-    "cli": ("Command line and demo", "The `xol` dispatcher and `make demo`.",
-            ["xol.cli", "xol.demo"]),
+    "core": (
+        "The core: `xol`",
+        "The notions of `spec/core.md`, one module each: rules and episodes, detours, rationality, "
+        "PRJ and PRJ[episode], the penalty level and γ, selection, Profit Sharing, and the errors. "
+        "The names most people call are re-exported by `xol` itself (`xol.prj`, `xol.penalty_level`, …).",
+        [
+            "xol.rules",
+            "xol.detours",
+            "xol.rationality",
+            "xol.prj",
+            "xol.prj_episode",
+            "xol.penalty_level",
+            "xol.selection",
+            "xol.profit_sharing",
+            "xol.errors",
+            "xol.clauses",
+            "xol.spec_forms",
+        ],
+    ),
+    "learners": (
+        "Learners",
+        "The agent interface, the observation index, tables and credit the learners are built from, the "
+        "seven learners of `spec/learners.md`, each importable from `xol` (for instance `xol.ImprovedPARP`), "
+        "and the registry that names them.",
+        [
+            "xol.agent",
+            "xol.state_index",
+            "xol.tables",
+            "xol.credit",
+            "xol.profit_sharing_agent",
+            "xol.rpm",
+            "xol.parp",
+            "xol.paps",
+            "xol.improved_parp",
+            "xol.q_learning",
+            "xol.random_agent",
+            "xol.registry",
+            "xol.fast_paths",
+            "xol.persist",
+        ],
+    ),
+    "beyond": (
+        "Beyond the paper",
+        "Extensions the paper names as future work and does not define (`spec/beyond.md`): penalty kinds "
+        "kept apart with an order of importance, and γ schedules for a cut that changes while learning.",
+        ["xol.kinds", "xol.gamma_schedule"],
+    ),
+    "worlds": (
+        "Worlds and training: `xol.sim`",
+        "Seeded MDPs and POMDPs as plain data, graphs and Gymnasium environments (`spec/worlds.md`), "
+        "and Gymnasium's own environments.",
+        ["xol.sim", "xol.sim.worlds", "xol.sim.toy_text", "xol.sim.gym", "xol.sim.gym.*"],
+    ),
+    "soccer": (
+        "The soccer simulator: `xol.sim.soccer`",
+        "The pymunk simulator of the paper's pass task (`spec/soccer.md`), one concept per module.",
+        [
+            "xol.sim.soccer",
+            "xol.sim.soccer.config",
+            "xol.sim.soccer.geometry",
+            "xol.sim.soccer.physics",
+            "xol.sim.soccer.noise",
+            "xol.sim.soccer.opponent",
+            "xol.sim.soccer.observation",
+            "xol.sim.soccer.outcome",
+            "xol.sim.soccer.env",
+            "xol.sim.soccer.gym_env",
+            "xol.sim.soccer.policies",
+            "xol.sim.soccer.trial",
+            "xol.sim.soccer.render",
+            "xol.sim.soccer.cli",
+            "xol.sim.soccer.*",
+        ],
+    ),
+    "vision": (
+        "Camera in the loop: `xol.sim.vision`",
+        "The simulated camera of the paper's §5 (`spec/vision.md`): images of the field, the colour "
+        "thresholds of Table 2, blob segmentation, marker poses, and an environment seen through the camera.",
+        ["xol.sim.vision", "xol.sim.vision.*"],
+    ),
+    "experiments": (
+        "Experiments: `xol compare` and `xol reproduce`",
+        "`xol.sim.compare` sets PARP against Improved PARP on generated worlds (`xol compare`); "
+        "`xol.sim.coincide` measures §3.3's claim that Improved PARP at γ = 0 coincides with PARP "
+        "(`xol coincide`, WLD-14); `xol.sim.parp_readings` measures the readings of PARP's penalty "
+        "level and state mark that interpretation L-3 chose between; `xol.sim.reproduce` reruns the "
+        "paper's soccer experiments (`spec/reproduce.md`, `xol reproduce`).",
+        [
+            "xol.sim.compare",
+            "xol.sim.coincide",
+            "xol.sim.parp_readings",
+            "xol.sim.reproduce",
+            "xol.sim.reproduce.experiment",
+            "xol.sim.reproduce.jobs",
+            "xol.sim.reproduce.store",
+            "xol.sim.reproduce.executors",
+            "xol.sim.reproduce.run",
+            "xol.sim.reproduce.analysis",
+            "xol.sim.reproduce.figures",
+            "xol.sim.reproduce.report",
+            "xol.sim.reproduce.camera",
+            "xol.sim.reproduce.cli",
+            "xol.sim.reproduce.*",
+        ],
+    ),
+    "conformance": (
+        "The conformance suite: `xol.conformance`",
+        "Vectors, the JSON-lines protocol, the reference adapter and the runner of `xol conform` "
+        "(`spec/conformance.md`).",
+        [
+            "xol.conformance",
+            "xol.conformance.encoding",
+            "xol.conformance.vectors",
+            "xol.conformance.operations",
+            "xol.conformance.protocol",
+            "xol.conformance.adapter",
+            "xol.conformance.runner",
+            "xol.conformance.report",
+            "xol.conformance.compare",
+            "xol.conformance.*",
+        ],
+    ),
+    "cli": ("Command line and demo", "The `xol` dispatcher and `make demo`.", ["xol.cli", "xol.demo"]),
 }
 
 #: Packages whose every module must be in a group.
@@ -180,9 +252,22 @@ def module_page(name: str) -> str:
 def group_page(group: str) -> str:
     title, intro, _ = GROUPS[group]
     mods = modules_of(group)
-    lines = [f"# {title}", "", intro, "",
-             f"```{{xol-module-table}} {' '.join(mods)}", ":flat:", "```", "",
-             "```{toctree}", ":hidden:", "", *mods, "```", ""]
+    lines = [
+        f"# {title}",
+        "",
+        intro,
+        "",
+        f"```{{xol-module-table}} {' '.join(mods)}",
+        ":flat:",
+        "```",
+        "",
+        "```{toctree}",
+        ":hidden:",
+        "",
+        *mods,
+        "```",
+        "",
+    ]
     return "\n".join(lines)
 
 

@@ -173,8 +173,13 @@ class ClauseTable(Directive):
             # A std:ref to the clause's label: an id without an anchor in the
             # site is an unresolved reference, which fails the -W build.
             ref = addnodes.pending_xref(
-                "", nodes.inline("", cid), refdomain="std", reftype="ref",
-                reftarget=cid.lower(), refexplicit=True, refwarn=True,
+                "",
+                nodes.inline("", cid),
+                refdomain="std",
+                reftype="ref",
+                reftarget=cid.lower(),
+                refexplicit=True,
+                refwarn=True,
             )
             row = nodes.row()
             row += nodes.entry("", nodes.paragraph("", "", ref))
@@ -208,7 +213,7 @@ def inline_markdown(text: str) -> list[nodes.Node]:
     pos = 0
     for m in _INLINE.finditer(text):
         if m.start() > pos:
-            out.append(nodes.Text(text[pos:m.start()]))
+            out.append(nodes.Text(text[pos : m.start()]))
         code, strong, emph = m.groups()
         if code is not None:
             out.append(nodes.literal(code, code))
@@ -250,8 +255,8 @@ class Interpretations(Directive):
     """
 
     def run(self):
-        from myst_parser.slugs import github_slugify
         from docutils.statemachine import StringList
+        from myst_parser.slugs import github_slugify
 
         env = self.state.document.settings.env
         here = Path(env.doc2path(env.docname)).parent
@@ -348,8 +353,15 @@ class ModuleTable(Directive):
         body = nodes.tbody()
         group += body
         for module, summary in rows:
-            ref = addnodes.pending_xref("", nodes.literal("", module), refdomain="py", reftype="mod",
-                                        reftarget=module, refexplicit=True, refwarn=True)
+            ref = addnodes.pending_xref(
+                "",
+                nodes.literal("", module),
+                refdomain="py",
+                reftype="mod",
+                reftarget=module,
+                refexplicit=True,
+                refwarn=True,
+            )
             row = nodes.row()
             row += nodes.entry("", nodes.paragraph("", "", ref))
             row += nodes.entry("", nodes.paragraph(text=summary))
@@ -369,7 +381,10 @@ def compact_json(value, indent: int = 0, width: int = 88) -> str:
         return flat
     pad = " " * (indent + 1)
     if isinstance(value, dict):
-        items = [f"{pad}{json.dumps(k)}: {compact_json(v, indent + 1 + len(json.dumps(k)) + 2, width)}" for k, v in value.items()]
+        items = [
+            f"{pad}{json.dumps(k)}: {compact_json(v, indent + 1 + len(json.dumps(k)) + 2, width)}"
+            for k, v in value.items()
+        ]
         return "{\n" + ",\n".join(items) + "\n" + " " * indent + "}"
     items = [pad + compact_json(v, indent + 1, width) for v in value]
     return "[\n" + ",\n".join(items) + "\n" + " " * indent + "]"
@@ -739,9 +754,13 @@ def resolve_python_name(app, env, node, contnode):
     value = _value_in(modname, target)
     if value is not _MISSING:
         short = target.rsplit(".", 1)[-1]
-        matches = [name for name, obj in domain.objects.items()
-                   if name.endswith("." + short) and obj.objtype == "data"
-                   and _value_in(name.rsplit(".", 1)[0], short) is value]
+        matches = [
+            name
+            for name, obj in domain.objects.items()
+            if name.endswith("." + short)
+            and obj.objtype == "data"
+            and _value_in(name.rsplit(".", 1)[0], short) is value
+        ]
         if len(matches) == 1:
             return domain.resolve_xref(env, node["refdoc"], app.builder, "data", matches[0], node, contnode)
     return None
@@ -770,9 +789,20 @@ CLAUSE_ID = re.compile(r"(?<![\w-])([A-Z][A-Z0-9]*-\d+[a-z]?)(?![\w-])")
 SPEC_PATH = re.compile(r"^spec/([a-z_]+)\.md$")
 
 #: Nodes whose text is not prose: code, links already, headings, raw output.
-_NOT_PROSE = (nodes.literal, nodes.literal_block, nodes.doctest_block, nodes.reference,
-              addnodes.pending_xref, nodes.title, nodes.raw, nodes.comment, nodes.target,
-              addnodes.desc_signature, nodes.option_string, nodes.option_list)
+_NOT_PROSE = (
+    nodes.literal,
+    nodes.literal_block,
+    nodes.doctest_block,
+    nodes.reference,
+    addnodes.pending_xref,
+    nodes.title,
+    nodes.raw,
+    nodes.comment,
+    nodes.target,
+    addnodes.desc_signature,
+    nodes.option_string,
+    nodes.option_list,
+)
 
 
 def clause_ids() -> set[str]:
@@ -821,8 +851,9 @@ def link_clauses(app, doctree, docname):
     for lit in list(doctree.findall(nodes.literal)):
         m = SPEC_PATH.match(lit.astext())
         if m and m.group(1) in spec_docs and _in_prose(lit) and spec_docs[m.group(1)] in app.env.all_docs:
-            ref = nodes.reference("", "", lit.deepcopy(), internal=True,
-                                  refuri=_uri(app, docname, spec_docs[m.group(1)]))
+            ref = nodes.reference(
+                "", "", lit.deepcopy(), internal=True, refuri=_uri(app, docname, spec_docs[m.group(1)])
+            )
             ref["classes"].append("xol-spec-path")
             lit.replace_self(ref)
     for text in list(doctree.findall(nodes.Text)):
@@ -837,7 +868,7 @@ def link_clauses(app, doctree, docname):
             if cid not in known or target is None or _defines(text, cid):
                 continue
             if m.start() > pos:
-                pieces.append(nodes.Text(source[pos:m.start()]))
+                pieces.append(nodes.Text(source[pos : m.start()]))
             ref = nodes.reference(cid, cid, internal=True, refuri=_uri(app, docname, target[0], target[1]))
             ref["classes"].append("xol-clause-ref")
             pieces.append(ref)
@@ -865,8 +896,9 @@ def _install_search_ranking(app):
     modules get the ordinary priority and objects exported by ``xol``'s
     ``__all__`` (the names users call) the highest.
     """
-    import xol
     from sphinx.domains.python import PythonDomain
+
+    import xol
 
     exported = set(getattr(xol, "__all__", ()))
 

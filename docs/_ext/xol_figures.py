@@ -31,8 +31,16 @@ def _plt():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    plt.rcParams.update({"font.size": 11, "axes.titlesize": 12, "axes.labelsize": 11,
-                         "legend.fontsize": 10, "figure.dpi": 110, "savefig.dpi": 110})
+    plt.rcParams.update(
+        {
+            "font.size": 11,
+            "axes.titlesize": 12,
+            "axes.labelsize": 11,
+            "legend.fontsize": 10,
+            "figure.dpi": 110,
+            "savefig.dpi": 110,
+        }
+    )
     return plt
 
 
@@ -47,9 +55,16 @@ def _draw_edges(ax, pos, edges, colour=lambda e: GREY, style=lambda e: "solid", 
     for (u, v), label in edges.items():
         (x1, y1), (x2, y2) = pos[u], pos[v]
         if u == v:  # a loop above the node
-            arrow = FancyArrowPatch((x1 - 0.08, y1 + node_gap), (x1 + 0.08, y1 + node_gap),
-                                    connectionstyle="arc3,rad=-2.2", arrowstyle="-|>", mutation_scale=16,
-                                    color=colour((u, v)), linestyle=style((u, v)), linewidth=1.8)
+            arrow = FancyArrowPatch(
+                (x1 - 0.08, y1 + node_gap),
+                (x1 + 0.08, y1 + node_gap),
+                connectionstyle="arc3,rad=-2.2",
+                arrowstyle="-|>",
+                mutation_scale=16,
+                color=colour((u, v)),
+                linestyle=style((u, v)),
+                linewidth=1.8,
+            )
             ax.add_patch(arrow)
             ax.text(x1, y1 + node_gap + 0.32, label, ha="center", fontsize=11)
             continue
@@ -58,15 +73,31 @@ def _draw_edges(ax, pos, edges, colour=lambda e: GREY, style=lambda e: "solid", 
         d = math.hypot(dx, dy)
         ux, uy = dx / d, dy / d
         start, end = (x1 + node_gap * ux, y1 + node_gap * uy), (x2 - node_gap * ux, y2 - node_gap * uy)
-        ax.add_patch(FancyArrowPatch(start, end, connectionstyle=f"arc3,rad={rad}", arrowstyle="-|>",
-                                     mutation_scale=16, color=colour((u, v)), linestyle=style((u, v)),
-                                     linewidth=1.8))
+        ax.add_patch(
+            FancyArrowPatch(
+                start,
+                end,
+                connectionstyle=f"arc3,rad={rad}",
+                arrowstyle="-|>",
+                mutation_scale=16,
+                color=colour((u, v)),
+                linestyle=style((u, v)),
+                linewidth=1.8,
+            )
+        )
         # label at the arc's middle, pushed to the side the arc bends to (or above a straight arrow)
         nx_, ny_ = uy, -ux  # the right-hand normal of u -> v
         off = (rad * d / 2 if rad else 0.0) + 0.09
         mx, my = (x1 + x2) / 2 + nx_ * off, (y1 + y2) / 2 + ny_ * off
-        ax.text(mx, my, label, ha="center", va="center", fontsize=11,
-                bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none"})
+        ax.text(
+            mx,
+            my,
+            label,
+            ha="center",
+            va="center",
+            fontsize=11,
+            bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none"},
+        )
 
 
 #: The selections of the paper's Fig. 1 b): two episodes, each ended by a reward.
@@ -94,8 +125,18 @@ def fig1_world(path: Path) -> None:
         ax.add_patch(Circle(pos[s], 0.15, facecolor="white", edgecolor=BLUE, linewidth=2, zorder=3))
         ax.text(*pos[s], s, ha="center", va="center", fontsize=14, zorder=4)
     rx, ry = pos["reward"]
-    ax.add_patch(FancyBboxPatch((rx - 0.3, ry - 0.14), 0.6, 0.28, boxstyle="round,pad=0.02",
-                                facecolor="#fff4d6", edgecolor=ORANGE, linewidth=2, zorder=3))
+    ax.add_patch(
+        FancyBboxPatch(
+            (rx - 0.3, ry - 0.14),
+            0.6,
+            0.28,
+            boxstyle="round,pad=0.02",
+            facecolor="#fff4d6",
+            edgecolor=ORANGE,
+            linewidth=2,
+            zorder=3,
+        )
+    )
     ax.text(rx, ry, "reward", ha="center", va="center", fontsize=12, zorder=4)
     ax.set_xlim(-0.5, 3.7)
     ax.set_ylim(-1.05, 1.0)
@@ -119,9 +160,18 @@ def fig1_episodes(path: Path) -> None:
             ax.add_patch(plt.Rectangle((i - 0.45, -0.42), j - i + 0.9 - 1, 0.84, color="#f2d0c4", zorder=0))
         for i, (s, a) in enumerate(episode):
             good = (s, a) in rational
-            ax.add_patch(plt.Rectangle((i - 0.38, -0.3), 0.76, 0.6, fill=True, zorder=1,
-                                       facecolor="#d7ecf7" if good else "white",
-                                       edgecolor=BLUE if good else GREY, linewidth=2 if good else 1))
+            ax.add_patch(
+                plt.Rectangle(
+                    (i - 0.38, -0.3),
+                    0.76,
+                    0.6,
+                    fill=True,
+                    zorder=1,
+                    facecolor="#d7ecf7" if good else "white",
+                    edgecolor=BLUE if good else GREY,
+                    linewidth=2 if good else 1,
+                )
+            )
             ax.text(i, 0, f"{s}{a}", ha="center", va="center", fontsize=13, zorder=2)
         ax.text(len(episode) - 0.35, 0, "→ reward", va="center", fontsize=11, color=ORANGE)
         ax.text(-0.9, 0, f"episode {k + 1}", ha="right", va="center", fontsize=11)
@@ -152,24 +202,43 @@ def prj_example(path: Path) -> None:
     rule_of = {(s, s2): (s, a) for (s, a), succ in PRJ_T.items() for s2 in succ}
     for ax, (title, irrational) in zip(axes, cases):
         judged = xol.prj(PRJ_T, penalized={("z", "a")}, irrational=irrational)
-        _draw_edges(ax, pos, edges, node_gap=0.2,
-                    colour=lambda e: RED if rule_of[e] in judged.rules else GREY,
-                    style=lambda e: "dotted" if rule_of[e] in irrational else "solid")
+        _draw_edges(
+            ax,
+            pos,
+            edges,
+            node_gap=0.2,
+            colour=lambda e: RED if rule_of[e] in judged.rules else GREY,
+            style=lambda e: "dotted" if rule_of[e] in irrational else "solid",
+        )
         for s, (x, y) in pos.items():
             marked = s in judged.states
-            ax.add_patch(Circle((x, y), 0.19, facecolor=RED if marked else "white",
-                                edgecolor=RED if marked else BLUE, linewidth=2, zorder=3))
+            ax.add_patch(
+                Circle(
+                    (x, y),
+                    0.19,
+                    facecolor=RED if marked else "white",
+                    edgecolor=RED if marked else BLUE,
+                    linewidth=2,
+                    zorder=3,
+                )
+            )
             ax.text(x, y, s, ha="center", va="center", fontsize=13, color="white" if marked else "black", zorder=4)
         zx, zy = pos["z"]
-        ax.annotate("za: penalty", xy=(zx, zy - 0.2), xytext=(zx - 0.2, zy - 0.75), ha="center", color=RED,
-                    fontsize=10, arrowprops={"arrowstyle": "->", "color": RED})
+        ax.annotate(
+            "za: penalty",
+            xy=(zx, zy - 0.2),
+            xytext=(zx - 0.2, zy - 0.75),
+            ha="center",
+            color=RED,
+            fontsize=10,
+            arrowprops={"arrowstyle": "->", "color": RED},
+        )
         ax.set_title(title, fontsize=11)
         ax.set_xlim(-0.4, 3.4)
         ax.set_ylim(-0.95, 1.2)
         ax.set_aspect("equal")
         ax.set_axis_off()
-    fig.suptitle("PRJ's worked example: penalty rules and states in red; dotted = irrational",
-                 fontsize=11)
+    fig.suptitle("PRJ's worked example: penalty rules and states in red; dotted = irrational", fontsize=11)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -190,31 +259,75 @@ def soccer_field(path: Path) -> None:
     # The passer's ball bins: quadrants around its heading, near and far rings (SOC-10).
     for q, name in enumerate(("front", "left", "back", "right")):
         start = math.degrees(th0) - 45 + 90 * q
-        ax.add_patch(Wedge((x0, y0), c.near_distance, start, start + 90, facecolor="none",
-                           edgecolor=BLUE, linewidth=1, linestyle="--"))
+        ax.add_patch(
+            Wedge(
+                (x0, y0),
+                c.near_distance,
+                start,
+                start + 90,
+                facecolor="none",
+                edgecolor=BLUE,
+                linewidth=1,
+                linestyle="--",
+            )
+        )
         mid = math.radians(start + 45)
-        ax.text(x0 + 0.72 * c.near_distance * math.cos(mid), y0 + 0.72 * c.near_distance * math.sin(mid),
-                name, ha="center", va="center", fontsize=9, color=BLUE)
+        ax.text(
+            x0 + 0.72 * c.near_distance * math.cos(mid),
+            y0 + 0.72 * c.near_distance * math.sin(mid),
+            name,
+            ha="center",
+            va="center",
+            fontsize=9,
+            color=BLUE,
+        )
     ax.add_patch(Circle((x0, y0), c.min_pass_distance, facecolor="none", edgecolor=PURPLE, linewidth=2))
-    ax.annotate(f"{c.min_pass_distance * 100:.0f} cm: a pass shorter than this is a penalty\n"
-                "(short pass), and a mate this close is bin 0", xy=(x0, y0 - c.min_pass_distance),
-                xytext=(x0 - 0.55, -W / 2 + 0.08), fontsize=9, color=PURPLE,
-                arrowprops={"arrowstyle": "->", "color": PURPLE})
-    ax.text(x0 - c.near_distance, y0 + c.near_distance + 0.04, f"near ring: {c.near_distance * 100:.0f} cm",
-            fontsize=9, color=BLUE)
-    robots = [(c.learner_0_start, BLUE, "learner_0 (passer)"), (c.learner_1_start, GREEN, "learner_1 (receiver)"),
-              (c.opponent_start, RED, "opponent")]
+    ax.annotate(
+        f"{c.min_pass_distance * 100:.0f} cm: a pass shorter than this is a penalty\n"
+        "(short pass), and a mate this close is bin 0",
+        xy=(x0, y0 - c.min_pass_distance),
+        xytext=(x0 - 0.55, -W / 2 + 0.08),
+        fontsize=9,
+        color=PURPLE,
+        arrowprops={"arrowstyle": "->", "color": PURPLE},
+    )
+    ax.text(
+        x0 - c.near_distance,
+        y0 + c.near_distance + 0.04,
+        f"near ring: {c.near_distance * 100:.0f} cm",
+        fontsize=9,
+        color=BLUE,
+    )
+    robots = [
+        (c.learner_0_start, BLUE, "learner_0 (passer)"),
+        (c.learner_1_start, GREEN, "learner_1 (receiver)"),
+        (c.opponent_start, RED, "opponent"),
+    ]
     for (x, y, th), colour, label in robots:
         ax.add_patch(Circle((x, y), c.robot_radius, facecolor=colour, edgecolor="black", zorder=3))
-        ax.plot([x, x + 1.6 * c.robot_radius * math.cos(th)], [y, y + 1.6 * c.robot_radius * math.sin(th)],
-                color="black", linewidth=2, zorder=4)
+        ax.plot(
+            [x, x + 1.6 * c.robot_radius * math.cos(th)],
+            [y, y + 1.6 * c.robot_radius * math.sin(th)],
+            color="black",
+            linewidth=2,
+            zorder=4,
+        )
         ax.text(x, y + c.robot_radius + 0.06, label, ha="center", fontsize=10, zorder=5)
     bx, by = c.ball_start
     ax.add_patch(Circle((bx, by), max(c.ball_radius, 0.025), facecolor=ORANGE, edgecolor="black", zorder=4))
-    ax.annotate("ball", xy=(bx, by), xytext=(bx + 0.15, by - 0.3), fontsize=10,
-                arrowprops={"arrowstyle": "->", "color": "black"})
-    ax.annotate("", xy=c.learner_1_start[:2], xytext=(bx, by),
-                arrowprops={"arrowstyle": "->", "color": GREEN, "linestyle": ":", "linewidth": 1.5})
+    ax.annotate(
+        "ball",
+        xy=(bx, by),
+        xytext=(bx + 0.15, by - 0.3),
+        fontsize=10,
+        arrowprops={"arrowstyle": "->", "color": "black"},
+    )
+    ax.annotate(
+        "",
+        xy=c.learner_1_start[:2],
+        xytext=(bx, by),
+        arrowprops={"arrowstyle": "->", "color": GREEN, "linestyle": ":", "linewidth": 1.5},
+    )
     ax.text(0.05, -0.22, "the pass", color=GREEN, fontsize=10)
     ax.set_xlim(-L / 2 - 0.1, L / 2 + 0.1)
     ax.set_ylim(-W / 2 - 0.1, W / 2 + 0.1)
@@ -233,8 +346,9 @@ def gamma_sweep(path: Path) -> bool:
 
     from xol_results import runs
 
-    best = next((r for r in runs() if len(r.experiment.get("gammas", [])) > 2 and (r.path / "summary.csv").exists()),
-                None)
+    best = next(
+        (r for r in runs() if len(r.experiment.get("gammas", [])) > 2 and (r.path / "summary.csv").exists()), None
+    )
     if best is None:
         return False
     every = list(csv.DictReader((best.path / "summary.csv").open(encoding="utf-8")))
@@ -263,9 +377,13 @@ def gamma_sweep(path: Path) -> bool:
     ax.errorbar(gam, mean, yerr=se, marker="o", color=BLUE, capsize=4, label="Improved PARP")
     for row in rows:
         if row.get("method") in ("paps", "q_learning", "random"):
-            ax.axhline(float(row[col]), linestyle="--", linewidth=1,
-                       color={"paps": ORANGE, "q_learning": GREEN, "random": GREY}[row["method"]],
-                       label={"paps": "PAPS", "q_learning": "Q-learning", "random": "random"}[row["method"]])
+            ax.axhline(
+                float(row[col]),
+                linestyle="--",
+                linewidth=1,
+                color={"paps": ORANGE, "q_learning": GREEN, "random": GREY}[row["method"]],
+                label={"paps": "PAPS", "q_learning": "Q-learning", "random": "random"}[row["method"]],
+            )
     ax.axvline(0.8, color=PURPLE, linewidth=1, linestyle=":")
     ax.text(0.805, ax.get_ylim()[1] - 8, "paper's γ = 0.8", color=PURPLE, fontsize=9)
     ax.set_xlabel("γ")

@@ -74,21 +74,37 @@ def draw(ax, agent, title: str) -> None:
                 colour = "#1f77b4"
             edges.append((c, target, a, colour, 0.8 + 4.0 * p[a], "solid" if n else "dotted", f"N={n}\nPL={pl:.2f}"))
     g.add_edges_from((u, v, a) for u, v, a, *_ in edges)
-    nx.draw_networkx_nodes(g, pos, ax=ax, nodelist=list(range(cells)), node_color="#f2f2f2", edgecolors="#444444",
-                           node_size=650)
-    nx.draw_networkx_nodes(g, pos, ax=ax, nodelist=["river"], node_color="#cfe3f7", edgecolors="#444444",
-                           node_size=1100, node_shape="s")
-    nx.draw_networkx_labels(g, pos, ax=ax, labels={**{c: str(c) for c in range(cells)}, "river": "river"},
-                            font_size=9)
+    nx.draw_networkx_nodes(
+        g, pos, ax=ax, nodelist=list(range(cells)), node_color="#f2f2f2", edgecolors="#444444", node_size=650
+    )
+    nx.draw_networkx_nodes(
+        g, pos, ax=ax, nodelist=["river"], node_color="#cfe3f7", edgecolors="#444444", node_size=1100, node_shape="s"
+    )
+    nx.draw_networkx_labels(g, pos, ax=ax, labels={**{c: str(c) for c in range(cells)}, "river": "river"}, font_size=9)
     for u, v, a, colour, width, style, label in edges:
         # arc3 bends to the same side for both directions with the same sign:
         # forward (left to right) arcs go above, back arcs below.
-        nx.draw_networkx_edges(g, pos, ax=ax, edgelist=[(u, v)], edge_color=colour, width=width, style=style,
-                               connectionstyle="arc3,rad=-0.45", arrows=True, arrowsize=12, node_size=700)
+        nx.draw_networkx_edges(
+            g,
+            pos,
+            ax=ax,
+            edgelist=[(u, v)],
+            edge_color=colour,
+            width=width,
+            style=style,
+            connectionstyle="arc3,rad=-0.45",
+            arrows=True,
+            arrowsize=12,
+            node_size=700,
+        )
         x = (pos[u][0] + pos[v][0]) / 2 if u != v else pos[u][0] - 0.45
         ax.text(x, 0.42 if a == 1 else -0.45, label, ha="center", va="center", fontsize=6.5, color="#333333")
-    ax.annotate("", xy=(3.0, -1.05), xytext=(3.0, -0.2),
-                arrowprops={"arrowstyle": "-|>", "color": "#d62728", "linestyle": "dashed", "lw": 1.0})
+    ax.annotate(
+        "",
+        xy=(3.0, -1.05),
+        xytext=(3.0, -0.2),
+        arrowprops={"arrowstyle": "-|>", "color": "#d62728", "linestyle": "dashed", "lw": 1.0},
+    )
     ax.text(3.08, -0.8, "gust (p = 0.1)\non forward", fontsize=6.5, color="#d62728", ha="left")
     ax.set_title(title, fontsize=10)
     ax.set_xlim(-0.9, cells - 0.2)
@@ -102,10 +118,16 @@ def figure() -> Figure:
     good, log_good = trained(0)
     bad, log_bad = trained(3)
     draw(top, good, f"seed 0: learned (success {log_good.success_rate(last=100):.2f} in the last 100)")
-    draw(bottom, bad, f"seed 3: a gust on the first crossing; locked out (success {log_bad.success_rate(last=100):.2f})")
-    fig.text(0.01, 0.005, "forward rules above, back rules below; width = probability in policy(); "
-             "red: penalty rule (PL > γ = 0.8), green: rational candidate, blue: other tried rule, grey dotted: untried",
-             fontsize=7)
+    draw(
+        bottom, bad, f"seed 3: a gust on the first crossing; locked out (success {log_bad.success_rate(last=100):.2f})"
+    )
+    fig.text(
+        0.01,
+        0.005,
+        "forward rules above, back rules below; width = probability in policy(); "
+        "red: penalty rule (PL > γ = 0.8), green: rational candidate, blue: other tried rule, grey dotted: untried",
+        fontsize=7,
+    )
     return fig
 
 
@@ -134,8 +156,10 @@ def measure(seeds: int = 30) -> None:
             else:
                 log = train(make_agent(env, learner, seed=seed), env, 300, seed=seed, progress=False, **kw)
             rates.append(log.success_rate(last=100))
-        print(f"{name:28s} locked in (last-100 success < 0.5): {sum(r < 0.5 for r in rates):2d}/{seeds}, "
-              f"mean last-100 success {np.mean(rates):.3f}")
+        print(
+            f"{name:28s} locked in (last-100 success < 0.5): {sum(r < 0.5 for r in rates):2d}/{seeds}, "
+            f"mean last-100 success {np.mean(rates):.3f}"
+        )
 
 
 if __name__ == "__main__":

@@ -71,7 +71,9 @@ class TrainingLog:
 
     def success_rate(self, last: int | None = None) -> float:
         """The fraction of the (last ``last``) episodes that ended in a reward; NaN for none."""
-        outcomes = self.outcomes if last is None else self.outcomes[len(self.outcomes) - min(last, len(self.outcomes)):]
+        outcomes = (
+            self.outcomes if last is None else self.outcomes[len(self.outcomes) - min(last, len(self.outcomes)) :]
+        )
         if not outcomes:
             return math.nan
         return sum(o == "reward" for o in outcomes) / len(outcomes)
@@ -94,7 +96,7 @@ class TrainingLog:
         return path
 
     @classmethod
-    def read_csv(cls, path: str | Path) -> "TrainingLog":
+    def read_csv(cls, path: str | Path) -> TrainingLog:
         """The log :meth:`write_csv` wrote (without ``seed``, which the CSV does not hold)."""
         log = cls()
         with Path(path).open(newline="", encoding="utf-8") as f:

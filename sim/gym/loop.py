@@ -16,7 +16,7 @@ build it (AG-7).  Same agent seed, same ``seed``: the same log, bit for bit.
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable, Hashable
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -74,17 +74,21 @@ def default_outcome(env: gymnasium.Env) -> OutcomeFn:
 def _prepare(agent: Agent, env: gymnasium.Env, outcome: OutcomeFn | None):
     # Any object with the agent interface (AG-1..AG-5) is driven, so a wrapper
     # around an xol.Agent (a recorder, a tee of two learners) trains as well.
-    if not isinstance(agent, Agent) and not all(
-            callable(getattr(agent, name, None)) for name in ("act", "end_episode", "reset_episode")) \
-            or not hasattr(agent, "actions"):
-        raise ConfigError("GYM-1", "the agent must be an xol.Agent (or have its actions, act, end_episode "
-                          "and reset_episode)", agent)
+    if (
+        not isinstance(agent, Agent)
+        and not all(callable(getattr(agent, name, None)) for name in ("act", "end_episode", "reset_episode"))
+        or not hasattr(agent, "actions")
+    ):
+        raise ConfigError(
+            "GYM-1", "the agent must be an xol.Agent (or have its actions, act, end_episode and reset_episode)", agent
+        )
     read = observation_reader(env.observation_space)
     allowed = set(action_set(env.action_space))
     wrong = [a for a in agent.actions if not is_whole(a) or a not in allowed]
     if wrong:
-        raise ConfigError("GYM-1", f"the agent's actions must lie in the environment's action space "
-                          f"{env.action_space}", wrong)
+        raise ConfigError(
+            "GYM-1", f"the agent's actions must lie in the environment's action space {env.action_space}", wrong
+        )
     mapping = default_outcome(env) if outcome is None else outcome
     if not callable(mapping):
         raise ConfigError("GYM-2", "outcome must be a function (reward, terminated, truncated, info)", outcome)
@@ -114,8 +118,9 @@ def _episode(agent: Agent, env: gymnasium.Env, read, mapping, seed) -> EpisodeRe
             return EpisodeResult(ending, ret, steps, tuple(kinds))
 
 
-def run_episode(agent: Agent, env: gymnasium.Env, outcome: OutcomeFn | None = None,
-                seed: int | None = None) -> EpisodeResult:
+def run_episode(
+    agent: Agent, env: gymnasium.Env, outcome: OutcomeFn | None = None, seed: int | None = None
+) -> EpisodeResult:
     """Run one environment episode, reset with ``seed``, driving ``agent`` through its interface (GYM-4).
 
     Examples
@@ -131,8 +136,16 @@ def run_episode(agent: Agent, env: gymnasium.Env, outcome: OutcomeFn | None = No
     return _episode(agent, env, read, mapping, seed)
 
 
-def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn | None = None,
-          seed: int | None = None, progress: bool | None = None, gamma: Any = None) -> TrainingLog:
+def train(
+    agent: Agent,
+    env: gymnasium.Env,
+    episodes: int,
+    *,
+    outcome: OutcomeFn | None = None,
+    seed: int | None = None,
+    progress: bool | None = None,
+    gamma: Any = None,
+) -> TrainingLog:
     """Train ``agent`` for ``episodes`` environment episodes of ``env`` (GYM-1 … GYM-6).
 
     Parameters
@@ -185,8 +198,12 @@ def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn
     if show:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=episodes, desc=f"{agent.name} on {getattr(env.spec, 'id', None) or type(env).__name__}",
-                   unit="ep", file=sys.stderr)
+        bar = tqdm(
+            total=episodes,
+            desc=f"{agent.name} on {getattr(env.spec, 'id', None) or type(env).__name__}",
+            unit="ep",
+            file=sys.stderr,
+        )
     log = TrainingLog(seed=seed)
     try:
         for i in range(episodes):
@@ -204,8 +221,9 @@ def train(agent: Agent, env: gymnasium.Env, episodes: int, *, outcome: OutcomeFn
     return log
 
 
-def make_agent(env: gymnasium.Env, learner: type[Agent] = ImprovedPARP, *, seed: Any = None,
-               config: Any = None, **fields: Any) -> Agent:
+def make_agent(
+    env: gymnasium.Env, learner: type[Agent] = ImprovedPARP, *, seed: Any = None, config: Any = None, **fields: Any
+) -> Agent:
     """A learner whose actions and declared observations fit ``env`` (GYM-1, AG-8).
 
     ``fields`` build the learner's configuration (``gamma=0.5`` …) when
@@ -221,5 +239,6 @@ def make_agent(env: gymnasium.Env, learner: type[Agent] = ImprovedPARP, *, seed:
         config = learner.Config(**fields)
     elif fields:
         raise ConfigError("AG-9", "give config or configuration fields, not both", sorted(fields))
-    return learner(action_set(env.action_space), config, seed, observations=declared_observations(env.observation_space))
-
+    return learner(
+        action_set(env.action_space), config, seed, observations=declared_observations(env.observation_space)
+    )

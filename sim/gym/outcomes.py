@@ -128,8 +128,9 @@ def normalize(value: Any) -> tuple[Outcome | None, Hashable]:
             raise SpecError("GYM-2", "a penalty kind must be hashable", kind) from None
     outcome = _as_outcome(value)
     if outcome is None:
-        raise SpecError("GYM-2", "an outcome function must return 'reward', 'penalty', ('penalty', kind) or None",
-                        value)
+        raise SpecError(
+            "GYM-2", "an outcome function must return 'reward', 'penalty', ('penalty', kind) or None", value
+        )
     return outcome, kind
 
 

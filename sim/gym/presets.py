@@ -115,8 +115,9 @@ def preset(env_id: str) -> Preset:
     try:
         return PRESETS[env_id]
     except (KeyError, TypeError):
-        raise ConfigError("GYM-7", f"no outcome mapping for this environment; known: {sorted(PRESETS)}",
-                          env_id) from None
+        raise ConfigError(
+            "GYM-7", f"no outcome mapping for this environment; known: {sorted(PRESETS)}", env_id
+        ) from None
 
 
 def make(env_id: str, max_episode_steps: int | None = None, **kwargs) -> gymnasium.Env:

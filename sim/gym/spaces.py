@@ -28,8 +28,10 @@ WRAPPER_HINT = (
 
 
 def _is_tuple_of_discrete(space: spaces.Space) -> bool:
-    return isinstance(space, spaces.Tuple) and len(space.spaces) > 0 and all(
-        isinstance(s, spaces.Discrete) for s in space.spaces
+    return (
+        isinstance(space, spaces.Tuple)
+        and len(space.spaces) > 0
+        and all(isinstance(s, spaces.Discrete) for s in space.spaces)
     )
 
 
@@ -58,8 +60,12 @@ def observation_reader(space: spaces.Space) -> Callable[[object], Hashable]:
         return lambda obs: tuple(int(x) for x in np.asarray(obs).reshape(-1))
     if _is_tuple_of_discrete(space):
         return lambda obs: tuple(int(x) for x in obs)
-    raise ConfigError("GYM-1", f"the observation space must be Discrete, a one-dimensional MultiDiscrete "
-                      f"or a Tuple of Discrete; {WRAPPER_HINT}", space)
+    raise ConfigError(
+        "GYM-1",
+        f"the observation space must be Discrete, a one-dimensional MultiDiscrete "
+        f"or a Tuple of Discrete; {WRAPPER_HINT}",
+        space,
+    )
 
 
 def action_set(space: spaces.Space) -> tuple[int, ...]:
@@ -70,8 +76,12 @@ def action_set(space: spaces.Space) -> tuple[int, ...]:
     (1, 2, 3)
     """
     if not isinstance(space, spaces.Discrete):
-        raise ConfigError("GYM-1", "the action space must be Discrete (an XoL learner selects among "
-                          "discrete actions); wrap it, e.g. gymnasium.wrappers.DiscretizeAction", space)
+        raise ConfigError(
+            "GYM-1",
+            "the action space must be Discrete (an XoL learner selects among "
+            "discrete actions); wrap it, e.g. gymnasium.wrappers.DiscretizeAction",
+            space,
+        )
     start = int(space.start)
     return tuple(range(start, start + int(space.n)))
 

@@ -21,7 +21,21 @@ from .run import run_experiment, write_outputs
 from .store import job_path, load_result, write_json_atomic
 
 __all__ = [
-    "Job", "JobConfig", "Experiment", "PRESETS", "METHODS", "preset", "departures", "run_job", "streams",
-    "run_experiment", "write_outputs", "collect", "evaluate_claims", "CLAIMS", "job_path", "load_result",
+    "Job",
+    "JobConfig",
+    "Experiment",
+    "PRESETS",
+    "METHODS",
+    "preset",
+    "departures",
+    "run_job",
+    "streams",
+    "run_experiment",
+    "write_outputs",
+    "collect",
+    "evaluate_claims",
+    "CLAIMS",
+    "job_path",
+    "load_result",
     "write_json_atomic",
 ]

@@ -22,9 +22,27 @@ import numpy as np
 from .experiment import Experiment, gamma_text, method_label
 from .jobs import OUTCOME_KINDS
 
-__all__ = ["RATES", "Rates", "collect", "summary_csv", "blocks_csv", "late", "early", "paired",
-           "Comparison", "MARGIN", "CLAIMS", "SeedSpread", "seed_spread", "LEARNED", "evaluate_claims", "Claim", "final_table", "throughput",
-           "memory_table"]
+__all__ = [
+    "RATES",
+    "Rates",
+    "collect",
+    "summary_csv",
+    "blocks_csv",
+    "late",
+    "early",
+    "paired",
+    "Comparison",
+    "MARGIN",
+    "CLAIMS",
+    "SeedSpread",
+    "seed_spread",
+    "LEARNED",
+    "evaluate_claims",
+    "Claim",
+    "final_table",
+    "throughput",
+    "memory_table",
+]
 
 #: The rates of each block, by their name in tables and plots, and the outcome counted (REP-6).
 #: "miss" is the paper's miss of pass behaviour (Fig. 9): the ball reached the opponent.
@@ -123,8 +141,18 @@ def blocks_csv(rates: Rates) -> str:
     for job in sorted(rates.results, key=lambda j: (j.seed, j.method, j.gamma or 0)):
         res = rates.results[job]
         for b, block in enumerate(res["blocks"]):
-            w.writerow([job.method, "" if job.gamma is None else f"{job.gamma:g}", job.seed, b + 1,
-                        block["trials"], *(block[k] for k in OUTCOME_KINDS), block["decisions"], block["steps"]])
+            w.writerow(
+                [
+                    job.method,
+                    "" if job.gamma is None else f"{job.gamma:g}",
+                    job.seed,
+                    b + 1,
+                    block["trials"],
+                    *(block[k] for k in OUTCOME_KINDS),
+                    block["decisions"],
+                    block["steps"],
+                ]
+            )
     return buf.getvalue()
 
 
@@ -173,8 +201,14 @@ def seed_spread(rates: Rates, arm: tuple) -> SeedSpread:
     xs = np.array([x for _, x in known])
     if not len(xs):
         return SeedSpread(0, math.nan, math.nan, 0, 0, ())
-    return SeedSpread(len(xs), float(xs.mean()), float(np.median(xs)), int((xs >= LEARNED).sum()),
-                      int((xs <= 100.0 - LEARNED).sum()), tuple(known))
+    return SeedSpread(
+        len(xs),
+        float(xs.mean()),
+        float(np.median(xs)),
+        int((xs >= LEARNED).sum()),
+        int((xs <= 100.0 - LEARNED).sum()),
+        tuple(known),
+    )
 
 
 def early(a: np.ndarray) -> np.ndarray:
@@ -301,24 +335,42 @@ class Claim:
 
 #: The paper's claims and how each is judged, fixed before any run (REP-15).
 CLAIMS = {
-    "C1": ("PAPS cannot learn.", "§4.2, Fig. 6",
-           "PAPS's late success rate minus the random walk's (the random agent's, paired by seed): "
-           "confirmed if the 95 % interval's high end is below δ = 5 pp; not supported if its low end is above 0."),
-    "C2": ("Improved PARP does better than PAPS.", "§4.2, Figs. 6-7",
-           "for each γ, Improved PARP's late success rate minus PAPS's: confirmed if the interval's low end "
-           "is above 0, not supported if its high end is below δ. The verdict is that of γ = 0.8 (the "
-           "paper's chosen value); the other γ are shown."),
-    "C3": ("γ = 0.8 is best; γ = 0.9 and 1.0 are worse, and lower γ is worse.", "§4.2, Fig. 7",
-           "for every other γ in the sweep, Improved PARP γ = 0.8's late success rate minus that γ's, "
-           "judged as in C2; confirmed if every part is confirmed, not supported if any part is not supported."),
-    "C4": ("Improved PARP learns faster than Q-learning.", "§5.4, Fig. 16",
-           "Improved PARP γ = 0.8's early success rate (mean of the first half of the blocks, the area under "
-           "the early learning curve) minus Q-learning's, judged as in C2."),
-    "C5": ("Learning shows in the TimeOut rate.", "§4.2, Fig. 8",
-           "the random walk's late TimeOut rate minus Improved PARP γ = 0.8's, judged as in C2."),
-    "C6": ("Learning does not show in the miss rate.", "§4.2, Fig. 9",
-           "the random walk's late miss rate minus Improved PARP γ = 0.8's, judged as in C1 "
-           "(confirmed if it does not fall by δ or more)."),
+    "C1": (
+        "PAPS cannot learn.",
+        "§4.2, Fig. 6",
+        "PAPS's late success rate minus the random walk's (the random agent's, paired by seed): "
+        "confirmed if the 95 % interval's high end is below δ = 5 pp; not supported if its low end is above 0.",
+    ),
+    "C2": (
+        "Improved PARP does better than PAPS.",
+        "§4.2, Figs. 6-7",
+        "for each γ, Improved PARP's late success rate minus PAPS's: confirmed if the interval's low end "
+        "is above 0, not supported if its high end is below δ. The verdict is that of γ = 0.8 (the "
+        "paper's chosen value); the other γ are shown.",
+    ),
+    "C3": (
+        "γ = 0.8 is best; γ = 0.9 and 1.0 are worse, and lower γ is worse.",
+        "§4.2, Fig. 7",
+        "for every other γ in the sweep, Improved PARP γ = 0.8's late success rate minus that γ's, "
+        "judged as in C2; confirmed if every part is confirmed, not supported if any part is not supported.",
+    ),
+    "C4": (
+        "Improved PARP learns faster than Q-learning.",
+        "§5.4, Fig. 16",
+        "Improved PARP γ = 0.8's early success rate (mean of the first half of the blocks, the area under "
+        "the early learning curve) minus Q-learning's, judged as in C2.",
+    ),
+    "C5": (
+        "Learning shows in the TimeOut rate.",
+        "§4.2, Fig. 8",
+        "the random walk's late TimeOut rate minus Improved PARP γ = 0.8's, judged as in C2.",
+    ),
+    "C6": (
+        "Learning does not show in the miss rate.",
+        "§4.2, Fig. 9",
+        "the random walk's late miss rate minus Improved PARP γ = 0.8's, judged as in C1 "
+        "(confirmed if it does not fall by δ or more).",
+    ),
 }
 
 
@@ -369,17 +421,27 @@ def evaluate_claims(rates: Rates, best_gamma: float = 0.8) -> list[Claim]:
     # C4
     if best and ql:
         c = paired(early(best["success"]), early(ql["success"]))
-        claim("C4", [(f"Improved PARP γ={gamma_text(best_gamma)} − Q-learning, early success (pp)", c, better(c))], better(c))
+        claim(
+            "C4",
+            [(f"Improved PARP γ={gamma_text(best_gamma)} − Q-learning, early success (pp)", c, better(c))],
+            better(c),
+        )
     else:
         claim("C4", [], "not tested", "needs Improved PARP γ = 0.8 and Q-learning")
     # C5, C6
     if best and rnd:
         c = paired(late(rnd["timeout"]), late(best["timeout"]))
-        claim("C5", [(f"random walk − Improved PARP γ={gamma_text(best_gamma)}, late TimeOut rate (pp)", c, better(c))],
-              better(c))
+        claim(
+            "C5",
+            [(f"random walk − Improved PARP γ={gamma_text(best_gamma)}, late TimeOut rate (pp)", c, better(c))],
+            better(c),
+        )
         c = paired(late(rnd["miss"]), late(best["miss"]))
-        claim("C6", [(f"random walk − Improved PARP γ={gamma_text(best_gamma)}, late miss rate (pp)", c, no_gain(c))],
-              no_gain(c))
+        claim(
+            "C6",
+            [(f"random walk − Improved PARP γ={gamma_text(best_gamma)}, late miss rate (pp)", c, no_gain(c))],
+            no_gain(c),
+        )
     else:
         for cid in ("C5", "C6"):
             claim(cid, [], "not tested", "needs Improved PARP γ = 0.8 and random")
@@ -399,8 +461,10 @@ def final_table(rates: Rates) -> list[tuple[str, int, dict]]:
             stats[name] = (float(v.mean()) if len(v) else float("nan"), se)
         e = early(arrays["success"])
         e = e[~np.isnan(e)]
-        stats["early_success"] = (float(e.mean()) if len(e) else float("nan"),
-                                  float(e.std(ddof=1) / math.sqrt(len(e))) if len(e) > 1 else float("nan"))
+        stats["early_success"] = (
+            float(e.mean()) if len(e) else float("nan"),
+            float(e.std(ddof=1) / math.sqrt(len(e))) if len(e) > 1 else float("nan"),
+        )
         rows.append((method_label(method, gamma), n, stats))
     return rows
 
@@ -411,9 +475,15 @@ def throughput(results: dict) -> dict:
     steps = sum(r["steps"] for r in results.values())
     cpu = sum(r["timing"]["cpu_s"] for r in results.values())
     wall = sum(r["timing"]["wall_s"] for r in results.values())
-    return {"jobs": len(results), "decisions": decisions, "steps": steps, "cpu_s": cpu, "job_wall_s": wall,
-            "decisions_per_cpu_s": decisions / cpu if cpu else float("nan"),
-            "steps_per_cpu_s": steps / cpu if cpu else float("nan")}
+    return {
+        "jobs": len(results),
+        "decisions": decisions,
+        "steps": steps,
+        "cpu_s": cpu,
+        "job_wall_s": wall,
+        "decisions_per_cpu_s": decisions / cpu if cpu else float("nan"),
+        "steps_per_cpu_s": steps / cpu if cpu else float("nan"),
+    }
 
 
 def memory_table(results: dict) -> dict:
@@ -421,8 +491,9 @@ def memory_table(results: dict) -> dict:
     transition-store entries of PARP), and how many PARP jobs stopped at the memory limit (REP-9)."""
     out: dict = {}
     for job, res in results.items():
-        m = out.setdefault(job.method, {"bytes": 0, "entries": 0, "transitions": 0, "rules": 0,
-                                        "jobs": 0, "memory_exceeded": 0})
+        m = out.setdefault(
+            job.method, {"bytes": 0, "entries": 0, "transitions": 0, "rules": 0, "jobs": 0, "memory_exceeded": 0}
+        )
         m["jobs"] += 1
         m["memory_exceeded"] += res["status"] == "memory_exceeded"
         for mem in res["memory"].values():

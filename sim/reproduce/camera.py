@@ -33,8 +33,12 @@ def require_camera():
     try:
         from xol.sim.vision.camera_loop import camera_env as wrap
     except ImportError as exc:
-        raise CameraUnavailable("REP-14", f"the camera is not available: xol.sim.vision.camera_loop cannot be "
-                                f"imported ({exc})", None, has_value=False) from exc
+        raise CameraUnavailable(
+            "REP-14",
+            f"the camera is not available: xol.sim.vision.camera_loop cannot be imported ({exc})",
+            None,
+            has_value=False,
+        ) from exc
     return wrap
 
 

@@ -42,35 +42,65 @@ DEFAULT_ROOT = Path("results") / "reproduce"
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``xol reproduce``."""
-    p = argparse.ArgumentParser(prog="xol reproduce", description="Reproduce the paper's experiments (spec/reproduce.md).")
+    p = argparse.ArgumentParser(
+        prog="xol reproduce", description="Reproduce the paper's experiments (spec/reproduce.md)."
+    )
     which = p.add_mutually_exclusive_group()
-    which.add_argument("--quick", dest="preset", action="store_const", const="quick",
-                       help="small sweep, <= 5 minutes on 2 cores (the default)")
-    which.add_argument("--full", dest="preset", action="store_const", const="full",
-                       help="the paper's settings: 100 seeds, every gamma, 3 ms decisions")
+    which.add_argument(
+        "--quick",
+        dest="preset",
+        action="store_const",
+        const="quick",
+        help="small sweep, <= 5 minutes on 2 cores (the default)",
+    )
+    which.add_argument(
+        "--full",
+        dest="preset",
+        action="store_const",
+        const="full",
+        help="the paper's settings: 100 seeds, every gamma, 3 ms decisions",
+    )
     which.add_argument("--preset", dest="preset", choices=sorted(PRESETS), help="a preset by name")
     p.add_argument("--out", type=Path, help="results folder (default results/reproduce/PRESET)")
-    p.add_argument("--resume", action="store_true",
-                   help="continue the sweep recorded in OUT/experiment.json (finished jobs are kept); "
-                        "flags that contradict it are refused")
-    p.add_argument("--new", action="store_true",
-                   help="OUT holds another sweep: set its files aside (OUT/replaced/<time>/) and start this one")
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the sweep recorded in OUT/experiment.json (finished jobs are kept); "
+        "flags that contradict it are refused",
+    )
+    p.add_argument(
+        "--new",
+        action="store_true",
+        help="OUT holds another sweep: set its files aside (OUT/replaced/<time>/) and start this one",
+    )
     p.add_argument("--workers", type=int, help="local worker processes (default: all CPUs)")
-    p.add_argument("--ray", metavar="ADDRESS", nargs="?", const="",
-                   help="run on Ray: 'local', 'auto' or a cluster address (HOST:PORT, ray://HOST:PORT); "
-                        "alone: $RAY_ADDRESS, else local")
+    p.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        nargs="?",
+        const="",
+        help="run on Ray: 'local', 'auto' or a cluster address (HOST:PORT, ray://HOST:PORT); "
+        "alone: $RAY_ADDRESS, else local",
+    )
     p.add_argument("--ray-address", metavar="ADDRESS", help="the same as --ray ADDRESS")
     p.add_argument("--serial", action="store_true", help="run in this process (for debugging)")
     p.add_argument("--seeds", type=int, help="number of seeds 0..N-1 (a departure from the preset)")
     p.add_argument("--trials", type=int, help="trials per job")
     p.add_argument("--block", type=int, help="trials per plotted point")
     p.add_argument("--gammas", type=float, nargs="+", help="gammas of Improved PARP")
-    p.add_argument("--methods", nargs="+", choices=sorted(METHODS),
-                   help="methods to run (the learners of xol.LEARNERS with a stream code)")
+    p.add_argument(
+        "--methods",
+        nargs="+",
+        choices=sorted(METHODS),
+        help="methods to run (the learners of xol.LEARNERS with a stream code)",
+    )
     p.add_argument("--decision-period", type=int, help="physics steps per decision (the paper: 1)")
-    p.add_argument("--camera", action="store_true",
-                   help="§5.4: Improved PARP (gamma 0.8), Q-learning and random, 4 seeds, observing through "
-                        "the simulated camera (xol.sim.vision), beside the true-state run")
+    p.add_argument(
+        "--camera",
+        action="store_true",
+        help="§5.4: Improved PARP (gamma 0.8), Q-learning and random, 4 seeds, observing through "
+        "the simulated camera (xol.sim.vision), beside the true-state run",
+    )
     p.add_argument("--report-only", action="store_true", help="only regenerate summary, figures and report")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
@@ -85,8 +115,11 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
     soccer = dict(job.soccer)
     if args.decision_period is not None:
         soccer["decision_period"] = args.decision_period
-    job = job.replace(trials=job.trials if args.trials is None else args.trials,
-                      block=job.block if args.block is None else args.block, soccer=tuple(soccer.items()))
+    job = job.replace(
+        trials=job.trials if args.trials is None else args.trials,
+        block=job.block if args.block is None else args.block,
+        soccer=tuple(soccer.items()),
+    )
     changes: dict = {"job": job}
     if args.seeds is not None:
         if args.seeds < 1:
@@ -112,10 +145,11 @@ def _contradictions(args: argparse.Namespace, recorded: Experiment) -> list[str]
         "seeds": (None if args.seeds is None else tuple(range(args.seeds)), recorded.seeds),
         "trials": (args.trials, job.trials),
         "block": (args.block, job.block),
-        "gammas": (None if args.gammas is None else tuple(sorted(round(float(g), 6) for g in args.gammas)),
-                   recorded.gammas),
-        "methods": (None if args.methods is None else tuple(sorted(args.methods, key=METHODS.get)),
-                    recorded.methods),
+        "gammas": (
+            None if args.gammas is None else tuple(sorted(round(float(g), 6) for g in args.gammas)),
+            recorded.gammas,
+        ),
+        "methods": (None if args.methods is None else tuple(sorted(args.methods, key=METHODS.get)), recorded.methods),
         "decision_period": (args.decision_period, soccer.get("decision_period", 1)),
         "camera": (args.camera or None, job.camera),
     }
@@ -151,12 +185,14 @@ def _main(args: argparse.Namespace) -> int:
         raise ConfigError("REP-13", "--workers must be at least 1", args.workers)
     if args.ray_address is not None:
         if args.ray not in (None, "", args.ray_address):
-            raise ConfigError("REP-13", "--ray and --ray-address name different addresses",
-                              (args.ray, args.ray_address))
+            raise ConfigError(
+                "REP-13", "--ray and --ray-address name different addresses", (args.ray, args.ray_address)
+            )
         args.ray = args.ray_address
     if args.new and (args.resume or args.report_only):
-        raise ConfigError("REP-19", "--new starts a sweep afresh; it cannot go with --resume or --report-only",
-                          None, has_value=False)
+        raise ConfigError(
+            "REP-19", "--new starts a sweep afresh; it cannot go with --resume or --report-only", None, has_value=False
+        )
     if args.camera:
         require_camera()  # CameraUnavailable (REP-14): one line, exit status 2
     if args.resume or args.report_only:
@@ -171,8 +207,13 @@ def _main(args: argparse.Namespace) -> int:
             bad = _contradictions(args, exp)
             if bad:
                 what = "--resume" if args.resume else "--report-only"
-                raise ConfigError("REP-19", f"{what} uses the sweep recorded in {args.out} ({describe(exp)}); "
-                                  f"these flags contradict it: {'; '.join(bad)}", None, has_value=False)
+                raise ConfigError(
+                    "REP-19",
+                    f"{what} uses the sweep recorded in {args.out} ({describe(exp)}); "
+                    f"these flags contradict it: {'; '.join(bad)}",
+                    None,
+                    has_value=False,
+                )
     else:
         exp = experiment_from_args(args)
     out = args.out or DEFAULT_ROOT / (exp.name + ("-camera" if exp.job.camera else ""))
@@ -190,11 +231,22 @@ def _main(args: argparse.Namespace) -> int:
         _report_invalid(exp, out)
         t0 = time.perf_counter()
         try:
-            run = run_experiment(exp, out, executor=executor, workers=args.workers, ray_address=args.ray or None,
-                                 progress=not args.no_progress, outputs=False, lock=False)
+            run = run_experiment(
+                exp,
+                out,
+                executor=executor,
+                workers=args.workers,
+                ray_address=args.ray or None,
+                progress=not args.no_progress,
+                outputs=False,
+                lock=False,
+            )
         except KeyboardInterrupt:
-            print(f"\ninterrupted: finished jobs are kept in {out}/jobs; continue with "
-                  f"`xol reproduce --resume --out {out}`", file=sys.stderr)
+            print(
+                f"\ninterrupted: finished jobs are kept in {out}/jobs; continue with "
+                f"`xol reproduce --resume --out {out}`",
+                file=sys.stderr,
+            )
             return 130
         made = write_outputs(exp, out, run)
         if exp.job.camera:
@@ -211,16 +263,24 @@ def _report_invalid(exp: Experiment, out: Path) -> None:
     if bad:
         names = ", ".join(f"{j.name} ({why})" for j, why in list(bad.items())[:5])
         more = f" and {len(bad) - 5} more" if len(bad) > 5 else ""
-        print(f"xol reproduce: {len(bad)} job file(s) are not valid results and do not count: {names}{more}",
-              file=sys.stderr)
+        print(
+            f"xol reproduce: {len(bad)} job file(s) are not valid results and do not count: {names}{more}",
+            file=sys.stderr,
+        )
 
 
 def _camera_beside_true(exp: Experiment, out: Path, executor: str, args) -> None:
     """Run (or reuse) the same sweep on the true state and set the two side by side (REP-14)."""
     true_exp = exp.replace(job=exp.job.replace(camera=False))
     true_out = out.parent / (out.name.removesuffix("-camera") + "-true-state")
-    run_experiment(true_exp, true_out, executor=executor, workers=args.workers, ray_address=args.ray or None,
-                   progress=not args.no_progress)
+    run_experiment(
+        true_exp,
+        true_out,
+        executor=executor,
+        workers=args.workers,
+        ray_address=args.ray or None,
+        progress=not args.no_progress,
+    )
     write_comparison(exp, out, true_exp, true_out)
 
 

@@ -101,8 +101,9 @@ def run_pool(jobs: Sequence[Job], workers: int) -> Iterator[tuple[Job, dict]]:
     if workers < 1:
         raise ConfigError("REP-13", "workers must be at least 1", workers)
     context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_init,
-                               initargs=(os.getpid(),))
+    pool = ProcessPoolExecutor(
+        max_workers=workers, mp_context=context, initializer=_worker_init, initargs=(os.getpid(),)
+    )
     todo = list(jobs)[::-1]
     running = {}
     try:
@@ -155,13 +156,16 @@ def _check_reachable(address: str, timeout: float) -> None:
     hostport = address.split("://", 1)[-1].rstrip("/")
     host, sep, port = hostport.rpartition(":")
     if not sep or not port.isdigit():
-        raise ConfigError("REP-13", "a Ray address must be 'local', 'auto' or HOST:PORT (or ray://HOST:PORT)",
-                          address)
+        raise ConfigError("REP-13", "a Ray address must be 'local', 'auto' or HOST:PORT (or ray://HOST:PORT)", address)
     try:
         socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
     except OSError as exc:
-        raise ConfigError("REP-13", f"no Ray cluster answers at {address} within {timeout:g} s "
-                          f"({exc.strerror or type(exc).__name__})", None, has_value=False) from None
+        raise ConfigError(
+            "REP-13",
+            f"no Ray cluster answers at {address} within {timeout:g} s ({exc.strerror or type(exc).__name__})",
+            None,
+            has_value=False,
+        ) from None
 
 
 def run_ray(jobs: Sequence[Job], address: str, workers: int | None = None) -> Iterator[tuple[Job, dict]]:
@@ -188,21 +192,27 @@ def run_ray(jobs: Sequence[Job], address: str, workers: int | None = None) -> It
     try:
         import ray
     except ModuleNotFoundError:
-        raise ConfigError("REP-13", "Ray is not installed; install the extra: pip install 'xol[ray]'",
-                          None, has_value=False) from None
+        raise ConfigError(
+            "REP-13", "Ray is not installed; install the extra: pip install 'xol[ray]'", None, has_value=False
+        ) from None
     address = resolve_ray_address(address)
     if not ray.is_initialized():
         if address == "local":
-            ray.init(num_cpus=workers or default_workers(), include_dashboard=False,
-                     log_to_driver=False, configure_logging=False)
+            ray.init(
+                num_cpus=workers or default_workers(),
+                include_dashboard=False,
+                log_to_driver=False,
+                configure_logging=False,
+            )
         else:
             _check_reachable(address, RAY_CONNECT_TIMEOUT_S)
             try:
                 ray.init(address=address, log_to_driver=False, configure_logging=False)
             except Exception as exc:  # ConnectionError, RaySystemError, ...: one line either way (CLI-1)
                 first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
-                raise ConfigError("REP-13", f"cannot connect to Ray at {address}: {first}", None,
-                                  has_value=False) from None
+                raise ConfigError(
+                    "REP-13", f"cannot connect to Ray at {address}: {first}", None, has_value=False
+                ) from None
     return _ray_stream(ray, jobs)  # connected now, before any progress bar (CLI-1)
 
 

@@ -49,7 +49,6 @@ __all__ = [
 JOB_FORMAT = "xol.reproduce.job/1"
 
 
-
 class _Methods(Mapping):
     """Method -> stream code of every learner of :data:`xol.registry.LEARNERS` that has one, in code order.
 
@@ -107,6 +106,7 @@ def learner_config(method: str, gamma: float | None):
     """The frozen config of ``method``'s learner: its defaults, with ``gamma`` for a method that takes one."""
     Config = LEARNERS[method].config
     return Config(gamma=gamma) if gamma is not None else Config()
+
 
 #: The paper's gamma sweep: every 0.1 from 0.5 up to 1.0 (§4.2).
 PAPER_GAMMAS = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
@@ -184,7 +184,7 @@ class JobConfig:
 
         return make_config(**dict(self.soccer))
 
-    def replace(self, **changes: Any) -> "JobConfig":
+    def replace(self, **changes: Any) -> JobConfig:
         """A copy with the given fields changed, validated as on construction."""
         return dataclasses.replace(self, **changes)
 
@@ -199,11 +199,13 @@ class JobConfig:
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> "JobConfig":
+    def from_dict(cls, data: dict) -> JobConfig:
         """Inverse of :meth:`as_dict` (tuples given as lists are turned back into tuples)."""
         soccer = tuple((k, tuple(v) if isinstance(v, list) else v) for k, v in data.get("soccer", {}).items())
         return cls(
-            trials=data["trials"], block=data["block"], soccer=soccer,
+            trials=data["trials"],
+            block=data["block"],
+            soccer=soccer,
             camera=data.get("camera", False),
             parp_memory_limit=data.get("parp_memory_limit", DEFAULT_PARP_MEMORY_LIMIT),
         )
@@ -374,16 +376,27 @@ class Experiment:
 
     def as_dict(self) -> dict:
         """Plain-data form, as written to ``experiment.json``, with the job configuration's digest."""
-        return {"name": self.name, "methods": list(self.methods), "gammas": list(self.gammas),
-                "seeds": list(self.seeds), "job": self.job.as_dict(), "digest": self.job.digest()}
+        return {
+            "name": self.name,
+            "methods": list(self.methods),
+            "gammas": list(self.gammas),
+            "seeds": list(self.seeds),
+            "job": self.job.as_dict(),
+            "digest": self.job.digest(),
+        }
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Experiment":
+    def from_dict(cls, data: dict) -> Experiment:
         """Inverse of :meth:`as_dict` (the ``digest`` entry is ignored); validated as on construction."""
-        return cls(data["name"], tuple(data["methods"]), tuple(data["gammas"]), tuple(data["seeds"]),
-                   JobConfig.from_dict(data["job"]))
+        return cls(
+            data["name"],
+            tuple(data["methods"]),
+            tuple(data["gammas"]),
+            tuple(data["seeds"]),
+            JobConfig.from_dict(data["job"]),
+        )
 
-    def replace(self, **changes: Any) -> "Experiment":
+    def replace(self, **changes: Any) -> Experiment:
         """A copy with the given fields changed, validated as on construction."""
         return dataclasses.replace(self, **changes)
 
@@ -396,19 +409,28 @@ ALL_METHODS = tuple(METHODS)
 PRESETS: dict[str, Experiment] = {
     "full": Experiment("full", ALL_METHODS, PAPER_GAMMAS, tuple(range(PAPER_SEEDS)), JobConfig(trials=1000)),
     "quick": Experiment(
-        "quick", ("improved_parp", "paps", "q_learning", "random"), (0.5, 0.8, 1.0), tuple(range(4)),
+        "quick",
+        ("improved_parp", "paps", "q_learning", "random"),
+        (0.5, 0.8, 1.0),
+        tuple(range(4)),
         JobConfig(trials=400, soccer=(("decision_period", 10),)),
     ),
     "test": Experiment(
-        "test", ("improved_parp", "paps", "q_learning", "random"), (0.8,), tuple(range(2)),
+        "test",
+        ("improved_parp", "paps", "q_learning", "random"),
+        (0.8,),
+        tuple(range(2)),
         JobConfig(trials=20, block=10, soccer=(("decision_period", 25),)),
     ),
 }
 
 
 #: The §5.4 rerun through the camera (REP-14): Improved PARP at the paper's gamma, Q-learning and random, 4 seeds.
-CAMERA: dict[str, tuple] = {"methods": ("improved_parp", "q_learning", "random"), "gammas": (PAPER_GAMMA,),
-                            "seeds": tuple(range(4))}
+CAMERA: dict[str, tuple] = {
+    "methods": ("improved_parp", "q_learning", "random"),
+    "gammas": (PAPER_GAMMA,),
+    "seeds": tuple(range(4)),
+}
 
 
 def camera_sweep(exp: Experiment) -> Experiment:
@@ -446,11 +468,15 @@ def departures(exp: Experiment) -> list[str]:
     True
     """
     paper = PRESETS["full"]
-    out = [f"trials per seed: {exp.job.trials} (the paper does not state its figures' span; "
-           f"`full` uses {paper.job.trials}, see RI-4)"]
+    out = [
+        f"trials per seed: {exp.job.trials} (the paper does not state its figures' span; "
+        f"`full` uses {paper.job.trials}, see RI-4)"
+    ]
     if exp.job.trials != paper.job.trials:
-        out[0] = f"trials per seed: {exp.job.trials} instead of `full`'s {paper.job.trials} " \
-                 "(the paper does not state its figures' span, RI-4)"
+        out[0] = (
+            f"trials per seed: {exp.job.trials} instead of `full`'s {paper.job.trials} "
+            "(the paper does not state its figures' span, RI-4)"
+        )
     missing = [m for m in paper.methods if m not in exp.methods]
     if missing:
         out.append("methods left out: " + ", ".join(missing))
@@ -464,11 +490,15 @@ def departures(exp: Experiment) -> list[str]:
     for key, value in exp.job.soccer:
         if key == "decision_period":
             if value != 1:
-                out.append(f"a decision every {value} physics steps ({value * cfg.dt * 1000:g} ms) "
-                           f"instead of every step (3 ms)")
+                out.append(
+                    f"a decision every {value} physics steps ({value * cfg.dt * 1000:g} ms) "
+                    f"instead of every step (3 ms)"
+                )
         else:
             out.append(f"soccer setting {key} = {value!r} instead of the default")
     if exp.job.camera:
-        out.append("observations through the simulated camera and colour-threshold vision (§5; "
-                   "xol.sim.vision.make_camera_env at its defaults) instead of the true state")
+        out.append(
+            "observations through the simulated camera and colour-threshold vision (§5; "
+            "xol.sim.vision.make_camera_env at its defaults) instead of the true state"
+        )
     return out

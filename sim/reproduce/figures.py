@@ -30,8 +30,11 @@ FIGURES = {
     "fig7_improved_parp_success.png": ("Success rate (%) of pass behaviour by Improved PARP", "success", "iparp"),
     "fig8_improved_parp_timeout.png": ("TimeOut rate (%) by Improved PARP", "timeout", "iparp"),
     "fig9_improved_parp_miss.png": ("Miss rate (%) of pass behaviour by Improved PARP", "miss", "iparp"),
-    "fig16_success_iparp_q_random.png": ("Success rate (%): Improved PARP γ=0.8, Q-learning and random",
-                                         "success", "fig16"),
+    "fig16_success_iparp_q_random.png": (
+        "Success rate (%): Improved PARP γ=0.8, Q-learning and random",
+        "success",
+        "fig16",
+    ),
     "all_methods_success.png": ("Success rate (%) of every method", "success", "all"),
 }
 
@@ -63,8 +66,10 @@ def caption(rates: Rates) -> str:
     deps = departures(exp)
     done = len({job.seed for job in rates.results})
     seeds = f"{done} seeds" if done == len(exp.seeds) else f"the {done} of {len(exp.seeds)} seeds finished"
-    text = (f"Mean over {seeds} per line; {BAND}. One point per {exp.job.block} trials; "
-            "the point at 0 trials is the random walk's first block. ")
+    text = (
+        f"Mean over {seeds} per line; {BAND}. One point per {exp.job.block} trials; "
+        "the point at 0 trials is the random walk's first block. "
+    )
     text += "Departures from the paper: " + "; ".join(deps) + "." if deps else "The paper's settings."
     return text
 
@@ -110,8 +115,15 @@ def write_figures(rates: Rates, folder: Path | str) -> list[Path]:
             if which == "fig16" and arm[0] == "improved_parp" and len(a) <= 10:
                 # Fig. 16 shows Improved PARP's seeds one by one (SEED_1 ... SEED_4).
                 for k, row in enumerate(a):
-                    ax.plot(x, row, color=colour, lw=0.9, alpha=0.7, ls=":",
-                            label=f"{method_label(*arm)}, single seeds" if k == 0 else None)
+                    ax.plot(
+                        x,
+                        row,
+                        color=colour,
+                        lw=0.9,
+                        alpha=0.7,
+                        ls=":",
+                        label=f"{method_label(*arm)}, single seeds" if k == 0 else None,
+                    )
         ax.set_xlabel("trials")
         ax.set_ylabel(f"{rate.replace('_', ' ')} rate (%)")
         ax.set_ylim(-2, 102)
@@ -133,10 +145,12 @@ def _write_seed_strip(rates: Rates, folder: Path, plt) -> Path | None:
         return None
     exp = rates.exp
     k = max(1, math.ceil(exp.job.blocks / 4))
-    cap = (f"Each dot is one seed's late success: its mean over the last {k} of {exp.job.blocks} blocks "
-           f"({k * exp.job.block} trials). Bar: mean; diamond: median. Dots are spread sideways by seed only "
-           f"to keep them apart. Above the dashed line at {LEARNED:g} % a seed counts as learned, below "
-           f"{100 - LEARNED:g} % as stuck; above each column: seeds learned (↑) and stuck (↓) of those finished.")
+    cap = (
+        f"Each dot is one seed's late success: its mean over the last {k} of {exp.job.blocks} blocks "
+        f"({k * exp.job.block} trials). Bar: mean; diamond: median. Dots are spread sideways by seed only "
+        f"to keep them apart. Above the dashed line at {LEARNED:g} % a seed counts as learned, below "
+        f"{100 - LEARNED:g} % as stuck; above each column: seeds learned (↑) and stuck (↓) of those finished."
+    )
     cap = "\n".join(textwrap.wrap(cap, 105))
     cap_h = 0.17 * (cap.count("\n") + 1) + 0.1
     fig_h = 4.6 + cap_h
@@ -172,4 +186,3 @@ def _save(fig, plt, folder: Path, name: str, cap: str, bottom: float, top: float
     plt.close(fig)
     tmp.replace(path)
     return path
-

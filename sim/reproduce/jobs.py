@@ -29,13 +29,23 @@ import xol
 from .camera import camera_env
 from .experiment import JOB_FORMAT, METHODS, Job, learner_config, learner_configs
 
-__all__ = ["run_job", "run_trials", "make_learner", "learner_config", "learner_configs", "streams", "OUTCOME_KINDS", "ENV_STREAM"]
+__all__ = [
+    "run_job",
+    "run_trials",
+    "make_learner",
+    "learner_config",
+    "learner_configs",
+    "streams",
+    "OUTCOME_KINDS",
+    "ENV_STREAM",
+]
 
 #: The four ways a trial ends (spec/soccer.md SOC-12); all but success are penalties.
 OUTCOME_KINDS = ("success", "intercept", "timeout", "short_pass")
 
 #: Spawn key of the environment's stream; learners use 1 + their index (REP-4).
 ENV_STREAM = 0
+
 
 def streams(job: Job) -> tuple[np.random.SeedSequence, np.random.SeedSequence, np.random.SeedSequence]:
     """The job's three random streams: environment, learner_0, learner_1 (REP-4).
@@ -60,8 +70,9 @@ def make_learner(method: str, gamma: float | None, rng: np.random.Generator, n_a
     return xol.make_learner(method, n_actions, seed=rng, observations=n_observations, **config)
 
 
-def run_trials(env, learners: Sequence, trial_seeds: Sequence[int], *,
-               on_step: Callable[[Any, dict], None] | None = None) -> Iterator[tuple[str, int]]:
+def run_trials(
+    env, learners: Sequence, trial_seeds: Sequence[int], *, on_step: Callable[[Any, dict], None] | None = None
+) -> Iterator[tuple[str, int]]:
     """The learning-trial loop of the soccer learners (REP-5): one trial per seed, yielding ``(kind, decisions)``.
 
     Each trial resets ``env`` with its seed and empties the learners'
@@ -102,8 +113,9 @@ def job_env(job: Job, ss_env: np.random.SeedSequence):
     return env
 
 
-def run_job(job: Job, *, on_step: Callable[[Any, dict], None] | None = None,
-            on_trial: Callable[[str], None] | None = None) -> dict:
+def run_job(
+    job: Job, *, on_step: Callable[[Any, dict], None] | None = None, on_trial: Callable[[str], None] | None = None
+) -> dict:
     """Run one job and return its result as plain data (REP-1, REP-5, REP-6, REP-9).
 
     Parameters
@@ -138,8 +150,9 @@ def run_job(job: Job, *, on_step: Callable[[Any, dict], None] | None = None,
     ss_env, ss_0, ss_1 = streams(job)
     env = job_env(job, ss_env)
     n_actions = env.action_space(LEARNERS[0]).n
-    learners = [make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS)
-                for ss in (ss_0, ss_1)]
+    learners = [
+        make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS) for ss in (ss_0, ss_1)
+    ]
     # One env seed per trial, so any single trial can be replayed on its own.
     trial_seeds = ss_env.generate_state(cfg.trials, dtype=np.uint32).tolist()
     blocks: list[dict] = []
@@ -187,8 +200,12 @@ def _empty_block() -> dict:
 
 def _memory(learner) -> dict:
     m = learner.memory()
-    return {"entries": m["entries"], "bytes": m["bytes"], "rules": m["rules"],
-            "tables": {k: v["entries"] for k, v in m["tables"].items()}}
+    return {
+        "entries": m["entries"],
+        "bytes": m["bytes"],
+        "rules": m["rules"],
+        "tables": {k: v["entries"] for k, v in m["tables"].items()},
+    }
 
 
 def _too_big(learners, limit: int) -> bool:

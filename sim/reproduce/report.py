@@ -11,7 +11,16 @@ import os
 from pathlib import Path
 
 from .analysis import (
-    LEARNED, MARGIN, Rates, collect, evaluate_claims, final_table, late, memory_table, seed_spread, throughput,
+    LEARNED,
+    MARGIN,
+    Rates,
+    collect,
+    evaluate_claims,
+    final_table,
+    late,
+    memory_table,
+    seed_spread,
+    throughput,
 )
 from .experiment import PRESETS, departures, method_label
 from .figures import BAND
@@ -60,13 +69,21 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
     deps = departures(exp)
     lines += [f"- {d}" for d in deps] if deps else ["None."]
     if exp != PRESETS["full"]:
-        lines += ["", f"`--full` uses the paper's settings ({len(PRESETS['full'].seeds)} seeds, every γ from 0.5 to "
-                      "1.0, a decision every 3 ms)."]
-    lines += ["", "## The paper's claims", "",
-              f"Each claim is judged by a criterion fixed before the run (REP-15). *Late* is a seed's mean over the "
-              f"last quarter of the blocks (at least one), *early* its mean over the first half; differences are "
-              f"paired by seed, in percentage points (pp), shown as mean [95 % t interval] (n seeds); "
-              f"δ = {MARGIN:g} pp. A claim the run does not support is reported as not supported.", ""]
+        lines += [
+            "",
+            f"`--full` uses the paper's settings ({len(PRESETS['full'].seeds)} seeds, every γ from 0.5 to "
+            "1.0, a decision every 3 ms).",
+        ]
+    lines += [
+        "",
+        "## The paper's claims",
+        "",
+        f"Each claim is judged by a criterion fixed before the run (REP-15). *Late* is a seed's mean over the "
+        f"last quarter of the blocks (at least one), *early* its mean over the first half; differences are "
+        f"paired by seed, in percentage points (pp), shown as mean [95 % t interval] (n seeds); "
+        f"δ = {MARGIN:g} pp. A claim the run does not support is reported as not supported.",
+        "",
+    ]
     claims = evaluate_claims(rates)
     lines += ["| claim | paper | verdict |", "|---|---|---|"]
     for c in claims:
@@ -81,67 +98,98 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
             lines.append("")
         if c.note:
             lines += [f"Note: {c.note}.", ""]
-    lines += ["## Rates by method", "",
-              "Mean ± standard error across seeds, in %: late blocks for success, TimeOut, miss (ball reached the "
-              "opponent) and short pass; early blocks for *early success*.", "",
-              "| method | seeds | success | TimeOut | miss | short pass | early success |",
-              "|---|---|---|---|---|---|---|"]
+    lines += [
+        "## Rates by method",
+        "",
+        "Mean ± standard error across seeds, in %: late blocks for success, TimeOut, miss (ball reached the "
+        "opponent) and short pass; early blocks for *early success*.",
+        "",
+        "| method | seeds | success | TimeOut | miss | short pass | early success |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for label, n, st in final_table(rates):
-        lines.append(f"| {label} | {n} | " + " | ".join(_pct(*st[k]) for k in
-                                                       ("success", "timeout", "miss", "short_pass", "early_success"))
-                     + " |")
-    lines += ["", "## Late success per seed", "",
-              "Outcomes per seed are close to all-or-nothing, so the mean alone can hide a split: some seeds "
-              f"learn the pass fully and others not at all. *Learned*: late success ≥ {LEARNED:g} %; *stuck*: "
-              f"≤ {100 - LEARNED:g} % (figure `late_success_by_seed.png`).", "",
-              "| method | seeds | mean | median | learned | stuck | in between |", "|---|---|---|---|---|---|---|"]
+        lines.append(
+            f"| {label} | {n} | "
+            + " | ".join(_pct(*st[k]) for k in ("success", "timeout", "miss", "short_pass", "early_success"))
+            + " |"
+        )
+    lines += [
+        "",
+        "## Late success per seed",
+        "",
+        "Outcomes per seed are close to all-or-nothing, so the mean alone can hide a split: some seeds "
+        f"learn the pass fully and others not at all. *Learned*: late success ≥ {LEARNED:g} %; *stuck*: "
+        f"≤ {100 - LEARNED:g} % (figure `late_success_by_seed.png`).",
+        "",
+        "| method | seeds | mean | median | learned | stuck | in between |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for arm in exp.arms():
         if arm not in rates.values:
             continue
         sp = seed_spread(rates, arm)
         if not sp.n:
             continue
-        lines.append(f"| {method_label(*arm)} | {sp.n} | {sp.mean:.1f} | {sp.median:.1f} | {sp.learned} | "
-                     f"{sp.stuck} | {sp.n - sp.learned - sp.stuck} |")
+        lines.append(
+            f"| {method_label(*arm)} | {sp.n} | {sp.mean:.1f} | {sp.median:.1f} | {sp.learned} | "
+            f"{sp.stuck} | {sp.n - sp.learned - sp.stuck} |"
+        )
     lines += ["", "## Figures", "", f"In the style of the paper's figures; mean line, {BAND}.", ""]
     for f in figures:
         rel = os.path.relpath(f, out)
         lines.append(f"- [{rel}]({rel})")
     lines += ["", "## PARP and memory", ""]
     mem = memory_table(results)
-    lines += ["Largest learned state of one learner at the end of a job (`Agent.memory()`; the tables are "
-              "allocated for the declared 9000 observations).", "",
-              "| method | jobs | bytes | entries | transition-store entries |", "|---|---|---|---|---|"]
+    lines += [
+        "Largest learned state of one learner at the end of a job (`Agent.memory()`; the tables are "
+        "allocated for the declared 9000 observations).",
+        "",
+        "| method | jobs | bytes | entries | transition-store entries |",
+        "|---|---|---|---|---|",
+    ]
     for m, v in mem.items():
-        lines.append(f"| {method_label(m, None)} | {v['jobs']} | {v['bytes']:,} | {v['entries']:,} | "
-                     f"{v['transitions']:,} |")
+        lines.append(
+            f"| {method_label(m, None)} | {v['jobs']} | {v['bytes']:,} | {v['entries']:,} | {v['transitions']:,} |"
+        )
     lines.append("")
     if "parp" in exp.methods:
         p = mem.get("parp")
         if p is None:
             lines.append("PARP was in the sweep but no PARP job has finished.")
         elif p["memory_exceeded"]:
-            lines.append(f"PARP exceeded the memory limit of {exp.job.parp_memory_limit:,} bytes in "
-                         f"{p['memory_exceeded']} of {p['jobs']} jobs; those jobs report the blocks they reached.")
+            lines.append(
+                f"PARP exceeded the memory limit of {exp.job.parp_memory_limit:,} bytes in "
+                f"{p['memory_exceeded']} of {p['jobs']} jobs; those jobs report the blocks they reached."
+            )
         else:
-            lines.append(f"PARP ran in every job within the limit of {exp.job.parp_memory_limit:,} bytes per learner: "
-                         f"its transition store held at most {p['transitions']:,} (rule, successor) entries, "
-                         f"against the O(MN²) bound of 7 × 9000² = 567,000,000. The paper says PARP 'cannot apply "
-                         "to this task since it requires many memories' (§4.2); with this simulator's observation "
-                         "bins a learner visits few of the 9000 observations, so the store stays small.")
+            lines.append(
+                f"PARP ran in every job within the limit of {exp.job.parp_memory_limit:,} bytes per learner: "
+                f"its transition store held at most {p['transitions']:,} (rule, successor) entries, "
+                f"against the O(MN²) bound of 7 × 9000² = 567,000,000. The paper says PARP 'cannot apply "
+                "to this task since it requires many memories' (§4.2); with this simulator's observation "
+                "bins a learner visits few of the 9000 observations, so the store stays small."
+            )
     else:
         lines.append("PARP was not in this sweep (see the departures); `--full` runs it.")
     lines += ["", "## Performance", ""]
     tp = throughput(results)
-    lines.append(f"- {tp['decisions']:,} decisions ({tp['steps']:,} physics steps) in {tp['cpu_s']:.1f} CPU s "
-                 f"over {tp['jobs']} jobs: **{tp['decisions_per_cpu_s']:,.0f} decisions/s per core** "
-                 f"({tp['steps_per_cpu_s']:,.0f} physics steps/s per core)")
+    lines.append(
+        f"- {tp['decisions']:,} decisions ({tp['steps']:,} physics steps) in {tp['cpu_s']:.1f} CPU s "
+        f"over {tp['jobs']} jobs: **{tp['decisions_per_cpu_s']:,.0f} decisions/s per core** "
+        f"({tp['steps_per_cpu_s']:,.0f} physics steps/s per core)"
+    )
     if run:
-        lines.append(f"- last run: executor {run.get('executor')}, {run.get('workers')} workers, "
-                     f"{run.get('ran', 0)} jobs run and {run.get('skipped', 0)} skipped as finished, "
-                     f"wall time {run.get('wall_s', float('nan')):.1f} s")
-    lines += ["", "Interpretations of the paper (what a trial is, the random-walk initial point, the span of "
-              "the figures, the miss rate) are listed in `spec/reproduce.md`, section Interpretations.", ""]
+        lines.append(
+            f"- last run: executor {run.get('executor')}, {run.get('workers')} workers, "
+            f"{run.get('ran', 0)} jobs run and {run.get('skipped', 0)} skipped as finished, "
+            f"wall time {run.get('wall_s', float('nan')):.1f} s"
+        )
+    lines += [
+        "",
+        "Interpretations of the paper (what a trial is, the random-walk initial point, the span of "
+        "the figures, the miss rate) are listed in `spec/reproduce.md`, section Interpretations.",
+        "",
+    ]
     return "\n".join(lines)
 
 
@@ -156,17 +204,32 @@ def write_comparison(cam_exp, cam_out, true_exp, true_out) -> None:
     cam = collect(cam_exp, finished_jobs(cam_out, cam_exp))
     true = collect(true_exp, finished_jobs(true_out, true_exp))
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
-    lines = ["", "## Camera beside the true state", "",
-             f"Same methods, seeds and settings; the true-state run is in `{true_out}`.", "",
-             "| method | late success, camera (%) | late success, true state (%) |", "|---|---|---|"]
+    lines = [
+        "",
+        "## Camera beside the true state",
+        "",
+        f"Same methods, seeds and settings; the true-state run is in `{true_out}`.",
+        "",
+        "| method | late success, camera (%) | late success, true state (%) |",
+        "|---|---|---|",
+    ]
     for i, arm in enumerate(cam.values):
         colour = plt.get_cmap("tab10")(i)
         for rates, style, tag in ((cam, "-", "camera"), (true, "--", "true state")):
             a = rates.values[arm]["success"]
-            ax.plot(rates.x(), np.nanmean(a, axis=0), style, color=colour, marker="o", ms=3,
-                    label=f"{method_label(*arm)}, {tag}")
-        lines.append(f"| {method_label(*arm)} | {np.nanmean(late(cam.values[arm]['success'])):.1f} | "
-                     f"{np.nanmean(late(true.values[arm]['success'])):.1f} |")
+            ax.plot(
+                rates.x(),
+                np.nanmean(a, axis=0),
+                style,
+                color=colour,
+                marker="o",
+                ms=3,
+                label=f"{method_label(*arm)}, {tag}",
+            )
+        lines.append(
+            f"| {method_label(*arm)} | {np.nanmean(late(cam.values[arm]['success'])):.1f} | "
+            f"{np.nanmean(late(true.values[arm]['success'])):.1f} |"
+        )
     ax.set_xlabel("trials")
     ax.set_ylabel("success rate (%)")
     ax.set_ylim(-2, 102)

@@ -20,8 +20,16 @@ from .executors import default_workers, resolve_ray_address, run_pool, run_ray, 
 from .experiment import Experiment
 from .figures import write_figures
 from .report import build_report
-from .store import (FolderLock, claim_folder, finished_jobs, job_path, read_experiment, remove_partial,
-                    write_json_atomic, write_text_atomic)
+from .store import (
+    FolderLock,
+    claim_folder,
+    finished_jobs,
+    job_path,
+    read_experiment,
+    remove_partial,
+    write_json_atomic,
+    write_text_atomic,
+)
 
 __all__ = ["run_experiment", "write_outputs", "load_experiment"]
 
@@ -85,8 +93,17 @@ def run_experiment(
     out = Path(out)
     if lock:
         with FolderLock(out):
-            return run_experiment(exp, out, executor=executor, workers=workers, ray_address=ray_address,
-                                  progress=progress, outputs=outputs, new=new, lock=False)
+            return run_experiment(
+                exp,
+                out,
+                executor=executor,
+                workers=workers,
+                ray_address=ray_address,
+                progress=progress,
+                outputs=outputs,
+                new=new,
+                lock=False,
+            )
     out.mkdir(parents=True, exist_ok=True)
     claim_folder(out, exp, new=new)
     remove_partial(out)
@@ -120,9 +137,14 @@ def run_experiment(
         close = getattr(stream, "close", None)
         if close is not None:
             close()
-    run = {"executor": executor if executor != "ray" else f"ray ({resolve_ray_address(ray_address)})",
-           "workers": workers, "ran": ran, "skipped": len(done), "wall_s": time.perf_counter() - t0,
-           "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    run = {
+        "executor": executor if executor != "ray" else f"ray ({resolve_ray_address(ray_address)})",
+        "workers": workers,
+        "ran": ran,
+        "skipped": len(done),
+        "wall_s": time.perf_counter() - t0,
+        "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+    }
     write_json_atomic(out / "run.json", run)
     if outputs:
         write_outputs(exp, out, run)
@@ -153,5 +175,6 @@ def _bar(total: int, initial: int, enabled: bool, name: str):
         from tqdm import tqdm
     except ModuleNotFoundError:  # pragma: no cover - tqdm is in the sim extra
         return None
-    return tqdm(total=total, initial=initial, unit="job", desc=f"xol reproduce {name}", dynamic_ncols=True,
-                smoothing=0.1)
+    return tqdm(
+        total=total, initial=initial, unit="job", desc=f"xol reproduce {name}", dynamic_ncols=True, smoothing=0.1
+    )

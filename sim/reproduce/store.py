@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import fcntl
 import json
-import numbers
 import os
 import shutil
 import tempfile
@@ -33,9 +32,23 @@ from xol.errors import ConfigError, is_whole
 
 from .experiment import JOB_FORMAT, Experiment, Job
 
-__all__ = ["write_json_atomic", "write_text_atomic", "job_path", "load_result", "check_result", "is_finished",
-           "finished_jobs", "invalid_jobs", "remove_partial", "TMP_PREFIX", "FolderLock", "FolderInUse",
-           "claim_folder", "read_experiment", "set_aside"]
+__all__ = [
+    "write_json_atomic",
+    "write_text_atomic",
+    "job_path",
+    "load_result",
+    "check_result",
+    "is_finished",
+    "finished_jobs",
+    "invalid_jobs",
+    "remove_partial",
+    "TMP_PREFIX",
+    "FolderLock",
+    "FolderInUse",
+    "claim_folder",
+    "read_experiment",
+    "set_aside",
+]
 
 #: Prefix of the temporary files of :func:`write_json_atomic`; never a result.
 TMP_PREFIX = ".tmp-"
@@ -229,7 +242,7 @@ class FolderLock:
         self.path = Path(out) / ".lock"
         self._fd: int | None = None
 
-    def acquire(self) -> "FolderLock":
+    def acquire(self) -> FolderLock:
         """Take the lock without waiting and record this process in the lock file; return ``self``.
 
         Raises :class:`FolderInUse` (REP-18) if another process holds it.
@@ -243,11 +256,19 @@ class FolderLock:
                 holder = os.pread(fd, 200, 0).decode("utf-8", "replace").strip() or "unknown"
             finally:
                 os.close(fd)
-            raise FolderInUse("REP-18", f"{self.path.parent} is in use by another run ({holder}); wait for "
-                              "it to end or choose another --out", None, has_value=False) from None
+            raise FolderInUse(
+                "REP-18",
+                f"{self.path.parent} is in use by another run ({holder}); wait for it to end or choose another --out",
+                None,
+                has_value=False,
+            ) from None
         os.ftruncate(fd, 0)
-        os.pwrite(fd, f"pid {os.getpid()} on {os.uname().nodename}, since "
-                      f"{time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}\n".encode(), 0)
+        os.pwrite(
+            fd,
+            f"pid {os.getpid()} on {os.uname().nodename}, since "
+            f"{time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}\n".encode(),
+            0,
+        )
         self._fd = fd
         return self
 
@@ -257,7 +278,7 @@ class FolderLock:
             os.close(self._fd)  # closing the descriptor releases the flock
             self._fd = None
 
-    def __enter__(self) -> "FolderLock":
+    def __enter__(self) -> FolderLock:
         return self.acquire()
 
     def __exit__(self, *exc: Any) -> None:
@@ -284,8 +305,12 @@ def read_experiment(out: Path | str) -> Experiment | None:
     except ConfigError as exc:
         raise ConfigError("REP-19", f"{path} records an invalid sweep ({exc})", None, has_value=False) from None
     except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
-        raise ConfigError("REP-19", f"{path} is corrupt (not a sweep's JSON); move it away, or use --new to "
-                          "set the folder's files aside", None, has_value=False) from None
+        raise ConfigError(
+            "REP-19",
+            f"{path} is corrupt (not a sweep's JSON); move it away, or use --new to set the folder's files aside",
+            None,
+            has_value=False,
+        ) from None
 
 
 def set_aside(out: Path | str) -> Path | None:
@@ -326,13 +351,20 @@ def claim_folder(out: Path | str, exp: Experiment, *, new: bool = False) -> Path
     recorded = read_experiment(out)
     if recorded is None or recorded.job == exp.job:
         return None
-    raise ConfigError("REP-19", f"{out} holds another sweep ({describe(recorded)}; asked: {describe(exp)}); "
-                      "continue it with --resume, choose another --out, or use --new to set its files "
-                      "aside and start this one", None, has_value=False)
+    raise ConfigError(
+        "REP-19",
+        f"{out} holds another sweep ({describe(recorded)}; asked: {describe(exp)}); "
+        "continue it with --resume, choose another --out, or use --new to set its files "
+        "aside and start this one",
+        None,
+        has_value=False,
+    )
 
 
 def describe(exp: Experiment) -> str:
     """A sweep in a few words, for messages."""
     gam = ",".join(f"{g:g}" for g in exp.gammas)
-    return (f"{exp.name}: {len(exp.seeds)} seeds, {exp.job.trials} trials in blocks of {exp.job.block}, "
-            f"methods {','.join(exp.methods)}, gammas {gam}, digest {exp.job.digest()}")
+    return (
+        f"{exp.name}: {len(exp.seeds)} seeds, {exp.job.trials} trials in blocks of {exp.job.block}, "
+        f"methods {','.join(exp.methods)}, gammas {gam}, digest {exp.job.digest()}"
+    )

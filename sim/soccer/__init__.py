@@ -24,9 +24,26 @@ from .outcome import OUTCOMES, PENALTIES, judge_outcome
 from .policies import POLICIES, pass_policy, random_policy, stop_policy
 
 __all__ = [
-    "parallel_env", "SoccerPassEnv", "SoccerConfig", "make_config", "Poses", "observation_from_poses",
-    "learner_observation", "flatten", "unflatten", "judge_outcome", "ACTIONS", "LEARNERS", "OUTCOMES",
-    "PENALTIES", "SIZES", "N_OBSERVATIONS", "POLICIES", "pass_policy", "random_policy", "stop_policy",
+    "parallel_env",
+    "SoccerPassEnv",
+    "SoccerConfig",
+    "make_config",
+    "Poses",
+    "observation_from_poses",
+    "learner_observation",
+    "flatten",
+    "unflatten",
+    "judge_outcome",
+    "ACTIONS",
+    "LEARNERS",
+    "OUTCOMES",
+    "PENALTIES",
+    "SIZES",
+    "N_OBSERVATIONS",
+    "POLICIES",
+    "pass_policy",
+    "random_policy",
+    "stop_policy",
     "GYM_ID",
 ]
 

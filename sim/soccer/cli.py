@@ -34,9 +34,13 @@ def _parser() -> argparse.ArgumentParser:
 
     p = argparse.ArgumentParser(prog="xol soccer", description="Run one trial of the soccer pass task.")
     p.add_argument("--agent", choices=sorted(POLICIES), default="random", help="policy of learner_0")
-    p.add_argument("--partner", choices=sorted(POLICIES), default=None, help="policy of learner_1 (default: as --agent)")
+    p.add_argument(
+        "--partner", choices=sorted(POLICIES), default=None, help="policy of learner_1 (default: as --agent)"
+    )
     p.add_argument("--seed", type=whole(0), default=0)  # CLI-1
-    p.add_argument("--decision-period", type=whole(1), default=1, help="physics steps per decision (default 1, the paper's)")
+    p.add_argument(
+        "--decision-period", type=whole(1), default=1, help="physics steps per decision (default 1, the paper's)"
+    )
     p.add_argument("--render", metavar="GIF", default=None, help="write the trial as an animated GIF")
     p.add_argument("--fps", type=_positive, default=30.0, help="frames per simulated second of the GIF")
     return p

@@ -170,15 +170,39 @@ class SoccerConfig:
 
     def __post_init__(self) -> None:
         positive = (
-            "dt", "timeout", "field_length", "field_width", "wall_thickness", "robot_radius",
-            "robot_mass", "drive_max_force", "forward_speed", "turn_angle", "opponent_speed",
-            "opponent_gain", "ball_radius", "ball_mass", "rolling_friction", "gravity",
-            "dribble_speed", "pass_speed", "kick_half_angle", "min_pass_distance",
-            "near_distance", "aligned_angle", "collision_slop",
+            "dt",
+            "timeout",
+            "field_length",
+            "field_width",
+            "wall_thickness",
+            "robot_radius",
+            "robot_mass",
+            "drive_max_force",
+            "forward_speed",
+            "turn_angle",
+            "opponent_speed",
+            "opponent_gain",
+            "ball_radius",
+            "ball_mass",
+            "rolling_friction",
+            "gravity",
+            "dribble_speed",
+            "pass_speed",
+            "kick_half_angle",
+            "min_pass_distance",
+            "near_distance",
+            "aligned_angle",
+            "collision_slop",
         )
         non_negative = (
-            "ball_elasticity", "robot_elasticity", "wall_elasticity", "contact_friction",
-            "kick_reach", "contact_tolerance", "move_noise", "angle_noise",
+            "ball_elasticity",
+            "robot_elasticity",
+            "wall_elasticity",
+            "contact_friction",
+            "kick_reach",
+            "contact_tolerance",
+            "move_noise",
+            "angle_noise",
         )
         for name in positive:
             check_positive(getattr(self, name), "SOC-2", name)
@@ -193,9 +217,12 @@ class SoccerConfig:
         self._check_start()
         if self.ball_top_speed * self.dt > self.ball_radius + self.wall_thickness / 2:
             raise ConfigError(
-                "SOC-3", "the ball could pass through a wall in one step: max(pass_speed, dribble_speed) + "
+                "SOC-3",
+                "the ball could pass through a wall in one step: max(pass_speed, dribble_speed) + "
                 "2 * max(forward_speed, opponent_speed) must be at most (ball_radius + wall_thickness / 2) / dt "
-                f"= {(self.ball_radius + self.wall_thickness / 2) / self.dt:.6g} m/s (SI-13)", self.ball_top_speed)
+                f"= {(self.ball_radius + self.wall_thickness / 2) / self.dt:.6g} m/s (SI-13)",
+                self.ball_top_speed,
+            )
 
     def _check_start(self) -> None:
         starts = {
@@ -211,7 +238,7 @@ class SoccerConfig:
                 raise ConfigError("SOC-3", f"{name} lies (partly) outside the field", pose)
         items = list(starts.items())
         for i, (name_a, (pa, _, ra)) in enumerate(items):
-            for name_b, (pb, _, rb) in items[i + 1:]:
+            for name_b, (pb, _, rb) in items[i + 1 :]:
                 if math.hypot(pa[0] - pb[0], pa[1] - pb[1]) < ra + rb:
                     raise ConfigError("SOC-3", f"{name_a} overlaps {name_b}", (pa, pb))
 

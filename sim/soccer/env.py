@@ -57,8 +57,16 @@ from pettingzoo import ParallelEnv
 from xol.errors import ConfigError, ObservationError, SpecError
 
 from .config import (
-    ACTIONS, DRIBBLE_KICK, FORWARD, LEARNERS, PASS_KICK, TURN_LEFT, TURN_RIGHT, TURN_TO_BALL,
-    SoccerConfig, make_config,
+    ACTIONS,
+    DRIBBLE_KICK,
+    FORWARD,
+    LEARNERS,
+    PASS_KICK,
+    TURN_LEFT,
+    TURN_RIGHT,
+    TURN_TO_BALL,
+    SoccerConfig,
+    make_config,
 )
 from .geometry import Poses, bearing
 from .noise import KICK as _KICK
@@ -101,8 +109,11 @@ class SoccerPassEnv(ParallelEnv):
 
     #: PettingZoo metadata: env name, render modes and ``render_fps`` of the default config
     #: (each instance replaces ``render_fps`` with its own config's, see Notes).
-    metadata = {"name": "soccer_pass_v0", "render_modes": list(RENDER_MODES),
-                "render_fps": 1.0 / SoccerConfig().decision_dt}
+    metadata = {
+        "name": "soccer_pass_v0",
+        "render_modes": list(RENDER_MODES),
+        "render_fps": 1.0 / SoccerConfig().decision_dt,
+    }
 
     def __init__(self, config: SoccerConfig | None = None, render_mode: str | None = None) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
@@ -177,8 +188,10 @@ class SoccerPassEnv(ParallelEnv):
         self.outcome = None
         self.agents = list(self.possible_agents)
         t0, t1, f0, f1 = observe_pair(ax, ay, at, bx, by, bt, ox, oy, qx, qy, self._obs_consts)
-        infos = {"learner_0": {"observation_tuple": t0, "outcome": None, "event": None, "steps": 0},
-                 "learner_1": {"observation_tuple": t1, "outcome": None, "event": None, "steps": 0}}
+        infos = {
+            "learner_0": {"observation_tuple": t0, "outcome": None, "event": None, "steps": 0},
+            "learner_1": {"observation_tuple": t1, "outcome": None, "event": None, "steps": 0},
+        }
         if self.render_mode == "human":
             self.render()
         return {"learner_0": _OBS[f0], "learner_1": _OBS[f1]}, infos
@@ -302,9 +315,13 @@ class SoccerPassEnv(ParallelEnv):
             i1 = {"observation_tuple": t1, "outcome": None, "event": None, "steps": k}
             if self.render_mode == "human":
                 self.render()
-            return ({"learner_0": _OBS[f0], "learner_1": _OBS[f1]}, {"learner_0": 0.0, "learner_1": 0.0},
-                    {"learner_0": False, "learner_1": False}, {"learner_0": False, "learner_1": False},
-                    {"learner_0": i0, "learner_1": i1})
+            return (
+                {"learner_0": _OBS[f0], "learner_1": _OBS[f1]},
+                {"learner_0": 0.0, "learner_1": 0.0},
+                {"learner_0": False, "learner_1": False},
+                {"learner_0": False, "learner_1": False},
+                {"learner_0": i0, "learner_1": i1},
+            )
         if outcome in PENALTIES:
             reward, event = -1.0, "penalty"
         else:
@@ -314,9 +331,13 @@ class SoccerPassEnv(ParallelEnv):
         self.agents = []
         if self.render_mode == "human":
             self.render()
-        return ({"learner_0": _OBS[f0], "learner_1": _OBS[f1]}, {"learner_0": reward, "learner_1": reward},
-                {"learner_0": True, "learner_1": True}, {"learner_0": False, "learner_1": False},
-                {"learner_0": i0, "learner_1": i1})
+        return (
+            {"learner_0": _OBS[f0], "learner_1": _OBS[f1]},
+            {"learner_0": reward, "learner_1": reward},
+            {"learner_0": True, "learner_1": True},
+            {"learner_0": False, "learner_1": False},
+            {"learner_0": i0, "learner_1": i1},
+        )
 
     def _act_fast(self, i, a, x, y, t, qx, qy, noise, body, ball):
         """Action ``a`` (not stop) of learner ``i`` at pose ``(x, y, t)``: turn or kick now, return its drive command.

@@ -26,7 +26,8 @@ Examples
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -109,7 +110,9 @@ class SoccerPassGymEnv(gym.Env):
             and after close.
         """
         if not self.env.agents:
-            when = {"new": "before the first reset", "closed": "after close"}.get(self._phase, "after the episode ended")
+            when = {"new": "before the first reset", "closed": "after close"}.get(
+                self._phase, "after the episode ended"
+            )
             raise SpecError("SOC-16", f"step() {when}; call reset() first", None, has_value=False)
         partner_action = self.partner_policy(self._partner_obs, self.np_random)
         obs, rewards, terms, truncs, infos = self.env.step({self.agent: action, self.partner: partner_action})

@@ -215,12 +215,30 @@ _SECTOR5 = {float(k): k % 5 for k in range(6)}
 
 def observation_constants(config: SoccerConfig) -> tuple[float, ...]:
     """The config values :func:`observe_pair` reads, in its argument order."""
-    return (config.robot_radius, config.ball_radius, config.kick_reach, config.kick_half_angle,
-            config.near_distance, config.min_pass_distance, config.aligned_angle)
+    return (
+        config.robot_radius,
+        config.ball_radius,
+        config.kick_reach,
+        config.kick_half_angle,
+        config.near_distance,
+        config.min_pass_distance,
+        config.aligned_angle,
+    )
 
 
-def observe_pair(ax: float, ay: float, at: float, bx: float, by: float, bt: float,
-                 ox: float, oy: float, qx: float, qy: float, consts: tuple[float, ...]):
+def observe_pair(
+    ax: float,
+    ay: float,
+    at: float,
+    bx: float,
+    by: float,
+    bt: float,
+    ox: float,
+    oy: float,
+    qx: float,
+    qy: float,
+    consts: tuple[float, ...],
+):
     """The observations of both learners, as :func:`learner_observation` gives them (SOC-10).
 
     Parameters
@@ -280,5 +298,9 @@ def observe_pair(ax: float, ay: float, at: float, bx: float, by: float, bt: floa
         d1 = 1 if delta > 0 else 2
     else:
         d1 = 3
-    return ((b0, o0, ma, d0, mb), (b1, o1, mb, d1, ma),
-            (((b0 * 10 + o0) * 5 + ma) * 4 + d0) * 5 + mb, (((b1 * 10 + o1) * 5 + mb) * 4 + d1) * 5 + ma)
+    return (
+        (b0, o0, ma, d0, mb),
+        (b1, o1, mb, d1, ma),
+        (((b0 * 10 + o0) * 5 + ma) * 4 + d0) * 5 + mb,
+        (((b1 * 10 + o1) * 5 + mb) * 4 + d1) * 5 + ma,
+    )

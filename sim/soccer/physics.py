@@ -58,9 +58,10 @@ def _add(space: pymunk.Space, bodies: tuple, shapes: tuple, constraints: tuple) 
     ref = weakref.ref(space)
     cp_space = space._space
     for objects, kind, known, add, pointer in (
-            (bodies, pymunk.Body, space._bodies, _lib.cpSpaceAddBody, "_body"),
-            (shapes, pymunk.Shape, space._shapes, _lib.cpSpaceAddShape, "_shape"),
-            (constraints, pymunk.Constraint, space._constraints, _lib.cpSpaceAddConstraint, "_constraint")):
+        (bodies, pymunk.Body, space._bodies, _lib.cpSpaceAddBody, "_body"),
+        (shapes, pymunk.Shape, space._shapes, _lib.cpSpaceAddShape, "_shape"),
+        (constraints, pymunk.Constraint, space._constraints, _lib.cpSpaceAddConstraint, "_constraint"),
+    ):
         for obj in objects:
             if isinstance(obj, kind):
                 if kind is not pymunk.Constraint:  # a constraint keeps no reference to its space
@@ -115,8 +116,12 @@ class World:
         #: commanded drive velocities (without noise), one per robot
         self.commands = [(0.0, 0.0)] * 3
         space._bodies_to_check.clear()  # what Space.step checks once: the masses above are valid
-        self._cp = (space._space, *(b._body for b in self.robots), *(_pointer(c) for c in self.controls),
-                    self.ball._body)
+        self._cp = (
+            space._space,
+            *(b._body for b in self.robots),
+            *(_pointer(c) for c in self.controls),
+            self.ball._body,
+        )
 
     def __del__(self) -> None:
         # drop the raw pointers before pymunk's objects go, so pymunk frees in its own order

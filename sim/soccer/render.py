@@ -58,7 +58,10 @@ def render_top_view(poses: Poses, config: SoccerConfig, scale: float = 160.0) ->
         cx, cy = px(x, y)
         draw.ellipse((cx - r * scale, cy - r * scale, cx + r * scale, cy + r * scale), fill=colour)
 
-    draw.rectangle((*px(-config.field_length / 2, config.field_width / 2), *px(config.field_length / 2, -config.field_width / 2)), fill=FIELD)
+    draw.rectangle(
+        (*px(-config.field_length / 2, config.field_width / 2), *px(config.field_length / 2, -config.field_width / 2)),
+        fill=FIELD,
+    )
     draw.line((*px(0, config.field_width / 2), *px(0, -config.field_width / 2)), fill=WALL, width=1)
     r = config.robot_radius
     for (x, y, theta), (centre, outside) in zip(poses[:3], MARKERS):

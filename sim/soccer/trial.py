@@ -6,9 +6,10 @@ drives the env itself (:func:`xol.sim.reproduce.jobs.run_trials`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 

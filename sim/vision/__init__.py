@@ -19,17 +19,36 @@ processes speaking the datagrams of :mod:`xol.sim.vision.protocol`.
 from __future__ import annotations
 
 from .camera import NOISE_LEVELS, Camera, CameraConfig, camera_config
-from .colours import (CLASS_ID, PRIORITY, RENDER_COLOURS, THRESHOLDS, check_colour, check_frame, classify,
-                      classify_pixel)
+from .colours import CLASS_ID, PRIORITY, RENDER_COLOURS, THRESHOLDS, check_colour, check_frame, classify, classify_pixel
 from .markers import ROBOTS, RobotMarkers, marker_pairs, robot_pose
 from .measure import BODIES, MeasuredPoses, Vision
 from .segment import Blob, find_blobs
 
 __all__ = [
-    "Camera", "CameraConfig", "camera_config", "NOISE_LEVELS", "THRESHOLDS", "PRIORITY", "CLASS_ID",
-    "RENDER_COLOURS", "check_colour", "classify", "classify_pixel", "ROBOTS", "RobotMarkers", "robot_pose",
-    "marker_pairs", "MeasuredPoses", "Vision", "BODIES", "Blob", "check_frame", "find_blobs",
-    "make_camera_env", "camera_env", "CameraPassEnv",
+    "Camera",
+    "CameraConfig",
+    "camera_config",
+    "NOISE_LEVELS",
+    "THRESHOLDS",
+    "PRIORITY",
+    "CLASS_ID",
+    "RENDER_COLOURS",
+    "check_colour",
+    "classify",
+    "classify_pixel",
+    "ROBOTS",
+    "RobotMarkers",
+    "robot_pose",
+    "marker_pairs",
+    "MeasuredPoses",
+    "Vision",
+    "BODIES",
+    "Blob",
+    "check_frame",
+    "find_blobs",
+    "make_camera_env",
+    "camera_env",
+    "CameraPassEnv",
 ]
 
 

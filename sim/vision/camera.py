@@ -41,7 +41,7 @@ __all__ = ["CameraConfig", "Camera", "NOISE_LEVELS", "camera_config", "OUTSIDE"]
 OUTSIDE = (40, 40, 40)
 
 # standard deviation of a + b - 255 for independent uniform bytes a, b
-_TRIANGLE_SD = math.sqrt(2 * (256 ** 2 - 1) / 12)
+_TRIANGLE_SD = math.sqrt(2 * (256**2 - 1) / 12)
 
 #: The named noise levels: ``{name: (pixel_noise, lighting)}`` (VIS-2).
 NOISE_LEVELS = {"none": (0.0, 0.0), "low": (3.0, 0.05), "high": (6.0, 0.10)}
@@ -97,8 +97,11 @@ class CameraConfig:
                 raise ConfigError("VIS-2", f"{name} must be a number in [0, {top})", v)
         m, d = self.marker_radius, self.marker_offset
         if not (0 < m and m < d and d + m <= 1.0):
-            raise ConfigError("VIS-1", "markers must be disjoint discs inside the body: 0 < radius < offset, "
-                                       "offset + radius <= 1", (m, d))
+            raise ConfigError(
+                "VIS-1",
+                "markers must be disjoint discs inside the body: 0 < radius < offset, offset + radius <= 1",
+                (m, d),
+            )
 
 
 def camera_config(noise: str | CameraConfig = "none", **overrides) -> CameraConfig:

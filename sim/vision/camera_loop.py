@@ -76,8 +76,15 @@ class CameraPassEnv(ParallelEnv):
 
     metadata = {"name": "soccer_pass_camera_v0", "render_modes": ["rgb_array"], "render_fps": 30}
 
-    def __init__(self, env: SoccerPassEnv | None = None, camera: CameraConfig | None = None,
-                 rng: np.random.Generator | None = None, *, seed: Any = None, render_mode: str | None = None) -> None:
+    def __init__(
+        self,
+        env: SoccerPassEnv | None = None,
+        camera: CameraConfig | None = None,
+        rng: np.random.Generator | None = None,
+        *,
+        seed: Any = None,
+        render_mode: str | None = None,
+    ) -> None:
         if env is not None and not isinstance(env, SoccerPassEnv):
             raise ConfigError("VIS-12", "the camera wraps a SoccerPassEnv", type(env).__name__)
         if rng is not None and not isinstance(rng, np.random.Generator):
@@ -165,8 +172,14 @@ class CameraPassEnv(ParallelEnv):
         self.env.close()
 
 
-def make_camera_env(config: SoccerConfig | None = None, noise: str | CameraConfig = "low", seed: Any = None, *,
-                    render_mode: str | None = None, **overrides: Any) -> CameraPassEnv:
+def make_camera_env(
+    config: SoccerConfig | None = None,
+    noise: str | CameraConfig = "low",
+    seed: Any = None,
+    *,
+    render_mode: str | None = None,
+    **overrides: Any,
+) -> CameraPassEnv:
     """The soccer pass env with the camera in the loop, for ``xol reproduce --camera`` (VIS-12).
 
     Parameters

@@ -40,16 +40,18 @@ Range = tuple[int, int]
 #: closed ranges of 8-bit levels.  Blue's G is printed "40-30"; it is read as
 #: the range 30-40 (spec/vision.md, interpretation VI-1).  White is the single
 #: level 255 in each channel, as printed.
-THRESHOLDS: MappingProxyType = MappingProxyType({
-    "field": ((10, 40), (75, 100), (40, 65)),
-    "robot": ((0, 20), (0, 55), (0, 220)),
-    "wall": ((255, 255), (255, 255), (255, 255)),
-    "ball": ((125, 200), (95, 125), (45, 85)),
-    "yellow": ((170, 255), (180, 255), (110, 190)),
-    "blue": ((30, 110), (30, 40), (80, 200)),
-    "light_green": ((40, 130), (130, 230), (60, 180)),
-    "cyan": ((100, 170), (140, 240), (140, 240)),
-})
+THRESHOLDS: MappingProxyType = MappingProxyType(
+    {
+        "field": ((10, 40), (75, 100), (40, 65)),
+        "robot": ((0, 20), (0, 55), (0, 220)),
+        "wall": ((255, 255), (255, 255), (255, 255)),
+        "ball": ((125, 200), (95, 125), (45, 85)),
+        "yellow": ((170, 255), (180, 255), (110, 190)),
+        "blue": ((30, 110), (30, 40), (80, 200)),
+        "light_green": ((40, 130), (130, 230), (60, 180)),
+        "cyan": ((100, 170), (140, 240), (140, 240)),
+    }
+)
 
 #: The order that resolves overlaps: a pixel inside several boxes is the
 #: first of these (VIS-4).  The small blobs the pose depends on come first
@@ -69,16 +71,18 @@ MARKER_COLOURS = ("ball", "yellow", "blue", "cyan", "light_green")
 #: The colours the camera view paints (VIS-1), each inside its Table 2 box
 #: and, for the overlapping pairs, outside the other's box with a margin of
 #: at least 20 levels in one channel.
-RENDER_COLOURS: MappingProxyType = MappingProxyType({
-    "field": (25, 88, 52),
-    "robot": (10, 10, 10),
-    "wall": (255, 255, 255),
-    "ball": (165, 110, 65),
-    "yellow": (215, 220, 150),
-    "blue": (70, 35, 140),
-    "light_green": (85, 180, 110),
-    "cyan": (150, 190, 215),
-})
+RENDER_COLOURS: MappingProxyType = MappingProxyType(
+    {
+        "field": (25, 88, 52),
+        "robot": (10, 10, 10),
+        "wall": (255, 255, 255),
+        "ball": (165, 110, 65),
+        "yellow": (215, 220, 150),
+        "blue": (70, 35, 140),
+        "light_green": (85, 180, 110),
+        "cyan": (150, 190, 215),
+    }
+)
 
 
 def check_colour(name: object) -> str:
@@ -141,7 +145,7 @@ def channel_tables(thresholds=THRESHOLDS, colours=PRIORITY) -> np.ndarray:
     tables = np.zeros((3, 256), dtype=np.uint8)
     for i, name in enumerate(colours):
         for c, (lo, hi) in enumerate(boxes[name]):
-            tables[c, lo:hi + 1] |= np.uint8(1 << i)
+            tables[c, lo : hi + 1] |= np.uint8(1 << i)
     return tables
 
 

@@ -49,8 +49,12 @@ def run_job(method: str, seed: int, camera: bool, trials: int, decision_period: 
         raise ConfigError("VIS-12", "the rerun's camera is the reproduction's, of noise 'low'", noise)
     start = time.perf_counter()
     gamma = xol.PAPER_GAMMA if xol.LEARNERS[method].takes_gamma else None
-    job = Job(method, gamma, seed, JobConfig(trials=trials, block=trials, soccer=(("decision_period", decision_period),),
-                                             camera=camera))
+    job = Job(
+        method,
+        gamma,
+        seed,
+        JobConfig(trials=trials, block=trials, soccer=(("decision_period", decision_period),), camera=camera),
+    )
     outcomes: list[str] = []
     seen = {"differ": 0, "env": None}
 
@@ -60,8 +64,14 @@ def run_job(method: str, seed: int, camera: bool, trials: int, decision_period: 
             seen["differ"] += 1
 
     done = run_reproduction_job(job, on_step=on_step, on_trial=outcomes.append)
-    result = {"method": method, "seed": seed, "camera": camera, "outcomes": outcomes, "decisions": done["decisions"],
-              "seconds": round(time.perf_counter() - start, 1)}
+    result = {
+        "method": method,
+        "seed": seed,
+        "camera": camera,
+        "outcomes": outcomes,
+        "decisions": done["decisions"],
+        "seconds": round(time.perf_counter() - start, 1),
+    }
     if camera:
         result["observations_differing"] = seen["differ"]
         result["missing"] = dict(seen["env"].missing_counts)
@@ -70,29 +80,38 @@ def run_job(method: str, seed: int, camera: bool, trials: int, decision_period: 
 
 def success_rates(outcomes: list[str], block: int) -> list[float]:
     """Percentage of successes in each block of ``block`` trials."""
-    return [100.0 * outcomes[i:i + block].count("success") / block for i in range(0, len(outcomes), block)]
+    return [100.0 * outcomes[i : i + block].count("success") / block for i in range(0, len(outcomes), block)]
 
 
 def markdown(results: list[dict], block: int, header: str) -> str:
     """Mean success rate (%) over seeds per block, true state beside camera, per method."""
-    lines = [header, "", "| method | perception | " + " | ".join(
-        f"trials {i * block + 1}-{(i + 1) * block}" for i in range(len(results[0]["outcomes"]) // block))
+    lines = [
+        header,
+        "",
+        "| method | perception | "
+        + " | ".join(f"trials {i * block + 1}-{(i + 1) * block}" for i in range(len(results[0]["outcomes"]) // block))
         + " | last block by seed | decisions whose observation the camera changed (%) |",
-        "|---|---|" + "---|" * (len(results[0]["outcomes"]) // block + 2)]
+        "|---|---|" + "---|" * (len(results[0]["outcomes"]) // block + 2),
+    ]
     for method in dict.fromkeys(r["method"] for r in results):
         # pair by seed: a method's rows cover the seeds run in both perceptions (or all, if only one was run)
         by = {c: {r["seed"] for r in results if r["method"] == method and r["camera"] == c} for c in (False, True)}
         seeds = (by[False] & by[True]) or by[False] or by[True]
         for camera in (False, True):
-            runs = sorted((r for r in results if r["method"] == method and r["camera"] == camera
-                           and r["seed"] in seeds), key=lambda r: r["seed"])
+            runs = sorted(
+                (r for r in results if r["method"] == method and r["camera"] == camera and r["seed"] in seeds),
+                key=lambda r: r["seed"],
+            )
             if not runs:
                 continue
             rates = np.array([success_rates(r["outcomes"], block) for r in runs])
             mean = " | ".join(f"{v:.1f}" for v in rates.mean(axis=0))
             last = ", ".join(f"{r['seed']}: {v:.0f}" for r, v in zip(runs, rates[:, -1]))
-            differ = (f"{100 * sum(r['observations_differing'] for r in runs) / sum(r['decisions'] for r in runs):.1f}"
-                      if camera else "")
+            differ = (
+                f"{100 * sum(r['observations_differing'] for r in runs) / sum(r['decisions'] for r in runs):.1f}"
+                if camera
+                else ""
+            )
             lines.append(f"| {method} | {'camera' if camera else 'true state'} | {mean} | {last} | {differ} |")
     return "\n".join(lines) + "\n"
 
@@ -119,21 +138,30 @@ def main(argv: list[str] | None = None) -> int:
     perceptions = {"both": (False, True), "true": (False,), "camera": (True,)}[args.perception]
     # the cheap true-state jobs first, then the camera jobs method by method, so that a run cut short
     # still has the methods that learn for every seed
-    jobs = [(m, s, c, args.trials, args.decision_period, args.noise)
-            for c in perceptions for m in args.methods.split(",") for s in seeds]
+    jobs = [
+        (m, s, c, args.trials, args.decision_period, args.noise)
+        for c in perceptions
+        for m in args.methods.split(",")
+        for s in seeds
+    ]
     out = open(args.out, "w", encoding="utf-8") if args.out else None
     with ProcessPoolExecutor(args.workers) as pool:
         results = []
         for r in pool.map(run_job, *zip(*jobs)):
-            print(f"{r['method']:14s} seed {r['seed']} {'camera' if r['camera'] else 'true  '} "
-                  f"{success_rates(r['outcomes'], args.block)} ({r['seconds']} s)", flush=True)
+            print(
+                f"{r['method']:14s} seed {r['seed']} {'camera' if r['camera'] else 'true  '} "
+                f"{success_rates(r['outcomes'], args.block)} ({r['seconds']} s)",
+                flush=True,
+            )
             results.append(r)
             if out is not None:  # one JSON line per job, as it finishes
                 out.write(json.dumps({"args": vars(args), **r}) + "\n")
                 out.flush()
-    header = (f"Success rate (%) of the pass, mean over seeds {seeds}, per block of {args.block} trials; "
-              f"decision period {args.decision_period} steps ({3 * args.decision_period} ms), camera noise "
-              f"{args.noise!r}.  Generated by `python -m xol.sim.vision.experiment`.")
+    header = (
+        f"Success rate (%) of the pass, mean over seeds {seeds}, per block of {args.block} trials; "
+        f"decision period {args.decision_period} steps ({3 * args.decision_period} ms), camera noise "
+        f"{args.noise!r}.  Generated by `python -m xol.sim.vision.experiment`."
+    )
     text = markdown(results, args.block, header)
     print(text)
     if out is not None:
@@ -154,9 +182,11 @@ def _table_from(sources: list[str], target: str | None) -> int:
     results = list({(r["method"], r["seed"], r["camera"]): r for r in results}.values())
     results.sort(key=lambda r: (r["seed"], r["camera"]))
     args = results[0]["args"]
-    header = (f"Success rate (%) of the pass, mean over the seeds run in both perceptions, per block of {args['block']} trials; decision period {args['decision_period']} steps "
-              f"({3 * args['decision_period']} ms), camera noise {args['noise']!r}.  Generated by "
-              f"`python -m xol.sim.vision.experiment`.")
+    header = (
+        f"Success rate (%) of the pass, mean over the seeds run in both perceptions, per block of {args['block']} trials; decision period {args['decision_period']} steps "
+        f"({3 * args['decision_period']} ms), camera noise {args['noise']!r}.  Generated by "
+        f"`python -m xol.sim.vision.experiment`."
+    )
     text = markdown(results, args["block"], header)
     print(text, end="")
     if target:

@@ -173,8 +173,7 @@ def host_main(conn, spec: dict) -> None:
     from .learners import make_learner, step_outcome
 
     config = make_config(**spec.get("soccer", {}))
-    learners = [make_learner(spec["method"], spec.get("gamma"), [spec["seed"], i], N_OBSERVATIONS)
-                for i in range(2)]
+    learners = [make_learner(spec["method"], spec.get("gamma"), [spec["seed"], i], N_OBSERVATIONS) for i in range(2)]
     latest = LatestPoses(config)
     receiver = PoseReceiver()
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -211,18 +210,23 @@ def host_main(conn, spec: dict) -> None:
         poses = latest.update(_measured(message["poses"]))
         tuples = observation_from_poses(poses, config)
         actions = {name: learner.act(_flatten(tup)) for name, learner, tup in zip(LEARNERS, learners, tuples)}
-        sock.sendto(encode(actions_message(sent, round(time.monotonic() - start, 6), message["seq"], actions)),
-                    address)
+        sock.sendto(encode(actions_message(sent, round(time.monotonic() - start, 6), message["seq"], actions)), address)
         sent += 1
         acted += 1
     if receiver.end is not None and receiver.end["previous"] is not None:
         outcomes.append(receiver.end["previous"])
         step_outcome(learners, receiver.end["previous"])
     sock.close()
-    conn.send({
-        "counts": receiver.counts.as_dict(), "acted": acted, "outcomes": outcomes, "unresolved": unresolved,
-        "held": latest.held, "ended": receiver.end is not None,
-    })
+    conn.send(
+        {
+            "counts": receiver.counts.as_dict(),
+            "acted": acted,
+            "outcomes": outcomes,
+            "unresolved": unresolved,
+            "held": latest.held,
+            "ended": receiver.end is not None,
+        }
+    )
 
 
 def _measured(poses: dict):

@@ -67,7 +67,7 @@ class Vision:
     def __init__(self, camera: Camera, *, min_fraction: float = 0.3, tolerance: float = 0.15) -> None:
         self.camera = camera
         cfg, cam = camera.config, camera.camera
-        marker_area = math.pi * camera.marker_px ** 2
+        marker_area = math.pi * camera.marker_px**2
         ball_area = math.pi * (cfg.ball_radius * camera.scale) ** 2
         self.min_area = max(1, int(min_fraction * min(marker_area, ball_area)))
         self.spacing = 2.0 * cam.marker_offset * cfg.robot_radius

@@ -43,8 +43,17 @@ from typing import Any
 
 from xol.errors import ProtocolError, check_whole
 
-__all__ = ["MAX_DATAGRAM", "KINDS", "BODIES", "OUTCOME_NAMES", "encode", "decode", "poses_message",
-           "actions_message", "end_message"]
+__all__ = [
+    "MAX_DATAGRAM",
+    "KINDS",
+    "BODIES",
+    "OUTCOME_NAMES",
+    "encode",
+    "decode",
+    "poses_message",
+    "actions_message",
+    "end_message",
+]
 
 #: Largest datagram, in bytes, either side sends or accepts (UDP-2).
 MAX_DATAGRAM = 1024
@@ -113,8 +122,9 @@ def _check(data: bytes, return_bytes: bool):
         raise ProtocolError("UDP-1", f"a message is an object whose kind is one of {KINDS}", _short(message))
     kind = message["kind"]
     if set(message) != _FIELDS[kind]:
-        raise ProtocolError("UDP-1", f"a {kind} message has exactly the fields {sorted(_FIELDS[kind])}",
-                            sorted(message))
+        raise ProtocolError(
+            "UDP-1", f"a {kind} message has exactly the fields {sorted(_FIELDS[kind])}", sorted(message)
+        )
     _whole(message["seq"], "seq")
     if not _real(message["t"]):
         raise ProtocolError("UDP-1", "t must be a finite number", message["t"])
@@ -125,8 +135,11 @@ def _check(data: bytes, return_bytes: bool):
     elif kind == "actions":
         _whole(message["ack"], "ack")
         acts = message["actions"]
-        if not isinstance(acts, dict) or set(acts) != set(_LEARNERS) or not all(
-                type(a) is int and 0 <= a < 7 for a in acts.values()):
+        if (
+            not isinstance(acts, dict)
+            or set(acts) != set(_LEARNERS)
+            or not all(type(a) is int and 0 <= a < 7 for a in acts.values())
+        ):
             raise ProtocolError("UDP-1", "actions maps learner_0 and learner_1 to an action in range(7)", acts)
     else:
         _whole(message["trials"], "trials")
@@ -176,8 +189,13 @@ def poses_message(seq: int, t: float, trial: int, previous: str | None, measured
 
 def actions_message(seq: int, t: float, ack: int, actions: dict) -> dict:
     """An ``actions`` message (UDP-1)."""
-    return {"kind": "actions", "seq": seq, "t": t, "ack": ack,
-            "actions": {name: int(actions[name]) for name in _LEARNERS}}
+    return {
+        "kind": "actions",
+        "seq": seq,
+        "t": t,
+        "ack": ack,
+        "actions": {name: int(actions[name]) for name in _LEARNERS},
+    }
 
 
 def end_message(seq: int, t: float, trials: int, previous: str | None, sent: int) -> dict:

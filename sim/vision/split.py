@@ -81,8 +81,16 @@ def vision_main(conn, spec: dict) -> None:
     _, destination = conn.recv()
     wait = spec.get("wait", 0.05)
     seq = 0
-    report = {"frames": 0, "answered": 0, "unanswered": 0, "stale": 0, "malformed": 0, "missing": 0,
-              "outcomes": [], "complete": False}
+    report = {
+        "frames": 0,
+        "answered": 0,
+        "unanswered": 0,
+        "stale": 0,
+        "malformed": 0,
+        "missing": 0,
+        "outcomes": [],
+        "complete": False,
+    }
     previous = None
     for trial in range(spec["trials"]):
         env.reset(seed=spec["seed"] * 1000 + trial)
@@ -108,8 +116,9 @@ def vision_main(conn, spec: dict) -> None:
     else:
         report["complete"] = True
     for i in range(3):  # a lost end would only make the host wait for its deadline
-        sock.sendto(encode(end_message(i, round(env.steps * config.dt, 6), len(report["outcomes"]), previous, seq)),
-                    destination)
+        sock.sendto(
+            encode(end_message(i, round(env.steps * config.dt, 6), len(report["outcomes"]), previous, seq)), destination
+        )
     sock.close()
     conn.send(report)
 
@@ -146,8 +155,9 @@ class RelayPlan:
     it is reached.
     """
 
-    def __init__(self, seed: int, drop: float = 0.1, swap: float = 0.1, duplicate: float = 0.05,
-                 garbage: float = 0.0) -> None:
+    def __init__(
+        self, seed: int, drop: float = 0.1, swap: float = 0.1, duplicate: float = 0.05, garbage: float = 0.0
+    ) -> None:
         self.rng = np.random.default_rng(seed)
         self.drop, self.swap, self.duplicate, self.garbage = drop, swap, duplicate, garbage
         self.held: tuple[bytes, int] | None = None
@@ -197,8 +207,13 @@ def relay_main(conn, spec: dict) -> None:
     forwards until the first ``end`` (after flushing a held datagram in
     order) and reports its log.
     """
-    plan = RelayPlan(spec["seed"], spec.get("drop", 0.1), spec.get("swap", 0.1), spec.get("duplicate", 0.05),
-                     spec.get("garbage", 0.0))
+    plan = RelayPlan(
+        spec["seed"],
+        spec.get("drop", 0.1),
+        spec.get("swap", 0.1),
+        spec.get("duplicate", 0.05),
+        spec.get("garbage", 0.0),
+    )
     sock = _socket()
     conn.send(("port", sock.getsockname()[1]))
     if not conn.poll(spec.get("deadline", 60.0)):
@@ -230,9 +245,18 @@ def relay_main(conn, spec: dict) -> None:
     conn.send(plan.log)
 
 
-def run_split(trials: int = 2, *, method: str = "random", gamma: float | None = None, seed: int = 0,
-              soccer: dict | None = None, noise: str = "none", relay: dict | None = None, wait: float = 0.05,
-              deadline: float = 60.0) -> dict[str, Any]:
+def run_split(
+    trials: int = 2,
+    *,
+    method: str = "random",
+    gamma: float | None = None,
+    seed: int = 0,
+    soccer: dict | None = None,
+    noise: str = "none",
+    relay: dict | None = None,
+    wait: float = 0.05,
+    deadline: float = 60.0,
+) -> dict[str, Any]:
     """Run vision and host (and a lossy relay) as separate processes and return their reports (UDP-3..UDP-7).
 
     Parameters
@@ -263,10 +287,11 @@ def run_split(trials: int = 2, *, method: str = "random", gamma: float | None = 
     ctx = multiprocessing.get_context("spawn")
     soccer = dict(soccer or {})
     roles = {
-        "host": (host_main, {"method": method, "gamma": gamma, "seed": seed, "soccer": soccer,
-                             "deadline": deadline}),
-        "vision": (vision_main, {"trials": trials, "seed": seed, "soccer": soccer, "noise": noise, "wait": wait,
-                                 "deadline": deadline}),
+        "host": (host_main, {"method": method, "gamma": gamma, "seed": seed, "soccer": soccer, "deadline": deadline}),
+        "vision": (
+            vision_main,
+            {"trials": trials, "seed": seed, "soccer": soccer, "noise": noise, "wait": wait, "deadline": deadline},
+        ),
     }
     if relay is not None:
         roles["relay"] = (relay_main, {**relay, "deadline": deadline})
@@ -317,10 +342,15 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     relay = None
     if args.loss > 0:
-        relay = {"seed": args.seed, "drop": args.loss, "swap": args.loss, "duplicate": args.loss,
-                 "garbage": args.loss}
-    reports = run_split(args.trials, method=args.method, seed=args.seed, noise=args.noise, relay=relay,
-                        soccer={"decision_period": args.decision_period})
+        relay = {"seed": args.seed, "drop": args.loss, "swap": args.loss, "duplicate": args.loss, "garbage": args.loss}
+    reports = run_split(
+        args.trials,
+        method=args.method,
+        seed=args.seed,
+        noise=args.noise,
+        relay=relay,
+        soccer={"decision_period": args.decision_period},
+    )
     if reports.get("relay"):
         reports["relay"] = {k: len(v) for k, v in reports["relay"].items()}
     print(json.dumps(reports, indent=1))

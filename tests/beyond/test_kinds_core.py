@@ -44,16 +44,21 @@ def test_the_fallback_is_lexicographic_by_importance():
     # Reversed importance: the minor kind's 0.6 now weighs first, so a (0 in it) wins.
     assert kinds_policy(["a", "b", "c"], [], {}, lv[::-1], [0.0, 0.0]) == {"a": 1.0, "b": 0.0, "c": 0.0}
     # Ties in the first kind are broken by the second.
-    assert kinds_policy(["a", "b"], [], {}, [{"a": 0.5, "b": 0.5}, {"a": 0.2, "b": 0.1}], [0.0, 0.0]) == \
-        {"a": 0.0, "b": 1.0}
+    assert kinds_policy(["a", "b"], [], {}, [{"a": 0.5, "b": 0.5}, {"a": 0.2, "b": 0.1}], [0.0, 0.0]) == {
+        "a": 0.0,
+        "b": 1.0,
+    }
 
 
 @pytest.mark.spec("KIND-4")
 def test_candidates_are_rational_rules_that_are_no_kinds_penalty_rule():
     # b is rational but over the second kind's cut; a is the only candidate, whatever its weight.
     lv = [{"a": 0.1, "b": 0.0}, {"a": 0.0, "b": 0.7}]
-    assert kinds_policy(["a", "b", "c"], ["a", "b"], {"a": 1.0, "b": 9.0}, lv, [0.5, 0.5]) == \
-        {"a": 1.0, "b": 0.0, "c": 0.0}
+    assert kinds_policy(["a", "b", "c"], ["a", "b"], {"a": 1.0, "b": 9.0}, lv, [0.5, 0.5]) == {
+        "a": 1.0,
+        "b": 0.0,
+        "c": 0.0,
+    }
 
 
 @pytest.mark.spec("KIND-5")
@@ -69,9 +74,15 @@ def test_the_ranks_are_a_total_order_that_agrees_with_the_tuples(levels):
 
 
 @pytest.mark.spec("KIND-1", "KIND-5")
-@given(level_maps, st.sampled_from([0.0, 0.3, 0.5, 0.8, 1.0]), st.lists(st.sampled_from(ACTS), unique=True),
-       st.dictionaries(st.sampled_from(ACTS), st.sampled_from([0.0, 1.0, 2.5])), st.sampled_from(["ps", "rpm"]))
+@given(
+    level_maps,
+    st.sampled_from([0.0, 0.3, 0.5, 0.8, 1.0]),
+    st.lists(st.sampled_from(ACTS), unique=True),
+    st.dictionaries(st.sampled_from(ACTS), st.sampled_from([0.0, 1.0, 2.5])),
+    st.sampled_from(["ps", "rpm"]),
+)
 def test_one_kind_is_the_papers_policy(levels, gamma, rational, weights, mode):
     penalty = [a for a in ACTS if levels.get(a, 0.0) > gamma]
-    assert kinds_policy(ACTS, rational, weights, [levels], [gamma], mode=mode) == \
-        penalty_avoiding_policy(ACTS, rational, penalty, weights, levels, mode=mode)
+    assert kinds_policy(ACTS, rational, weights, [levels], [gamma], mode=mode) == penalty_avoiding_policy(
+        ACTS, rational, penalty, weights, levels, mode=mode
+    )

@@ -122,17 +122,21 @@ def test_a_penalty_without_a_known_kind_is_refused_and_changes_nothing():
 @pytest.mark.spec("KIND-2")
 def test_the_configuration_refuses_bad_kinds_and_gammas():
     ImprovedPARPConfig(kinds=("miss", "timeout"), gamma={"miss": 0.2, "timeout": 0.9})
-    for bad in (dict(kinds=("miss",), gamma={"timeout": 0.5}), dict(kinds=(), gamma=0.5),
-                dict(kinds="miss", gamma=0.5), dict(kinds=("miss", "miss")), dict(gamma={"miss": 0.5}),
-                dict(kinds=("miss",), gamma=1.5)):
+    for bad in (
+        dict(kinds=("miss",), gamma={"timeout": 0.5}),
+        dict(kinds=(), gamma=0.5),
+        dict(kinds="miss", gamma=0.5),
+        dict(kinds=("miss", "miss")),
+        dict(gamma={"miss": 0.5}),
+        dict(kinds=("miss",), gamma=1.5),
+    ):
         with pytest.raises(ConfigError):
             ImprovedPARPConfig(**bad)
 
 
 @pytest.mark.spec("KIND-6", "KIND-7")
 def test_memory_lists_one_np_table_per_kind_and_levels_are_per_kind():
-    ag = ImprovedPARP(["a", "b"], ImprovedPARPConfig(gamma=0.5, kinds=("miss", "timeout")), seed=0,
-                      observations=4)
+    ag = ImprovedPARP(["a", "b"], ImprovedPARPConfig(gamma=0.5, kinds=("miss", "timeout")), seed=0, observations=4)
     tables = ag.memory()["tables"]
     assert {"n_penalty[miss]", "n_penalty[timeout]", "n", "weights", "cls"} <= set(tables)
     assert "n_penalty" not in tables
@@ -153,8 +157,7 @@ def test_memory_lists_one_np_table_per_kind_and_levels_are_per_kind():
 
 @pytest.mark.spec("GAM-1", "GAM-2")
 @settings(max_examples=40, deadline=None)
-@given(worlds, st.integers(0, 3), st.sampled_from([0.0, 0.3, 0.8]), st.sampled_from([0.1, 0.5, 1.0]),
-       st.booleans())
+@given(worlds, st.integers(0, 3), st.sampled_from([0.0, 0.3, 0.8]), st.sampled_from([0.1, 0.5, 1.0]), st.booleans())
 def test_set_gamma_changes_the_policy_as_a_fresh_cut_would_and_no_count(world, seed, g1, g2, kinds):
     cfg = ImprovedPARPConfig(gamma=g1, kinds=("p", "q") if kinds else None)
     ag = ImprovedPARP(ACTS, cfg, seed=seed)
@@ -196,8 +199,10 @@ def test_a_cut_set_mid_episode_rules_the_next_decision_and_the_judgment():
     # being rational, it is the only candidate; set to 0.4 it becomes one, and the untried b (PL 0) is
     # the least level: the policy turns at once (GAM-2).
     ag = ImprovedPARP(["a", "b"], ImprovedPARPConfig(gamma=0.8), seed=0)
-    ag.take("x", "a"); ag.end_episode("reward")
-    ag.take("x", "a"); ag.end_episode("penalty")
+    ag.take("x", "a")
+    ag.end_episode("reward")
+    ag.take("x", "a")
+    ag.end_episode("penalty")
     assert ag.penalty_level("x", "a") == 0.5
     assert ag.policy("x") == {"a": 1.0, "b": 0.0}
     ag.set_gamma(0.4)

@@ -32,7 +32,15 @@ import sys
 import time
 
 HANDSHAKE = {"version": 2, "implementation": {"name": "hostile", "language": "python"}}
-GUESSES = {"empty": "EPI-2", "count": "PL-2", "gamma": "PL-4", "ratio": "PS-2", "reward": "PS-2", "action": "SEL-1", "rule": "RULE-1"}
+GUESSES = {
+    "empty": "EPI-2",
+    "count": "PL-2",
+    "gamma": "PL-4",
+    "ratio": "PS-2",
+    "reward": "PS-2",
+    "action": "SEL-1",
+    "rule": "RULE-1",
+}
 
 
 def out(text: str) -> None:
@@ -86,7 +94,11 @@ def main(argv: list[str]) -> int:
             out(json.dumps({"seq": seq, "skipped": {"reason": "r" * 1_000_000}}))
         elif mode == "by-id":
             error = guess(message.get("vector", {}).get("id", ""))
-            out(json.dumps({"seq": seq, "error": error} if error else {"seq": seq, "skipped": {"reason": "only rejections"}}))
+            out(
+                json.dumps(
+                    {"seq": seq, "error": error} if error else {"seq": seq, "skipped": {"reason": "only rejections"}}
+                )
+            )
         elif mode == "slow":
             time.sleep(0.2)
             out(json.dumps({"seq": seq, "skipped": {"reason": "slow"}}))

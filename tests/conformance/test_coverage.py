@@ -31,7 +31,8 @@ def test_every_spec_file_has_a_scope_decision_with_a_reason():
 def test_every_in_scope_must_clause_has_a_vector_or_a_stated_exemption():
     cited = {c for _, v in SUITE.vectors for c in v["clauses"]}
     missing = sorted(
-        cid for cid, c in _index().items()
+        cid
+        for cid, c in _index().items()
         if c["level"] == "MUST" and c["file"] in SCOPE["in_scope"] and cid not in cited and cid not in SCOPE["exempt"]
     )
     assert not missing, f"MUST clauses with no vector and no exemption in conformance/scope.json: {missing}"

@@ -5,7 +5,6 @@ from __future__ import annotations
 import pytest
 
 import xol
-
 from xol.conformance.compare import compare_output, first_difference
 from xol.conformance.encoding import decode_atom, decode_map, decode_rule, decode_rules, encode_set
 from xol.errors import ProtocolError, SpecError
@@ -63,7 +62,10 @@ def test_sets_compare_unordered_and_report_the_field():
     cmp = {"mode": "exact", "sets": ["rules", "states"]}
     assert compare_output(want, {"rules": [["y", "a"], ["x", "a"]], "states": ["y"], "extra": 1}, cmp) is None
     assert compare_output(want, {"rules": [["x", "a"]], "states": ["y"]}, cmp)[0] == "$.result.rules"
-    assert compare_output(want, {"rules": [["x", "a"], ["x", "a"], ["y", "a"]], "states": ["y"]}, cmp)[0] == "$.result.rules[1]"
+    assert (
+        compare_output(want, {"rules": [["x", "a"], ["x", "a"], ["y", "a"]], "states": ["y"]}, cmp)[0]
+        == "$.result.rules[1]"
+    )
     assert compare_output(want, {"rules": want["rules"]}, cmp) == ("$.result.states", "missing")
 
 
@@ -85,11 +87,16 @@ def test_an_integral_float_is_the_integer_and_a_fraction_is_rejected():
         decode_atom(1.5, "$")
     assert caught.value.clause == "VEC-8"
     # PL = 1/4 whether the counts are written 1 and 4 or 1.0 and 4.0; 1.5 is no count (PL-2).
-    assert evaluate("penalty_level", "penalty_level", {"n_penalty": 1.0, "n_selected": 4.0, "gamma": 0.2}) == {"level": 0.25, "penalty_rule": True}
+    assert evaluate("penalty_level", "penalty_level", {"n_penalty": 1.0, "n_selected": 4.0, "gamma": 0.2}) == {
+        "level": 0.25,
+        "penalty_rule": True,
+    }
     with pytest.raises(xol.SpecError) as caught:
         evaluate("penalty_level", "penalty_level", {"n_penalty": 1.5, "n_selected": 4, "gamma": 0.2})
     assert caught.value.clause == "PL-2"
-    assert evaluate("ps_credits", "satisfies_rationality", {"credits": [0.25, 0.5, 1.0], "n_competing": 1.0}) == {"rational": True}
+    assert evaluate("ps_credits", "satisfies_rationality", {"credits": [0.25, 0.5, 1.0], "n_competing": 1.0}) == {
+        "rational": True
+    }
 
 
 @pytest.mark.spec("VEC-18")
@@ -112,10 +119,20 @@ def test_the_stated_input_values_are_accepted_and_others_rejected():
         evaluate("penalty_level", "episode_counts", {"episode": ep, "judged": [["w", "a"]]})
     assert caught.value.clause == "PL-6"
     # mode: "ps" (roulette over candidates' weights) and "rpm" (uniform over candidates).
-    x = {"actions": ["a", "b", "c"], "rational": ["a", "b"], "penalty": [], "weights": [["a", 3.0], ["b", 1.0], ["c", 0.0]], "levels": [["c", 0.0]]}
+    x = {
+        "actions": ["a", "b", "c"],
+        "rational": ["a", "b"],
+        "penalty": [],
+        "weights": [["a", 3.0], ["b", 1.0], ["c", 0.0]],
+        "levels": [["c", 0.0]],
+    }
     assert evaluate("selection", "policy", {**x, "mode": "ps"})["distribution"] == [0.75, 0.25, 0.0]
     assert evaluate("selection", "policy", x)["distribution"] == [0.75, 0.25, 0.0]
     assert evaluate("selection", "policy", {**x, "mode": "rpm"})["distribution"] == [0.5, 0.5, 0.0]
     # credits in episode order: the last is f_0; reversed, the same numbers are not rational for L = 1.
-    assert evaluate("ps_credits", "satisfies_rationality", {"credits": [0.25, 0.5, 1.0], "n_competing": 1}) == {"rational": True}
-    assert evaluate("ps_credits", "satisfies_rationality", {"credits": [1.0, 0.5, 0.25], "n_competing": 1}) == {"rational": False}
+    assert evaluate("ps_credits", "satisfies_rationality", {"credits": [0.25, 0.5, 1.0], "n_competing": 1}) == {
+        "rational": True
+    }
+    assert evaluate("ps_credits", "satisfies_rationality", {"credits": [1.0, 0.5, 0.25], "n_competing": 1}) == {
+        "rational": False
+    }

@@ -32,6 +32,7 @@ RUNNER = "import sys; from xol.conformance.runner import main; sys.exit(main(sys
 SECONDS, MEGABYTES, OUTPUT_BYTES = 600, 300, 64 * 1024
 BUDGET = 60
 
+
 def _alive(pid: int) -> bool:
     try:
         state = Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0]
@@ -67,16 +68,19 @@ def _last_line(out: bytes) -> str:
 
 
 @pytest.mark.spec("CONF-4", "CONF-5", "CONF-6", "CONF-13")
-@pytest.mark.parametrize("mode, reason", [
-    ("hang", "the implementation hung (timeout)"),
-    ("garbage", "the implementation wrote garbage"),
-    ("huge-line", "more than 1048576 bytes written at once"),
-    ("huge-skip", "no vector that expects a result passed"),
-    ("exit-now", "crashed during the handshake: exited with code 3"),
-    ("exit-0", "crashed during the handshake: exited with code 0"),
-    ("by-id", "required vector(s) failed"),
-    ("deep", "nested too deeply"),
-])
+@pytest.mark.parametrize(
+    "mode, reason",
+    [
+        ("hang", "the implementation hung (timeout)"),
+        ("garbage", "the implementation wrote garbage"),
+        ("huge-line", "more than 1048576 bytes written at once"),
+        ("huge-skip", "no vector that expects a result passed"),
+        ("exit-now", "crashed during the handshake: exited with code 3"),
+        ("exit-0", "crashed during the handshake: exited with code 0"),
+        ("by-id", "required vector(s) failed"),
+        ("deep", "nested too deeply"),
+    ],
+)
 def test_a_hostile_adapter_ends_bounded_non_zero_with_a_one_line_reason(tmp_path, mode, reason):
     fast = ["--timeout", "2"] if mode == "hang" else []  # the last --timeout counts
     code, seconds, megabytes, out, err = conform(tmp_path, mode, "--json", str(tmp_path / "r.json"), *fast)
@@ -142,8 +146,12 @@ def test_the_adapters_process_group_is_ended_after_the_run(tmp_path):
 def test_a_signal_to_the_runner_ends_the_adapters_group(tmp_path, sig):
     pidfile = tmp_path / "pids"
     impl = f"{sys.executable} {HOSTILE} hang {pidfile}"
-    proc = subprocess.Popen([sys.executable, "-c", RUNNER, "--impl", impl, "--family", "detours", "--timeout", "60"],
-                            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", RUNNER, "--impl", impl, "--family", "detours", "--timeout", "60"],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     deadline = time.monotonic() + 30
     while not (pidfile.exists() and len(pidfile.read_text().split()) == 2) and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -172,11 +180,22 @@ def test_a_write_to_an_implementation_that_never_reads_times_out():
 
 
 @pytest.mark.spec("CONF-14", "CONF-4")
-@pytest.mark.parametrize("option, value", [
-    ("--timeout", "nan"), ("--timeout", "-1"), ("--timeout", "0"), ("--timeout", "inf"), ("--budget", "nan"),
-    ("--budget", "-5"), ("--max-line", "10"), ("--max-line", "1.5"), ("--echo", "ten"), ("--failures", "-1"),
-    ("--protocol", "3"),
-])
+@pytest.mark.parametrize(
+    "option, value",
+    [
+        ("--timeout", "nan"),
+        ("--timeout", "-1"),
+        ("--timeout", "0"),
+        ("--timeout", "inf"),
+        ("--budget", "nan"),
+        ("--budget", "-5"),
+        ("--max-line", "10"),
+        ("--max-line", "1.5"),
+        ("--echo", "ten"),
+        ("--failures", "-1"),
+        ("--protocol", "3"),
+    ],
+)
 def test_a_bad_numeric_option_is_one_line_and_exit_2(option, value, capsys):
     from xol.conformance.runner import main
 

@@ -42,12 +42,19 @@ def _record(families=None, only=None):
 def test_the_reference_process_writes_only_reply_lines_and_exits_on_stop():
     lines = [
         {"cmd": "start", "version": 2},
-        {"cmd": "run", "seq": 1, "vector": {"id": "d/1", "family": "detours", "operation": "detours", "input": {"episode": [["x", "a"]]}}},
+        {
+            "cmd": "run",
+            "seq": 1,
+            "vector": {"id": "d/1", "family": "detours", "operation": "detours", "input": {"episode": [["x", "a"]]}},
+        },
         {"cmd": "stop"},
     ]
     proc = subprocess.run(
         [sys.executable, "-m", "xol.conformance.adapter"],
-        input="".join(json.dumps(m) + "\n" for m in lines), capture_output=True, text=True, timeout=60,
+        input="".join(json.dumps(m) + "\n" for m in lines),
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     out = proc.stdout.splitlines()
     assert proc.returncode == 0 and len(out) == 2
@@ -57,7 +64,7 @@ def test_the_reference_process_writes_only_reply_lines_and_exits_on_stop():
 
 @pytest.mark.spec("PROTO-10")
 def test_an_implementation_that_ignores_stop_is_killed():
-    script = "import sys, time\nfor line in sys.stdin:\n    print('{\"version\": 1, \"implementation\": {\"name\": \"n\", \"language\": \"py\"}}', flush=True)\n    time.sleep(600)\n"
+    script = 'import sys, time\nfor line in sys.stdin:\n    print(\'{"version": 1, "implementation": {"name": "n", "language": "py"}}\', flush=True)\n    time.sleep(600)\n'
     t = SubprocessTransport([sys.executable, "-c", script])
     t.open()
     t.request({"cmd": "start", "version": 2}, 30)
@@ -82,8 +89,11 @@ def test_handshake_first_then_one_vector_per_run_request_without_its_answer():
 
 @pytest.mark.spec("PROTO-2", "CONF-6")
 def test_a_handshake_of_another_version_fails_every_vector_and_the_run_ends():
-    run = run_suite(in_process(lambda: __import__("tests.conformance.faulty", fromlist=["Faulty"]).Faulty("bad-start")),
-                    families=["detours"], suite=SUITE)
+    run = run_suite(
+        in_process(lambda: __import__("tests.conformance.faulty", fromlist=["Faulty"]).Faulty("bad-start")),
+        families=["detours"],
+        suite=SUITE,
+    )
     assert run.results and all(r.status == "error" for r in run.results)
     assert "handshake" in run.results[0].message
 
@@ -97,16 +107,19 @@ def test_a_reply_with_the_wrong_seq_is_an_error_at_dollar_seq():
 
 
 @pytest.mark.spec("PROTO-5")
-@pytest.mark.parametrize("reply, ok", [
-    ({"seq": 1, "result": {}}, True),
-    ({"seq": 1, "skipped": {"reason": "not offered"}}, True),
-    ({"seq": 1, "error": {"message": "bad", "clause": "PL-2"}}, True),
-    ({"seq": 1, "result": {}, "error": {"message": "both"}}, False),
-    ({"seq": 1, "skipped": {"reason": ""}}, False),
-    ({"seq": 1, "error": {}}, False),
-    ({"result": {}}, False),
-    ({"seq": True, "result": {}}, False),
-])
+@pytest.mark.parametrize(
+    "reply, ok",
+    [
+        ({"seq": 1, "result": {}}, True),
+        ({"seq": 1, "skipped": {"reason": "not offered"}}, True),
+        ({"seq": 1, "error": {"message": "bad", "clause": "PL-2"}}, True),
+        ({"seq": 1, "result": {}, "error": {"message": "both"}}, False),
+        ({"seq": 1, "skipped": {"reason": ""}}, False),
+        ({"seq": 1, "error": {}}, False),
+        ({"result": {}}, False),
+        ({"seq": True, "result": {}}, False),
+    ],
+)
 def test_a_reply_is_exactly_one_of_result_skipped_error(reply, ok):
     assert (reply_fault(reply, "reply") is None) is ok
 
@@ -180,9 +193,18 @@ def test_families_declared_in_the_handshake_limit_what_is_sent():
 
 @pytest.mark.spec("PROTO-11", "VEC-6")
 def test_the_reference_names_the_clause_it_rejects_by():
-    reply = ReferenceAdapter().handle({"cmd": "run", "seq": 7, "vector": {
-        "id": "penalty_level/x", "family": "penalty_level", "operation": "penalty_level",
-        "input": {"n_penalty": 3, "n_selected": 2, "gamma": 0.5}}})
+    reply = ReferenceAdapter().handle(
+        {
+            "cmd": "run",
+            "seq": 7,
+            "vector": {
+                "id": "penalty_level/x",
+                "family": "penalty_level",
+                "operation": "penalty_level",
+                "input": {"n_penalty": 3, "n_selected": 2, "gamma": 0.5},
+            },
+        }
+    )
     assert reply["seq"] == 7 and reply["error"]["clause"] == "PL-2"
 
 
@@ -213,7 +235,12 @@ def test_a_rejection_naming_another_clause_or_none_fails_except_under_protocol_1
     assert (r.status, r.path) == ("fail", "$.error.clause") and "citing PL-2" in r.message
     gamma = by_id(run)["penalty_level/gamma-above-one"]
     assert gamma.status == ("pass" if clause == "PL-4" else "fail")
-    legacy = run_suite(in_process(lambda: NamesAnotherClause(clause)), families=["penalty_level"], suite=SUITE, limits=Limits(protocol=1))
+    legacy = run_suite(
+        in_process(lambda: NamesAnotherClause(clause)),
+        families=["penalty_level"],
+        suite=SUITE,
+        limits=Limits(protocol=1),
+    )
     assert all(x.status == "pass" for x in legacy.results)
 
 

@@ -8,7 +8,7 @@ import pytest
 
 from xol.conformance import report
 from xol.conformance.protocol import SubprocessTransport
-from xol.conformance.runner import Limits, js_example, run_demo, run_suite, speaks_only_protocol_1
+from xol.conformance.runner import js_example, run_demo, run_suite
 
 from .helpers import SUITE, reference_process
 

@@ -105,7 +105,16 @@ def test_learner_vectors_keep_u_away_from_boundaries():
 @pytest.mark.spec("VEC-15")
 def test_hand_written_edge_cases_exist_for_every_core_family():
     hand = {v["family"] for f, v in SUITE.vectors if v["generator"]["name"] == "hand"}
-    assert hand >= {"detours", "rational_rules", "classify", "prj", "prj_episode", "penalty_level", "selection", "ps_credits"}
+    assert hand >= {
+        "detours",
+        "rational_rules",
+        "classify",
+        "prj",
+        "prj_episode",
+        "penalty_level",
+        "selection",
+        "ps_credits",
+    }
     assert all(f.endswith("edge-cases.json") for f, v in SUITE.vectors if v["generator"]["name"] == "hand")
 
 

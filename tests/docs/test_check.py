@@ -5,9 +5,9 @@ from __future__ import annotations
 from docs import check
 
 PAGE = (
-    '<html><head><title>PRJ as a fixpoint - xol 0.1.0</title></head><body>'
+    "<html><head><title>PRJ as a fixpoint - xol 0.1.0</title></head><body>"
     '<article id="furo-main-content"><h1>PRJ as a fixpoint<a class="headerlink">¶</a></h1>'
-    '<pre>Traceback (most recent call last):\n  ...</pre><p>text</p></article></body></html>'
+    "<pre>Traceback (most recent call last):\n  ...</pre><p>text</p></article></body></html>"
 )
 
 
@@ -52,8 +52,10 @@ def test_missing_assets_are_found(tmp_path):
 
 def test_the_page_measurements_are_read_from_the_probe_meta():
     """The probe's figures come back through the dumped DOM's <meta name="xol-check">."""
-    dom = '<head><meta name="xol-check" content="{&quot;width&quot;: 400, &quot;scrollWidth&quot;: 612, ' \
-          '&quot;wide&quot;: [&quot;table.docutils&quot;], &quot;blocks&quot;: 3, &quot;buttons&quot;: 2}"></head>'
+    dom = (
+        '<head><meta name="xol-check" content="{&quot;width&quot;: 400, &quot;scrollWidth&quot;: 612, '
+        '&quot;wide&quot;: [&quot;table.docutils&quot;], &quot;blocks&quot;: 3, &quot;buttons&quot;: 2}"></head>'
+    )
     figures = check.probe(dom)
     assert figures == {"width": 400, "scrollWidth": 612, "wide": ["table.docutils"], "blocks": 3, "buttons": 2}
     assert check.copy_problems(figures) == ["1 of 3 code blocks have no copy button"]
@@ -71,7 +73,7 @@ def test_clause_ids_in_prose_must_be_links():
         '<article id="furo-main-content"><h2>DET-1 in a heading</h2>'
         '<p class="xol-clause" id="det-1"><strong>DET-1</strong> (MUST). The first position …</p>'
         '<p>See <a href="core.html#det-2">DET-2</a> and <code>DET-3</code>, but PRJ-1 is bare; '
-        'so is REP-7a, and NOT-9 is no clause.</p>'
+        "so is REP-7a, and NOT-9 is no clause.</p>"
         '<div class="highlight"><pre>PRJ-2</pre></div></article>'
     )
     ids = {"DET-1", "DET-2", "DET-3", "PRJ-1", "PRJ-2", "REP-7a"}

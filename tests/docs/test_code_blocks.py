@@ -120,8 +120,15 @@ def test_shell_block_runs_as_shown(where, language, code, scratch):
     reason = _skip_reason(code)
     if reason is not None:
         pytest.skip(f"the page says: {reason}")
-    proc = subprocess.run(["bash", "-e", "-o", "pipefail", "-c", code], cwd=scratch, env=_env(),
-                          capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+    proc = subprocess.run(
+        ["bash", "-e", "-o", "pipefail", "-c", code],
+        cwd=scratch,
+        env=_env(),
+        capture_output=True,
+        text=True,
+        timeout=300,
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode == 0, (
         f"{where}: the block exits with {proc.returncode}\n--- block\n{code}\n--- stdout\n{proc.stdout[-2000:]}"
         f"\n--- stderr\n{proc.stderr[-2000:]}"
@@ -132,10 +139,20 @@ def test_shell_block_runs_as_shown(where, language, code, scratch):
 def test_python_blocks_of_a_page_run_in_order(page, scratch):
     import json
 
-    code = [(where, c) for where, lang, c in ALL if lang == "python" and where.startswith(page + ":")
-            and _skip_reason(c) is None]
-    proc = subprocess.run([sys.executable, "-c", DRIVER], cwd=scratch, env=_env(), input=json.dumps(code),
-                          capture_output=True, text=True, timeout=600)
+    code = [
+        (where, c)
+        for where, lang, c in ALL
+        if lang == "python" and where.startswith(page + ":") and _skip_reason(c) is None
+    ]
+    proc = subprocess.run(
+        [sys.executable, "-c", DRIVER],
+        cwd=scratch,
+        env=_env(),
+        input=json.dumps(code),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, f"{page}: {proc.stderr[-3000:]}"
 
 

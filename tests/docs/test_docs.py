@@ -33,7 +33,10 @@ def site(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("docs") / "html"
     proc = subprocess.run(
         [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html", str(DOCS), str(out)],
-        cwd=ROOT, capture_output=True, text=True, timeout=600,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert proc.returncode == 0, f"sphinx -W failed:\n{proc.stdout}\n{proc.stderr}"
     return out
@@ -117,7 +120,9 @@ def test_intersphinx_inventories_are_current():
     spec.loader.exec_module(module)
     for key, (project, version, entries) in module.ENTRIES.items():
         committed = (DOCS / "_intersphinx" / f"{key}.inv").read_bytes()
-        assert committed == module.render(project, version, entries), f"run docs/_intersphinx/make_inventories.py ({key})"
+        assert committed == module.render(project, version, entries), (
+            f"run docs/_intersphinx/make_inventories.py ({key})"
+        )
 
 
 def test_every_module_has_an_api_page_in_a_group():

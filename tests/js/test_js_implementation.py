@@ -44,7 +44,7 @@ def test_xol_conform_strict_passes_every_family(tmp_path):
     assert set(run["families"]) == families, "every family of the suite was run"
     for family, counts in run["families"].items():
         assert counts["pass"] > 0 and counts["fail"] == counts["error"] == counts["skip"] == 0, (family, counts)
-    bad = [f'{r["id"]} {r["status"]}: {r["message"]}' for r in run["results"] if r["status"] != "pass"]
+    bad = [f"{r['id']} {r['status']}: {r['message']}" for r in run["results"] if r["status"] != "pass"]
     assert not bad
 
 
@@ -67,7 +67,7 @@ def test_every_rejection_names_the_clause_its_vector_cites():
         want = v["expected"]["error"]["clause"]
         got = reply.get("error", {}).get("clause")
         if got != want:
-            wrong.append(f'{v["id"]}: wanted an error citing {want}, got {reply}')
+            wrong.append(f"{v['id']}: wanted an error citing {want}, got {reply}")
     assert not wrong
 
 
@@ -78,9 +78,21 @@ def test_the_string_1_and_the_integer_1_are_different_states_and_bad_atoms_are_r
     episode = [["1", "a"], [1, "a"], ["x", "a"]]
     requests = [
         {"cmd": "start", "version": 2},
-        {"cmd": "run", "seq": 1, "vector": {"id": "t/1", "family": "detours", "operation": "detours", "input": {"episode": episode}}},
-        {"cmd": "run", "seq": 2, "vector": {"id": "t/2", "family": "detours", "operation": "detours", "input": {"episode": [[True, "a"]]}}},
-        {"cmd": "run", "seq": 3, "vector": {"id": "t/3", "family": "detours", "operation": "detours", "input": {"episode": [[1.5, "a"]]}}},
+        {
+            "cmd": "run",
+            "seq": 1,
+            "vector": {"id": "t/1", "family": "detours", "operation": "detours", "input": {"episode": episode}},
+        },
+        {
+            "cmd": "run",
+            "seq": 2,
+            "vector": {"id": "t/2", "family": "detours", "operation": "detours", "input": {"episode": [[True, "a"]]}},
+        },
+        {
+            "cmd": "run",
+            "seq": 3,
+            "vector": {"id": "t/3", "family": "detours", "operation": "detours", "input": {"episode": [[1.5, "a"]]}},
+        },
         {"cmd": "stop"},
     ]
     text = "".join(json.dumps(r) + "\n" for r in requests)
@@ -100,8 +112,9 @@ def test_the_wilson_interval_has_its_closed_forms_at_the_ends():
         "console.log(JSON.stringify({z, zero: w.wilsonInterval(0, 10, 0.95), one: w.wilsonInterval(10, 10, 0.95),"
         " none: w.wilsonInterval(0, 0, 0.95)}));"
     )
-    done = subprocess.run([NODE, "-e", script, str(ADAPTER.parent / "js" / "wilson.js")],
-                          capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [NODE, "-e", script, str(ADAPTER.parent / "js" / "wilson.js")], capture_output=True, text=True, timeout=60
+    )
     got = json.loads(done.stdout)
     z2 = got["z"] ** 2
     assert got["z"] == pytest.approx(1.959963984540054, abs=1e-15)

@@ -56,5 +56,9 @@ def state_of(agent):
             return ("seq", [plain(x) for x in v])
         return v
 
-    return (plain(dict(agent._tables())), agent.episode, plain(agent.index.tables()),
-            repr(agent.rng.bit_generator.state))
+    return (
+        plain(dict(agent._tables())),
+        agent.episode,
+        plain(agent.index.tables()),
+        repr(agent.rng.bit_generator.state),
+    )

@@ -27,8 +27,12 @@ CONFIGS = {
     "QLearning": [None, xol.QLearningConfig(epsilon=0.0, alpha=0.5, step_reward=-0.1)],
     "PAPS": [None, xol.PAPSConfig(penalty=3.0)],
     "PARP": [None, xol.PARPConfig(selection="rpm", confidence=0.5)],
-    "ImprovedPARP": [xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c)
-                     for g in (0.0, 1 / 3, 0.5, 0.8, 1.0) for m in ("ps", "rpm") for c in ("selections", "once")],
+    "ImprovedPARP": [
+        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c)
+        for g in (0.0, 1 / 3, 0.5, 0.8, 1.0)
+        for m in ("ps", "rpm")
+        for c in ("selections", "once")
+    ],
 }
 
 FEW = STATES[:3]  # few states: shared states, loops and judged chains are common
@@ -71,9 +75,32 @@ def check_program(cls, config, program, seed):
                 assert p == ag.policy_spec(s)
 
 
-@pytest.mark.spec("PSL-1", "PSL-2", "PSL-3", "RPM-1", "RPM-2", "RPM-3", "PARP-2", "PARP-3", "PARP-4",
-                  "PAPS-1", "PAPS-2", "PAPS-3", "PAPS-4", "IPARP-1", "IPARP-2", "IPARP-3", "IPARP-4",
-                  "QL-2", "QL-3", "QL-4", "RND-1", "AG-1", "AG-2", "AG-4")
+@pytest.mark.spec(
+    "PSL-1",
+    "PSL-2",
+    "PSL-3",
+    "RPM-1",
+    "RPM-2",
+    "RPM-3",
+    "PARP-2",
+    "PARP-3",
+    "PARP-4",
+    "PAPS-1",
+    "PAPS-2",
+    "PAPS-3",
+    "PAPS-4",
+    "IPARP-1",
+    "IPARP-2",
+    "IPARP-3",
+    "IPARP-4",
+    "QL-2",
+    "QL-3",
+    "QL-4",
+    "RND-1",
+    "AG-1",
+    "AG-2",
+    "AG-4",
+)
 @pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 @settings(max_examples=60)
 @given(data=st.data(), program=programs, seed=st.integers(0, 2**16))
@@ -90,9 +117,15 @@ def test_improved_parp_fast_policy_on_levels_at_the_cut_and_ties():
     for gamma in (0.5, 0.0, 1.0):
         ag = xol.ImprovedPARP(ACTS, xol.ImprovedPARPConfig(gamma=gamma), seed=0)
         model = Model("ImprovedPARP", ACTS, ag.config)
-        script = [([("x", "a")], "penalty"), ([("x", "a")], "reward"), ([("x", "b")], "penalty"),
-                  ([("x", "b")], "penalty"), ([("x", "b")], "reward"), ([("x", "b")], "reward"),
-                  ([("x", "c"), ("y", "a")], "reward")]
+        script = [
+            ([("x", "a")], "penalty"),
+            ([("x", "a")], "reward"),
+            ([("x", "b")], "penalty"),
+            ([("x", "b")], "penalty"),
+            ([("x", "b")], "reward"),
+            ([("x", "b")], "reward"),
+            ([("x", "c"), ("y", "a")], "reward"),
+        ]
         for episode, outcome in script:
             for s, a in episode:
                 ag.take(s, a)

@@ -18,8 +18,12 @@ def test_nan_observation_is_rejected_not_a_new_state_each_step(cls):
     # a fresh state at every step: three selections at "one" state would be
     # three unrelated rules.  RULE-2 says such a value must be rejected.
     ag = cls(["a", "b"], seed=0)
-    for call in (lambda: ag.take(float("nan"), "a"), lambda: ag.act(float("nan")),
-                 lambda: ag.policy(float("nan")), lambda: ag.act(np.float64("nan"))):
+    for call in (
+        lambda: ag.take(float("nan"), "a"),
+        lambda: ag.act(float("nan")),
+        lambda: ag.policy(float("nan")),
+        lambda: ag.act(np.float64("nan")),
+    ):
         with pytest.raises(xol.SpecError, match="RULE-2"):
             call()
     assert ag.episode == () and ag.index.capacity == 0  # no row was made

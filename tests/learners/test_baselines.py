@@ -14,11 +14,14 @@ def test_profit_sharing_roulette_over_rational_ratio_credits():
     ps = xol.ProfitSharing(ACTS, seed=0)
     assert ps.ratio == 1 / 3  # L = M - 1 = 2
     assert ps.policy("x") == {"a": 1 / 3, "b": 1 / 3, "c": 1 / 3}
-    ps.take("x", "a"); ps.take("y", "b"); ps.end_episode("reward")
+    ps.take("x", "a")
+    ps.take("y", "b")
+    ps.end_episode("reward")
     # credits from the end: y.b gets R = 1, x.a gets R / 3
     assert ps.weights[ps.rule("x", "a")] == 1 / 3 and ps.weights[ps.rule("y", "b")] == 1.0
     assert ps.policy("x") == {"a": 1.0, "b": 0.0, "c": 0.0}
-    ps.take("x", "b"); ps.end_episode("reward")
+    ps.take("x", "b")
+    ps.end_episode("reward")
     assert ps.policy("x") == {"a": 0.25, "b": 0.75, "c": 0.0}
 
 
@@ -36,9 +39,12 @@ def test_profit_sharing_configured_reward_and_ratio():
 @pytest.mark.spec("PSL-3")
 def test_profit_sharing_ignores_penalties():
     ps = xol.ProfitSharing(ACTS, seed=0)
-    ps.take("x", "a"); ps.end_episode("reward")
+    ps.take("x", "a")
+    ps.end_episode("reward")
     before = ps.weights.copy()
-    ps.take("x", "a"); ps.take("x", "b"); ps.end_episode("penalty")
+    ps.take("x", "a")
+    ps.take("x", "b")
+    ps.end_episode("penalty")
     assert (ps.weights[: before.shape[0]] == before).all()
 
 
@@ -51,9 +57,11 @@ def test_rpm_uniform_over_rational_rules():
     rpm.end_episode("reward")
     assert rpm.policy("x") == {"a": 0.0, "b": 1.0, "c": 0.0}
     assert rpm.policy("z") == {a: 1 / 3 for a in ACTS}  # RPM-2
-    rpm.take("x", "c"); rpm.end_episode("reward")
+    rpm.take("x", "c")
+    rpm.end_episode("reward")
     assert rpm.policy("x") == {"a": 0.0, "b": 0.5, "c": 0.5}
-    rpm.take("y", "a"); rpm.end_episode("penalty")  # RAT-5: classifies nothing
+    rpm.take("y", "a")
+    rpm.end_episode("penalty")  # RAT-5: classifies nothing
     assert rpm.policy("y") == {"a": 0.0, "b": 0.0, "c": 1.0}
 
 
@@ -62,14 +70,19 @@ def test_q_learning_updates_by_hand():
     cfg = xol.QLearningConfig(alpha=0.5, discount=0.9, epsilon=0.0)
     q = xol.QLearning(["a", "b"], cfg, seed=0)
     for _ in range(2):
-        q.take("x", "a"); q.take("y", "b"); q.end_episode("reward")
+        q.take("x", "a")
+        q.take("y", "b")
+        q.end_episode("reward")
     # 1st: Q(x,a) += .5 (0 + .9*0 - 0) = 0; Q(y,b) = .5.  2nd: Q(x,a) = .5*.9*.5 = .225; Q(y,b) = .75
     assert math.isclose(q.q[q.rule("x", "a")], 0.225) and math.isclose(q.q[q.rule("y", "b")], 0.75)
-    q.take("y", "a"); q.end_episode("penalty")
+    q.take("y", "a")
+    q.end_episode("penalty")
     assert math.isclose(q.q[q.rule("y", "a")], -0.5)
     cfg2 = xol.QLearningConfig(alpha=1.0, step_reward=-0.1, discount=1.0, reward=2.0)
     q2 = xol.QLearning(["a"], cfg2, seed=0)
-    q2.take("x", "a"); q2.take("y", "a"); q2.end_episode("reward")
+    q2.take("x", "a")
+    q2.take("y", "a")
+    q2.end_episode("reward")
     assert q2.q[q2.rule("x", "a")] == -0.1 and q2.q[q2.rule("y", "a")] == 2.0
 
 
@@ -78,7 +91,8 @@ def test_q_learning_epsilon_greedy_with_exact_ties():
     q = xol.QLearning(ACTS, xol.QLearningConfig(epsilon=0.3), seed=0)
     p = q.policy("x")
     assert all(math.isclose(v, 1 / 3) for v in p.values())
-    q.take("x", "b"); q.end_episode("reward")
+    q.take("x", "b")
+    q.end_episode("reward")
     p = q.policy("x")
     assert math.isclose(p["b"], 0.1 + 0.7) and math.isclose(p["a"], 0.1) and math.isclose(p["c"], 0.1)
 
@@ -97,7 +111,8 @@ def test_random_agent_never_learns():
 @pytest.mark.spec("PSL-1", "QL-1")
 def test_initial_values_come_from_the_config():
     ps = xol.ProfitSharing(ACTS, xol.ProfitSharingConfig(initial_weight=2.0), seed=0)
-    ps.take("x", "a"); ps.end_episode("reward")
+    ps.take("x", "a")
+    ps.end_episode("reward")
     assert ps.weights[ps.rule("x", "a")] == 3.0 and ps.policy("x")["a"] == 3 / 7
     q = xol.QLearning(ACTS, xol.QLearningConfig(initial_q=0.5, epsilon=0.0), seed=0, observations=2)
     assert (q.q == 0.5).all()

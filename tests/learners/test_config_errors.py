@@ -8,8 +8,9 @@ import xol
 
 
 @pytest.mark.spec("AG-9")
-@pytest.mark.parametrize("config_cls", [xol.ProfitSharingConfig, xol.PARPConfig, xol.PAPSConfig,
-                                        xol.ImprovedPARPConfig])
+@pytest.mark.parametrize(
+    "config_cls", [xol.ProfitSharingConfig, xol.PARPConfig, xol.PAPSConfig, xol.ImprovedPARPConfig]
+)
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -1.0, 0.0, "1", True])
 def test_reward_magnitude_rejected(config_cls, bad):
     with pytest.raises(xol.ConfigError, match="AG-9"):
@@ -37,9 +38,19 @@ def test_gamma_inside_unit_interval(good):
 
 
 @pytest.mark.spec("QL-1", "AG-9")
-@pytest.mark.parametrize("field,bad", [("alpha", 0.0), ("alpha", 1.5), ("discount", -0.1), ("epsilon", 2.0),
-                                       ("reward", math.nan), ("penalty", math.nan), ("step_reward", math.inf),
-                                       ("initial_q", "0")])
+@pytest.mark.parametrize(
+    "field,bad",
+    [
+        ("alpha", 0.0),
+        ("alpha", 1.5),
+        ("discount", -0.1),
+        ("epsilon", 2.0),
+        ("reward", math.nan),
+        ("penalty", math.nan),
+        ("step_reward", math.inf),
+        ("initial_q", "0"),
+    ],
+)
 def test_q_learning_config(field, bad):
     with pytest.raises(xol.ConfigError):
         xol.QLearningConfig(**{field: bad})

@@ -84,8 +84,7 @@ def test_named_observations_and_actions_agree_across_hash_seeds():
     runs = []
     for hashseed in ("0", "1"):
         env = {**os.environ, "PYTHONHASHSEED": hashseed}
-        done = subprocess.run([sys.executable, "-c", NAMED_SCRIPT], capture_output=True, text=True, env=env,
-                              check=True)
+        done = subprocess.run([sys.executable, "-c", NAMED_SCRIPT], capture_output=True, text=True, env=env, check=True)
         runs.append(json.loads(done.stdout))
     for name in runs[0]:
         step = first_difference(runs[0][name][0], runs[1][name][0])

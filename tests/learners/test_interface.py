@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import xol
-from xol.agent import Outcome
 from tests.learners.strategies_learners import LEARNERS, state_of
+from xol.agent import Outcome
 
 pytestmark = pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 ACTS = ["a", "b", "c"]
@@ -60,7 +60,8 @@ def test_act_samples_policy_with_the_agents_generator_then_takes(cls):
     for t in range(40):
         assert a3.act(t % 3) == a4.act_spec(t % 3)
         if t % 6 == 5:
-            a3.end_episode("reward"); a4.end_episode("reward")
+            a3.end_episode("reward")
+            a4.end_episode("reward")
 
 
 @pytest.mark.spec("AG-4")
@@ -92,11 +93,13 @@ def test_end_episode_outcomes_and_no_episode_under_way(cls):
 @pytest.mark.spec("AG-1")
 def test_reset_episode_discards_the_unfinished_episode(cls):
     a1, a2 = cls(ACTS, seed=0), cls(ACTS, seed=0)
-    a1.take("x", "a"); a1.take("y", "b")
+    a1.take("x", "a")
+    a1.take("y", "b")
     a1.reset_episode()
     assert a1.episode == ()
     for ag in (a1, a2):
-        ag.take("y", "c"); ag.end_episode("reward")
+        ag.take("y", "c")
+        ag.end_episode("reward")
     for s in ("x", "y"):
         assert a1.policy(s) == a2.policy(s)
 
@@ -147,7 +150,7 @@ def test_config_is_frozen_with_defaults(cls):
     cfg = cls.Config()
     assert dataclasses.is_dataclass(cfg)
     with pytest.raises(dataclasses.FrozenInstanceError):
-        setattr(cfg, "x", 1)
+        cfg.x = 1
     assert cls(2, seed=0).config == cfg
     with pytest.raises(xol.ConfigError, match="AG-9"):
         cls(2, config=object(), seed=0)

@@ -8,10 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xol
-from xol import spec_forms
-from xol.tables import IRRATIONAL, RATIONAL
 from tests import strategies as S
 from tests.learners.strategies_learners import LEARNERS, feed, gammas, history, run, state_of, wide_history
+from xol import spec_forms
+from xol.tables import IRRATIONAL, RATIONAL
 
 
 def _obs_rules(agent, mask):
@@ -84,8 +84,9 @@ def test_improved_parp_fast_policy_is_the_core_policy(hist, gamma, mode):
         rational = {a for a in S.ACTIONS if ag.cls[row, ag.rule(s, a)[1]] == RATIONAL}
         penalty = {a for a in S.ACTIONS if levels[a] > gamma}
         weights = {a: float(ag.weights[ag.rule(s, a)]) for a in S.ACTIONS}
-        assert p == pytest.approx(spec_forms.penalty_avoiding_policy(S.ACTIONS, rational, penalty, weights, levels,
-                                                                     mode=mode))
+        assert p == pytest.approx(
+            spec_forms.penalty_avoiding_policy(S.ACTIONS, rational, penalty, weights, levels, mode=mode)
+        )
 
 
 @pytest.mark.spec("SEL-2", "PARP-3", "IPARP-4")

@@ -13,9 +13,13 @@ ACTS = ["a", "b", "c"]
 #: penalty states gaining new rules are common), each ended by a reward, a
 #: penalty, or discarded unfinished (``None``).
 programs = st.lists(
-    st.tuples(st.lists(st.tuples(st.integers(0, 6), st.sampled_from(ACTS)), min_size=1, max_size=15),
-              st.sampled_from(["reward", "penalty", "penalty", None])),
-    min_size=1, max_size=30)
+    st.tuples(
+        st.lists(st.tuples(st.integers(0, 6), st.sampled_from(ACTS)), min_size=1, max_size=15),
+        st.sampled_from(["reward", "penalty", "penalty", None]),
+    ),
+    min_size=1,
+    max_size=30,
+)
 
 
 def _full(ag):
@@ -49,8 +53,9 @@ def test_incremental_judgment_equals_prj_after_every_episode(program):
         assert (inc.penalty_rules, inc.penalty_states) == (full.penalty_rules, full.penalty_states)
         # live[s]: the known rules at s that are neither irrational nor penalty rules
         for s in {r[0] for r in inc.transitions}:
-            n_live = sum(1 for r in inc.transitions if r[0] == s and inc.cls[r] != IRRATIONAL
-                         and r not in inc.penalty_rules)
+            n_live = sum(
+                1 for r in inc.transitions if r[0] == s and inc.cls[r] != IRRATIONAL and r not in inc.penalty_rules
+            )
             assert inc.live[s] == n_live
 
 
@@ -83,8 +88,9 @@ def test_incremental_judgment_equals_full_recomputation_on_a_generated_world(n_o
 
     from xol.sim.worlds import generate_world, run_trial
 
-    world = generate_world(n_states=30, n_actions=3, branching=3, n_penalty=3, n_traps=2,
-                           n_observations=n_observations, seed=5)
+    world = generate_world(
+        n_states=30, n_actions=3, branching=3, n_penalty=3, n_traps=2, n_observations=n_observations, seed=5
+    )
     inc, full = xol.PARP(3, seed=1), xol.PARP(3, seed=1)
     full._full_recompute = True
     rngs = [np.random.default_rng(2), np.random.default_rng(2)]

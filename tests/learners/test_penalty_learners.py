@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import xol
-from xol.parp import wilson_lower, wilson_upper
 from tests.learners.strategies_learners import run
+from xol.parp import wilson_lower, wilson_upper
 
 Z95 = 1.959963984540054
 
@@ -22,9 +22,11 @@ def episodes(agent, *eps):
 
 @pytest.mark.spec("PARP-1")
 def test_parp_stores_every_transition_with_counts():
-    ag = episodes(xol.PARP(["a", "b"], seed=0),
-                  ([("x", "a"), ("y", "a"), ("x", "a"), ("z", "b")], "reward"),
-                  ([("x", "a"), ("y", "b")], "penalty"))
+    ag = episodes(
+        xol.PARP(["a", "b"], seed=0),
+        ([("x", "a"), ("y", "a"), ("x", "a"), ("z", "b")], "reward"),
+        ([("x", "a"), ("y", "b")], "penalty"),
+    )
     r = lambda s, a: ag.rule(s, a)  # noqa: E731
     row = lambda s: ag.rule(s, "a")[0]  # noqa: E731
     assert ag.transitions[r("x", "a")] == {row("y"): 2, row("z"): 1}
@@ -52,9 +54,7 @@ def test_full_prj_finds_at_once_what_prj_episode_needs_another_episode_for():
 
 @pytest.mark.spec("PARP-2", "PARP-6")
 def test_parp_revisits_upstream_when_a_penalty_state_gains_a_live_rule():
-    ag = episodes(xol.PARP(["a", "b"], seed=0),
-                  ([("x", "a"), ("y", "a")], "reward"),
-                  ([("y", "a")], "penalty"))
+    ag = episodes(xol.PARP(["a", "b"], seed=0), ([("x", "a"), ("y", "a")], "reward"), ([("y", "a")], "penalty"))
     assert ag.judgment()[1] == {"x", "y"}
     episodes(ag, ([("y", "b"), ("w", "a")], "reward"))  # y now knows a live rule
     rules, states = ag.judgment()
@@ -65,12 +65,20 @@ def test_parp_revisits_upstream_when_a_penalty_state_gains_a_live_rule():
 
 @pytest.mark.spec("PARP-3", "SEL-2")
 def test_parp_candidates_rational_non_penalty_roulette():
-    ag = episodes(xol.PARP(["a", "b", "c"], seed=0),
-                  ([("x", "a")], "reward"), ([("x", "b")], "reward"), ([("x", "b")], "reward"),
-                  ([("x", "a")], "penalty"))
+    ag = episodes(
+        xol.PARP(["a", "b", "c"], seed=0),
+        ([("x", "a")], "reward"),
+        ([("x", "b")], "reward"),
+        ([("x", "b")], "reward"),
+        ([("x", "a")], "penalty"),
+    )
     assert ag.policy("x") == {"a": 0.0, "b": 1.0, "c": 0.0}
-    rpm = episodes(xol.PARP(["a", "b", "c"], xol.PARPConfig(selection="rpm"), seed=0),
-                   ([("x", "a")], "reward"), ([("x", "b")], "reward"), ([("x", "b")], "reward"))
+    rpm = episodes(
+        xol.PARP(["a", "b", "c"], xol.PARPConfig(selection="rpm"), seed=0),
+        ([("x", "a")], "reward"),
+        ([("x", "b")], "reward"),
+        ([("x", "b")], "reward"),
+    )
     assert rpm.policy("x") == {"a": 0.5, "b": 0.5, "c": 0.0}
 
 
@@ -196,14 +204,20 @@ def test_improved_parp_counts_selections_at_once():
 @pytest.mark.spec("IPARP-2", "PL-6", "PL-7", "PRJE-3")
 def test_improved_parp_np_from_prj_episode_with_its_tables():
     ep = [("w", "a"), ("x", "a"), ("y", "a"), ("y", "a"), ("z", "a")]
-    ag = episodes(xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.5), seed=0),
-                  ([("x", "b")], "reward"), (ep, "penalty"))
+    ag = episodes(
+        xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.5), seed=0),
+        ([("x", "b")], "reward"),
+        (ep, "penalty"),
+    )
     assert [int(ag.n_penalty[ag.rule(s, "a")]) for s in "wxyz"] == [0, 1, 2, 1]  # y.a selected twice
     # x.b: PL 2/3 > gamma makes it a penalty rule, so x is a penalty state and w.a is judged
     episodes(ag, ([("x", "b")], "penalty"), ([("x", "b")], "penalty"), (ep, "penalty"))
     assert ag.penalty_level("x", "b") == 2 / 3 and int(ag.n_penalty[ag.rule("w", "a")]) == 1
-    once = episodes(xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(counting="once"), seed=0),
-                    ([("x", "b")], "reward"), (ep, "penalty"))
+    once = episodes(
+        xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(counting="once"), seed=0),
+        ([("x", "b")], "reward"),
+        (ep, "penalty"),
+    )
     assert int(once.n_penalty[once.rule("y", "a")]) == 1 and once.penalty_level("y", "a") == 0.5
 
 

@@ -57,8 +57,9 @@ def test_a_reloaded_agent_acts_identically(learner, space, tmp_path):
     for s in observations:
         assert back.policy(s) == ag.policy(s)
     # From the saved generator state, the same observations and outcomes give the same actions.
-    assert _drive(back, np.random.default_rng(2), 300, observations) == _drive(ag, np.random.default_rng(2), 300,
-                                                                            observations)
+    assert _drive(back, np.random.default_rng(2), 300, observations) == _drive(
+        ag, np.random.default_rng(2), 300, observations
+    )
     _same_tables(ag, back)
 
 
@@ -137,8 +138,12 @@ def test_what_is_refused(tmp_path):
     ag.take("x", 0)
     ag.end_episode("reward")
     persist.save(ag, tmp_path / "a.npz")
-    for change in (lambda m: m.update(version=2), lambda m: m.update(format="other"),
-                   lambda m: m.update(learner="Agentx"), lambda m: m.update(learner="SpecError")):
+    for change in (
+        lambda m: m.update(version=2),
+        lambda m: m.update(format="other"),
+        lambda m: m.update(learner="Agentx"),
+        lambda m: m.update(learner="SpecError"),
+    ):
         with pytest.raises(xol.SpecError, match="AG-12"):
             persist.load(_rewrite(tmp_path / "a.npz", tmp_path / "b.npz", meta_change=change))
     with pytest.raises(xol.SpecError, match="AG-12"):

@@ -30,13 +30,25 @@ TOY = LearnerEntry("toy", Toy, "Toy", code=99)
 def test_one_entry_per_learner():
     assert list(xol.LEARNERS) == ["profit_sharing", "rpm", "parp", "paps", "improved_parp", "q_learning", "random"]
     assert [e.cls.__name__ for e in xol.LEARNERS.values()] == [
-        "ProfitSharing", "RPM", "PARP", "PAPS", "ImprovedPARP", "QLearning", "RandomAgent"]
+        "ProfitSharing",
+        "RPM",
+        "PARP",
+        "PAPS",
+        "ImprovedPARP",
+        "QLearning",
+        "RandomAgent",
+    ]
     assert {k for k, e in xol.LEARNERS.items() if e.takes_gamma} == {"improved_parp"}
     for entry in xol.LEARNERS.values():
         assert entry.config is entry.cls.Config
     # the reproduction's stream codes, as REP-4 fixes them
     assert {k: e.code for k, e in xol.LEARNERS.items() if e.code} == {
-        "improved_parp": 1, "paps": 2, "parp": 3, "q_learning": 4, "random": 5}
+        "improved_parp": 1,
+        "paps": 2,
+        "parp": 3,
+        "q_learning": 4,
+        "random": 5,
+    }
     assert xol.PAPER_GAMMA == xol.ImprovedPARPConfig().gamma == 0.8
 
 
@@ -54,8 +66,12 @@ def test_unknown_or_taken_is_rejected():
     with pytest.raises(ConfigError) as e:
         xol.make_learner("sarsa", 3, seed=0)
     assert e.value.clause == "REG-1"
-    for clash in (LearnerEntry("parp", Toy, "Toy"), LearnerEntry("toy", Toy, "PARP"),
-                  LearnerEntry("toy", Toy, "Toy", code=1), LearnerEntry("toy", xol.RandomAgent, "Toy")):
+    for clash in (
+        LearnerEntry("parp", Toy, "Toy"),
+        LearnerEntry("toy", Toy, "PARP"),
+        LearnerEntry("toy", Toy, "Toy", code=1),
+        LearnerEntry("toy", xol.RandomAgent, "Toy"),
+    ):
         with pytest.raises(ConfigError) as e:
             register(clash)
         assert e.value.clause == "REG-1"
@@ -94,10 +110,13 @@ def test_a_registered_learner_is_available_everywhere(tmp_path):
         assert result["status"] == "complete" and result["learner_config"]["gamma"] == "0.3"
         # the conformance adapter
         adapter = ReferenceAdapter()
-        assert adapter.handle({"cmd": "create", "seq": 1, "agent": "a", "learner": "Toy", "actions": [0, 1],
-                               "config": {"gamma": 0.2}}) == {"seq": 1, "result": {}}
+        assert adapter.handle(
+            {"cmd": "create", "seq": 1, "agent": "a", "learner": "Toy", "actions": [0, 1], "config": {"gamma": 0.2}}
+        ) == {"seq": 1, "result": {}}
         assert adapter.handle({"cmd": "policy", "seq": 2, "agent": "a", "observation": 0}) == {
-            "seq": 2, "result": {"distribution": [0.5, 0.5]}}
+            "seq": 2,
+            "result": {"distribution": [0.5, 0.5]},
+        }
         # the benchmarks
         world = compare.sparse_world(10, 0)
         rate, trials = decisions_per_second("Toy", world, 50)

@@ -7,8 +7,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import xol
-from xol import spec_forms
 from tests import strategies as S
+from xol import spec_forms
 
 
 @pytest.mark.spec("DET-1", "DET-2", "DET-3")
@@ -69,7 +69,10 @@ def _outcome(f, *args):
 
 
 @pytest.mark.spec("PL-2")
-@given(st.one_of(st.integers(-3, 8), st.floats(-1, 8), st.booleans()), st.one_of(st.integers(-3, 8), st.floats(-1, 8), st.booleans()))
+@given(
+    st.one_of(st.integers(-3, 8), st.floats(-1, 8), st.booleans()),
+    st.one_of(st.integers(-3, 8), st.floats(-1, 8), st.booleans()),
+)
 def test_penalty_level_on_any_input(np_, n):
     # both forms accept the same inputs and reject the rest under PL-2
     assert _outcome(xol.penalty_level, np_, n) == _outcome(spec_forms.penalty_level, np_, n)

@@ -16,10 +16,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xol
-from xol import spec_forms
-from xol.fast_paths import COUNT_LIMIT, prj_episode_rows, rational_positions, spec_paths, walk_of
 from tests import strategies as S
 from tests.learners.strategies_learners import state_of
+from xol import spec_forms
+from xol.fast_paths import COUNT_LIMIT, prj_episode_rows, rational_positions, spec_paths, walk_of
 
 ACTS = ["a", "b", "c"]
 FEW = ["x", "y", "z", 0]
@@ -35,8 +35,12 @@ op = st.one_of(
 programs = st.lists(op, min_size=20, max_size=150)
 
 CONFIGS = {
-    xol.ImprovedPARP: [xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c)
-                       for g in (0.0, 1 / 3, 0.5, 0.8, 1.0) for m in ("ps", "rpm") for c in ("selections", "once")],
+    xol.ImprovedPARP: [
+        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c)
+        for g in (0.0, 1 / 3, 0.5, 0.8, 1.0)
+        for m in ("ps", "rpm")
+        for c in ("selections", "once")
+    ],
     xol.PAPS: [None, xol.PAPSConfig(penalty=3.0, ratio=0.5)],
 }
 
@@ -72,8 +76,21 @@ def _drive(fast, spec, program, states=FEW):
     return fast, spec
 
 
-@pytest.mark.spec("AG-3", "AG-4", "AG-7", "IPARP-1", "IPARP-2", "IPARP-3", "IPARP-4", "PAPS-1", "PAPS-2", "PAPS-3",
-                  "PAPS-4", "PSL-2", "SEL-7")
+@pytest.mark.spec(
+    "AG-3",
+    "AG-4",
+    "AG-7",
+    "IPARP-1",
+    "IPARP-2",
+    "IPARP-3",
+    "IPARP-4",
+    "PAPS-1",
+    "PAPS-2",
+    "PAPS-3",
+    "PAPS-4",
+    "PSL-2",
+    "SEL-7",
+)
 @pytest.mark.parametrize("cls", [xol.ImprovedPARP, xol.PAPS], ids=lambda c: c.__name__)
 @settings(max_examples=80)
 @given(data=st.data(), program=programs, seed=st.integers(0, 2**16))
@@ -85,10 +102,18 @@ def test_fast_and_spec_paths_agree_after_every_step(cls, data, program, seed):
 @pytest.mark.spec("AG-3", "AG-8", "IPARP-4", "PAPS-3")
 @pytest.mark.parametrize("cls", [xol.ImprovedPARP, xol.PAPS], ids=lambda c: c.__name__)
 @settings(max_examples=30)
-@given(program=st.lists(st.one_of(st.tuples(st.just("act"), st.integers(0, 3)),
-                                  st.tuples(st.just("take"), st.integers(0, 3), st.sampled_from(ACTS)),
-                                  st.tuples(st.just("end"), st.sampled_from(["reward", "penalty"]))),
-                        min_size=20, max_size=150), seed=st.integers(0, 2**16))
+@given(
+    program=st.lists(
+        st.one_of(
+            st.tuples(st.just("act"), st.integers(0, 3)),
+            st.tuples(st.just("take"), st.integers(0, 3), st.sampled_from(ACTS)),
+            st.tuples(st.just("end"), st.sampled_from(["reward", "penalty"])),
+        ),
+        min_size=20,
+        max_size=150,
+    ),
+    seed=st.integers(0, 2**16),
+)
 def test_fast_path_on_a_declared_count_space(cls, program, seed):
     # Rows are the observations themselves: the path that skips the index lookup.
     fast, spec = _pair(cls, None, seed, observations=4)
@@ -205,8 +230,12 @@ def test_prj_episode_rows_is_prj_episode(inputs):
 
 
 @pytest.mark.spec("SEL-7", "AG-3")
-@given(st.lists(st.sampled_from([0.0, 0.0, 0.1, 0.2, 1 / 3, 0.5, 1.0, 1e-300]), min_size=1, max_size=7)
-       .filter(lambda w: sum(w) > 0), st.floats(0.0, 1.0, exclude_max=True))
+@given(
+    st.lists(st.sampled_from([0.0, 0.0, 0.1, 0.2, 1 / 3, 0.5, 1.0, 1e-300]), min_size=1, max_size=7).filter(
+        lambda w: sum(w) > 0
+    ),
+    st.floats(0.0, 1.0, exclude_max=True),
+)
 def test_the_walk_draws_what_sample_draws(weights, u):
     total = sum(weights)
     dist = {i: w / total for i, w in enumerate(weights)}

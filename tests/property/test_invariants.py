@@ -5,9 +5,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import xol
+from tests import strategies as S
 from xol.prj import penalty_states
 from xol.prj_episode import episode_transitions
-from tests import strategies as S
 
 
 @pytest.mark.spec("DET-3")
@@ -53,7 +53,11 @@ def test_prj_is_a_fixpoint(args):
 
 
 small_prj_inputs = st.tuples(
-    st.dictionaries(st.tuples(st.sampled_from("xyz"), st.sampled_from("ab")), st.frozensets(st.sampled_from("xyzw"), max_size=2), max_size=6),
+    st.dictionaries(
+        st.tuples(st.sampled_from("xyz"), st.sampled_from("ab")),
+        st.frozensets(st.sampled_from("xyzw"), max_size=2),
+        max_size=6,
+    ),
     st.frozensets(st.tuples(st.sampled_from("xyz"), st.sampled_from("ab")), max_size=2),
     st.frozensets(st.tuples(st.sampled_from("xyz"), st.sampled_from("ab")), max_size=2),
 )
@@ -106,7 +110,12 @@ def test_prj_episode_takes_no_transitions_beyond_the_episode():
     # PRJE-5 is structural: the only graph PRJ[episode] sees is the episode.
     import inspect
 
-    assert list(inspect.signature(xol.prj_episode).parameters) == ["episode", "known_rules", "penalty_rules", "irrational"]
+    assert list(inspect.signature(xol.prj_episode).parameters) == [
+        "episode",
+        "known_rules",
+        "penalty_rules",
+        "irrational",
+    ]
 
 
 @pytest.mark.spec("PRJE-2")

@@ -87,16 +87,82 @@ def nested_tuple(depth: int) -> tuple:
     return v
 
 
-ATOMS = [None, True, False, 0, 1, 2, 3, -1, 7, 10**400, -(10**400), 2**63, 2**64 + 1, 1e308, -1e308, 1.7e308,
-         5e-324, float("nan"), float("inf"), -float("inf"), 0.5, 1 / 3, 0.8, 1.0, 0.0, -0.0, Fraction(1, 3),
-         Fraction(4, 5), np.int64(1), np.int64(-2), np.float64(0.5), np.float32(0.25), np.bool_(True),
-         np.uint8(3), "a", "b", "x", "reward", "penalty", "", b"x", ("x", "a"), (np.int64(1), 0), ((1, 2), "a"),
-         EqRaises(), EqArray(), HashRaises(), ReprRaises(), np.array([1, 2]), object(), nested(3000),
-         nested_tuple(200), [], {}, set(), frozenset(), (), range(3), iter([1]), "selections", "once", "ps",
-         "rpm", xol.Classification(), np.random.default_rng(0), 1j, Ellipsis]
+ATOMS = [
+    None,
+    True,
+    False,
+    0,
+    1,
+    2,
+    3,
+    -1,
+    7,
+    10**400,
+    -(10**400),
+    2**63,
+    2**64 + 1,
+    1e308,
+    -1e308,
+    1.7e308,
+    5e-324,
+    float("nan"),
+    float("inf"),
+    -float("inf"),
+    0.5,
+    1 / 3,
+    0.8,
+    1.0,
+    0.0,
+    -0.0,
+    Fraction(1, 3),
+    Fraction(4, 5),
+    np.int64(1),
+    np.int64(-2),
+    np.float64(0.5),
+    np.float32(0.25),
+    np.bool_(True),
+    np.uint8(3),
+    "a",
+    "b",
+    "x",
+    "reward",
+    "penalty",
+    "",
+    b"x",
+    ("x", "a"),
+    (np.int64(1), 0),
+    ((1, 2), "a"),
+    EqRaises(),
+    EqArray(),
+    HashRaises(),
+    ReprRaises(),
+    np.array([1, 2]),
+    object(),
+    nested(3000),
+    nested_tuple(200),
+    [],
+    {},
+    set(),
+    frozenset(),
+    (),
+    range(3),
+    iter([1]),
+    "selections",
+    "once",
+    "ps",
+    "rpm",
+    xol.Classification(),
+    np.random.default_rng(0),
+    1j,
+    Ellipsis,
+]
 
-states = st.one_of(st.sampled_from(["x", "y", "z", 0, 1, 2]), st.integers(0, 3).map(np.int64),
-                   st.tuples(st.integers(0, 2), st.integers(0, 2)), st.sampled_from([(1, 2), (np.int64(1), 2)]))
+states = st.one_of(
+    st.sampled_from(["x", "y", "z", 0, 1, 2]),
+    st.integers(0, 3).map(np.int64),
+    st.tuples(st.integers(0, 2), st.integers(0, 2)),
+    st.sampled_from([(1, 2), (np.int64(1), 2)]),
+)
 actions_ = st.one_of(st.sampled_from(["a", "b", 0, 1]), st.integers(0, 1).map(np.int64))
 rules = st.tuples(states, actions_)
 episodes = st.lists(rules, min_size=1, max_size=8)
@@ -116,20 +182,30 @@ def _safe(build):
             return build(items)
         except Exception:  # hostile items that cannot go in this container
             return list(items)
+
     return make
 
 
 containers = st.recursive(
     leaf,
-    lambda inner: st.one_of(st.lists(inner, max_size=4), st.lists(inner, max_size=4).map(tuple),
-                            st.lists(inner, max_size=4).map(_safe(set)),
-                            st.lists(inner, max_size=4).map(_safe(frozenset)),
-                            st.lists(st.tuples(inner, inner), max_size=3).map(_safe(dict))),
-    max_leaves=8)
+    lambda inner: st.one_of(
+        st.lists(inner, max_size=4),
+        st.lists(inner, max_size=4).map(tuple),
+        st.lists(inner, max_size=4).map(_safe(set)),
+        st.lists(inner, max_size=4).map(_safe(frozenset)),
+        st.lists(st.tuples(inner, inner), max_size=3).map(_safe(dict)),
+    ),
+    max_leaves=8,
+)
 hostile = st.one_of(atoms, containers)
-reals = st.one_of(st.sampled_from([0, 1, 2, 0.5, 1 / 3, Fraction(1, 3), np.float64(0.8), np.int64(1), 1e308,
-                                   10**400, 5e-324, float("nan")]),
-                  st.floats(), st.integers(-3, 10**6), st.fractions())
+reals = st.one_of(
+    st.sampled_from(
+        [0, 1, 2, 0.5, 1 / 3, Fraction(1, 3), np.float64(0.8), np.int64(1), 1e308, 10**400, 5e-324, float("nan")]
+    ),
+    st.floats(),
+    st.integers(-3, 10**6),
+    st.fractions(),
+)
 weights = st.dictionaries(st.one_of(actions_, rules), reals, max_size=4)
 
 
@@ -140,31 +216,53 @@ def overlapping_classification() -> xol.Classification:
     return c
 
 
-classifications = st.one_of(st.lists(episodes, max_size=3).map(xol.classify),
-                            st.builds(overlapping_classification))
+classifications = st.one_of(st.lists(episodes, max_size=3).map(xol.classify), st.builds(overlapping_classification))
 #: Well-formed values per parameter name; each argument is one of these or hostile.
 GOOD = {
-    "episode": episodes, "episodes": st.lists(episodes, max_size=3),
+    "episode": episodes,
+    "episodes": st.lists(episodes, max_size=3),
     "history": st.lists(st.one_of(rules, st.sampled_from(["reward", "penalty"])), max_size=10),
-    "rule": rules, "known_rules": st.sets(rules, max_size=6), "penalty_rules": st.sets(rules, max_size=4),
-    "irrational": st.sets(rules, max_size=4), "penalized": st.sets(rules, max_size=3),
+    "rule": rules,
+    "known_rules": st.sets(rules, max_size=6),
+    "penalty_rules": st.sets(rules, max_size=4),
+    "irrational": st.sets(rules, max_size=4),
+    "penalized": st.sets(rules, max_size=3),
     "judged": st.sets(rules, max_size=3),
     "transitions": st.dictionaries(rules, st.sets(states, max_size=3), max_size=6),
     "classification": classifications,
-    "n_penalty": st.integers(0, 5), "n_selected": st.integers(0, 5), "level": reals, "gamma": reals,
-    "counting": st.sampled_from(["selections", "once"]), "length": st.integers(1, 6), "reward": reals,
-    "ratio": reals, "credits": st.lists(reals, max_size=6), "n_competing": st.integers(0, 7),
-    "weights": weights, "values": weights, "levels": weights,
+    "n_penalty": st.integers(0, 5),
+    "n_selected": st.integers(0, 5),
+    "level": reals,
+    "gamma": reals,
+    "counting": st.sampled_from(["selections", "once"]),
+    "length": st.integers(1, 6),
+    "reward": reals,
+    "ratio": reals,
+    "credits": st.lists(reals, max_size=6),
+    "n_competing": st.integers(0, 7),
+    "weights": weights,
+    "values": weights,
+    "levels": weights,
     "actions": st.lists(actions_, min_size=1, max_size=4, unique=True),
-    "rational": st.sets(actions_, max_size=3), "penalty": st.sets(actions_, max_size=3),
-    "distribution": weights, "rng": st.just(np.random.default_rng(0)), "mode": st.sampled_from(["ps", "rpm"]),
+    "rational": st.sets(actions_, max_size=3),
+    "penalty": st.sets(actions_, max_size=3),
+    "distribution": weights,
+    "rng": st.just(np.random.default_rng(0)),
+    "mode": st.sampled_from(["ps", "rpm"]),
 }
 GOOD["episodes_pairs"] = st.lists(st.tuples(episodes, st.sampled_from(["reward", "penalty", "draw"])), max_size=3)
 
 # --- the functions ------------------------------------------------------------
 
-CONFIGS = ["ProfitSharingConfig", "RPMConfig", "PARPConfig", "PAPSConfig", "ImprovedPARPConfig",
-           "QLearningConfig", "RandomConfig"]
+CONFIGS = [
+    "ProfitSharingConfig",
+    "RPMConfig",
+    "PARPConfig",
+    "PAPSConfig",
+    "ImprovedPARPConfig",
+    "QLearningConfig",
+    "RandomConfig",
+]
 
 
 def functions() -> dict:
@@ -199,11 +297,9 @@ def call_plan(name: str, func):
         fields = list(func.__dataclass_fields__)
         if not fields:
             return st.just(((), {}))
-        return st.tuples(st.just(()), st.dictionaries(st.sampled_from(fields), st.one_of(reals, hostile),
-                                                      max_size=3))
+        return st.tuples(st.just(()), st.dictionaries(st.sampled_from(fields), st.one_of(reals, hostile), max_size=3))
     if name == "Classification.add":
-        return st.tuples(st.tuples(arg_strategy(name, "classification"), arg_strategy(name, "episode")),
-                         st.just({}))
+        return st.tuples(st.tuples(arg_strategy(name, "classification"), arg_strategy(name, "episode")), st.just({}))
     if name == "Classification":
         return st.tuples(st.tuples(arg_strategy(name, "rational"), arg_strategy(name, "irrational")), st.just({}))
     params = list(inspect.signature(func).parameters.values())
@@ -292,8 +388,13 @@ def run(tally: Tally, per_function: int, *, raise_on_failure: bool = False, name
 
 
 def _run_one(tally: Tally, name: str, func, per_function: int, raise_on_failure: bool) -> None:
-    @settings(max_examples=per_function, deadline=None, database=None, derandomize=True,
-              suppress_health_check=list(HealthCheck))
+    @settings(
+        max_examples=per_function,
+        deadline=None,
+        database=None,
+        derandomize=True,
+        suppress_health_check=list(HealthCheck),
+    )
     @given(call_plan(name, func))
     def one(plan):
         args, kwargs = plan

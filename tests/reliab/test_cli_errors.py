@@ -28,31 +28,63 @@ def not_a_dir(tmp_path) -> Path:
 
 #: (subcommand, bad arguments); "{F}" is a regular file, so "{F}/x" cannot be written.
 CASES = [
-    ("compare", "--quick --seeds -1"), ("compare", "--quick --seeds x"), ("compare", "--quick --trials 0"),
-    ("compare", "--quick --gammas nan"), ("compare", "--quick --gammas 2"), ("compare", "--quick --gammas x"), ("compare", "--quick --sizes 3,-2"),
-    ("compare", "--quick --sizes a,b"), ("compare", "--quick --memory-sizes x"),
-    ("compare", "--quick --memory-seeds 0"), ("compare", "--quick --max-steps 0"),
-    ("compare", "--quick --agents bogus"), ("compare", "--quick --jobs 0"), ("compare", "--quick --out {F}/x"),
-    ("compare", "--quick --bogus"), ("compare", "--quick extra"),
-    ("soccer", "--seed -1"), ("soccer", "--render {F}/x.gif"), ("soccer", "--render /nonexistent-dir/t.gif"),
-    ("soccer", "--agent bogus"), ("soccer", "--partner bogus"), ("soccer", "--decision-period 0"),
-    ("soccer", "--fps 0"), ("soccer", "--quick"),
-    ("reproduce", "--preset test --out /dev/null/x"), ("reproduce", "--preset test --out {F}/x"),
-    ("reproduce", "--preset bogus"), ("reproduce", "--quick --full"), ("reproduce", "--resume --out {F}"),
-    ("reproduce", "--preset test --workers 0"), ("reproduce", "--preset test --seeds 0"),
-    ("reproduce", "--preset test --trials 7"), ("reproduce", "--preset test --block 0"),
-    ("reproduce", "--preset test --gammas 2"), ("reproduce", "--preset test --methods bogus"),
-    ("reproduce", "--preset test --decision-period 0"), ("reproduce", "--preset test --ray nowhere"),
+    ("compare", "--quick --seeds -1"),
+    ("compare", "--quick --seeds x"),
+    ("compare", "--quick --trials 0"),
+    ("compare", "--quick --gammas nan"),
+    ("compare", "--quick --gammas 2"),
+    ("compare", "--quick --gammas x"),
+    ("compare", "--quick --sizes 3,-2"),
+    ("compare", "--quick --sizes a,b"),
+    ("compare", "--quick --memory-sizes x"),
+    ("compare", "--quick --memory-seeds 0"),
+    ("compare", "--quick --max-steps 0"),
+    ("compare", "--quick --agents bogus"),
+    ("compare", "--quick --jobs 0"),
+    ("compare", "--quick --out {F}/x"),
+    ("compare", "--quick --bogus"),
+    ("compare", "--quick extra"),
+    ("soccer", "--seed -1"),
+    ("soccer", "--render {F}/x.gif"),
+    ("soccer", "--render /nonexistent-dir/t.gif"),
+    ("soccer", "--agent bogus"),
+    ("soccer", "--partner bogus"),
+    ("soccer", "--decision-period 0"),
+    ("soccer", "--fps 0"),
+    ("soccer", "--quick"),
+    ("reproduce", "--preset test --out /dev/null/x"),
+    ("reproduce", "--preset test --out {F}/x"),
+    ("reproduce", "--preset bogus"),
+    ("reproduce", "--quick --full"),
+    ("reproduce", "--resume --out {F}"),
+    ("reproduce", "--preset test --workers 0"),
+    ("reproduce", "--preset test --seeds 0"),
+    ("reproduce", "--preset test --trials 7"),
+    ("reproduce", "--preset test --block 0"),
+    ("reproduce", "--preset test --gammas 2"),
+    ("reproduce", "--preset test --methods bogus"),
+    ("reproduce", "--preset test --decision-period 0"),
+    ("reproduce", "--preset test --ray nowhere"),
     ("reproduce", "--preset test --ray-address 127.0.0.1:1 --out {T}/r"),
-    ("reproduce", "--preset test --ray a:1 --ray-address b:2"), ("reproduce", "--new --resume --out {T}/r"),
-    ("reproduce", "--report-only --out {F}/x --preset test"), ("reproduce", "--preset test --serial --bogus"),
-    ("reproduce", "--camera --preset test --out {F}/x"), ("reproduce", "--preset test --no-progress --seeds -3"),
-    ("reproduce", "--preset test --full"), ("reproduce", "--quick --seeds x"),
+    ("reproduce", "--preset test --ray a:1 --ray-address b:2"),
+    ("reproduce", "--new --resume --out {T}/r"),
+    ("reproduce", "--report-only --out {F}/x --preset test"),
+    ("reproduce", "--preset test --serial --bogus"),
+    ("reproduce", "--camera --preset test --out {F}/x"),
+    ("reproduce", "--preset test --no-progress --seeds -3"),
+    ("reproduce", "--preset test --full"),
+    ("reproduce", "--quick --seeds x"),
     ("vectors", "bogus"),
     ("spec-index", "bogus"),
     ("demo", "--bogus"),
-    ("conform", "--bogus"), ("conform", "--python"), ("conform", "--timeout x"), ("conform", "--failures x"),
-    ("conform", "--budget nan"), ("conform", "--echo -1"), ("conform", "--max-line 0"), ("conform", "--protocol 3"),
+    ("conform", "--bogus"),
+    ("conform", "--python"),
+    ("conform", "--timeout x"),
+    ("conform", "--failures x"),
+    ("conform", "--budget nan"),
+    ("conform", "--echo -1"),
+    ("conform", "--max-line 0"),
+    ("conform", "--protocol 3"),
     ("bogus", ""),
 ]
 
@@ -64,8 +96,7 @@ def run(argv: list[str], capsys) -> tuple[int, str, str]:
     if any(a.startswith("--ray") for a in argv):
         # In a fresh process, as a user runs it: a Ray instance that another test of
         # this worker started would be reused, whatever the address.
-        proc = subprocess.run([sys.executable, "-m", "xol.cli", *argv], capture_output=True, text=True,
-                              timeout=300)
+        proc = subprocess.run([sys.executable, "-m", "xol.cli", *argv], capture_output=True, text=True, timeout=300)
         return proc.returncode, proc.stdout, proc.stderr
     try:
         status = cli.main(argv)
@@ -87,8 +118,9 @@ def test_bad_value_is_one_line_and_status_2(name, args, not_a_dir, tmp_path, cap
 
 
 def _options(name: str) -> set[str]:
-    text = subprocess.run([sys.executable, "-m", "xol.cli", name, "--help"], capture_output=True, text=True,
-                          timeout=120).stdout
+    text = subprocess.run(
+        [sys.executable, "-m", "xol.cli", name, "--help"], capture_output=True, text=True, timeout=120
+    ).stdout
     return set(re.findall(r"(?m)^\s+(?:-\w, )?(--[a-z][a-z-]*)", text)) - {"--help"}
 
 
@@ -100,10 +132,16 @@ def test_every_option_has_a_bad_value_case(name):
 
 
 @pytest.mark.xfail(reason="conform branch", strict=False)
-@pytest.mark.parametrize("args", ["--impl", "--family nope --python xol.conformance.reference:make",
-                                  "--vectors /nonexistent --python xol.conformance.reference:make",
-                                  "--junit /dev/null/x --python xol.conformance.reference:make",
-                                  "vectors check --dir /dev/null/x"])
+@pytest.mark.parametrize(
+    "args",
+    [
+        "--impl",
+        "--family nope --python xol.conformance.reference:make",
+        "--vectors /nonexistent --python xol.conformance.reference:make",
+        "--junit /dev/null/x --python xol.conformance.reference:make",
+        "vectors check --dir /dev/null/x",
+    ],
+)
 def test_conform_options_later(args, capsys):
     argv = args.split() if args.startswith("vectors") else ["conform"] + args.split()
     status, _, err = run(argv, capsys)
@@ -112,8 +150,9 @@ def test_conform_options_later(args, capsys):
 
 @pytest.mark.spec("CLI-2")
 def test_demo_help_prints_help_and_runs_nothing(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "xol.cli", "demo", "--help"], cwd=tmp_path, capture_output=True,
-                          text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "xol.cli", "demo", "--help"], cwd=tmp_path, capture_output=True, text=True, timeout=120
+    )
     assert proc.returncode == 0
     assert "usage: xol demo" in proc.stdout and "Fig. 1" not in proc.stdout
     assert not any(tmp_path.iterdir())  # no results/ written

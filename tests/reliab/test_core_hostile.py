@@ -18,8 +18,9 @@ from xol.prj_episode import prj_episode_spec
 
 
 @pytest.mark.spec("ERR-2")
-@pytest.mark.parametrize("cls", [c for _, c in inspect.getmembers(errors, inspect.isclass)
-                                 if issubclass(c, errors.SpecError)])
+@pytest.mark.parametrize(
+    "cls", [c for _, c in inspect.getmembers(errors, inspect.isclass) if issubclass(c, errors.SpecError)]
+)
 def test_every_error_class_pickles(cls):
     err = cls("X-1", "bad thing", {"nested": [1, 2]})
     copy = pickle.loads(pickle.dumps(err))
@@ -58,8 +59,12 @@ def test_gamma_cut_is_exact():
 @pytest.mark.spec("ERR-4")
 def test_huge_numbers_raise_spec_errors():
     assert errors.check_real(10**400, "X-1", "x") == 10**400
-    for call in (lambda: xol.check_gamma(10**400), lambda: xol.ps_credits(3, 10**400, 0.5),
-                 lambda: xol.roulette({"a": 10**400}), lambda: xol.rational_ratio(10**400)):
+    for call in (
+        lambda: xol.check_gamma(10**400),
+        lambda: xol.ps_credits(3, 10**400, 0.5),
+        lambda: xol.roulette({"a": 10**400}),
+        lambda: xol.rational_ratio(10**400),
+    ):
         with pytest.raises(xol.SpecError):
             call()
 
@@ -77,16 +82,27 @@ def test_roulette_near_float_max():
 
 
 @pytest.mark.spec("ERR-4", "EPI-1", "PS-3", "PS-5", "RAT-6")
-@pytest.mark.parametrize("call", [
-    lambda: xol.classify(None), lambda: xol.classify(3), lambda: xol.split_episodes(None),
-    lambda: xol.split_episodes(7), lambda: xol.satisfies_rationality(None, 1),
-    lambda: xol.satisfies_rationality(5, 1), lambda: xol.rule_class(("x", "a"), None),
-    lambda: xol.rule_class(None, xol.Classification()), lambda: xol.reinforce(None, [("x", "a")], 1.0, 0.5),
-    lambda: xol.reinforce({("x", "a"): "w"}, [("x", "a")], 1.0, 0.5), lambda: xol.Classification().add(None),
-    lambda: xol.Classification(rational=None), lambda: xol.episode_transitions(None),
-    lambda: xol.episode_transitions([]), lambda: xol.episode_transitions([("x",)]),
-    lambda: xol.classify_outcomes(None),
-])
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: xol.classify(None),
+        lambda: xol.classify(3),
+        lambda: xol.split_episodes(None),
+        lambda: xol.split_episodes(7),
+        lambda: xol.satisfies_rationality(None, 1),
+        lambda: xol.satisfies_rationality(5, 1),
+        lambda: xol.rule_class(("x", "a"), None),
+        lambda: xol.rule_class(None, xol.Classification()),
+        lambda: xol.reinforce(None, [("x", "a")], 1.0, 0.5),
+        lambda: xol.reinforce({("x", "a"): "w"}, [("x", "a")], 1.0, 0.5),
+        lambda: xol.Classification().add(None),
+        lambda: xol.Classification(rational=None),
+        lambda: xol.episode_transitions(None),
+        lambda: xol.episode_transitions([]),
+        lambda: xol.episode_transitions([("x",)]),
+        lambda: xol.classify_outcomes(None),
+    ],
+)
 def test_none_and_ints_raise_spec_errors(call):
     with pytest.raises(xol.SpecError):
         call()
@@ -140,11 +156,17 @@ def test_numpy_scalars_beside_tuples():
 
 
 @pytest.mark.spec("AG-9a")
-@pytest.mark.parametrize("make", [
-    lambda: xol.ImprovedPARPConfig(reward=1e308), lambda: xol.PAPSConfig(penalty=1e200),
-    lambda: xol.QLearningConfig(initial_q=1e308), lambda: xol.QLearningConfig(step_reward=-1e101),
-    lambda: xol.ProfitSharingConfig(initial_weight=1e300), lambda: xol.PARPConfig(reward=10**400),
-])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: xol.ImprovedPARPConfig(reward=1e308),
+        lambda: xol.PAPSConfig(penalty=1e200),
+        lambda: xol.QLearningConfig(initial_q=1e308),
+        lambda: xol.QLearningConfig(step_reward=-1e101),
+        lambda: xol.ProfitSharingConfig(initial_weight=1e300),
+        lambda: xol.PARPConfig(reward=10**400),
+    ],
+)
 def test_magnitudes_beyond_the_limit_are_refused(make):
     with pytest.raises(xol.ConfigError, match="AG-9a"):
         make()

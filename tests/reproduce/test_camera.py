@@ -9,7 +9,6 @@ from xol.sim.reproduce.cli import build_parser, experiment_from_args, main
 from .conftest import strip_timing
 
 
-
 def _camera_available() -> bool:
     try:
         require_camera()
@@ -41,8 +40,26 @@ def test_a_camera_job_is_deterministic():
 @pytest.mark.spec("REP-14")
 def test_camera_run_sets_its_curves_beside_the_true_state(tmp_path):
     out = tmp_path / "cam"
-    assert main(["--camera", "--seeds", "1", "--trials", "1", "--block", "1", "--decision-period", "40",
-                 "--serial", "--no-progress", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "--camera",
+                "--seeds",
+                "1",
+                "--trials",
+                "1",
+                "--block",
+                "1",
+                "--decision-period",
+                "40",
+                "--serial",
+                "--no-progress",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     report = (out / "report.md").read_text()
     assert "## Camera beside the true state" in report
     assert (out / "figures" / "camera_vs_true_state.png").exists()

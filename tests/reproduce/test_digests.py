@@ -8,7 +8,10 @@ from xol.sim.reproduce.experiment import PRESETS, JobConfig, learner_configs
 @pytest.mark.spec("REP-3")
 def test_the_presets_digests_do_not_move():
     assert {name: exp.job.digest() for name, exp in PRESETS.items()} == {
-        "full": "7813529d102d9423", "quick": "ae05099b1ff59fe9", "test": "84df6acc8dbf06af"}
+        "full": "7813529d102d9423",
+        "quick": "ae05099b1ff59fe9",
+        "test": "84df6acc8dbf06af",
+    }
 
 
 @pytest.mark.spec("REP-3")

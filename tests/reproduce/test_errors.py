@@ -5,17 +5,24 @@ import sys
 import pytest
 
 from xol.errors import ConfigError
-from xol.sim.reproduce import Experiment, Job, JobConfig, preset
-from xol.sim.reproduce import cli
+from xol.sim.reproduce import Experiment, Job, JobConfig, cli, preset
 
 from .conftest import TINY_JOB
 
 
 @pytest.mark.spec("REP-2")
-@pytest.mark.parametrize("kwargs", [
-    dict(trials=0), dict(trials=150, block=100), dict(block=-1), dict(trials=1.5), dict(trials=True),
-    dict(camera="yes"), dict(parp_memory_limit=0),
-])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        dict(trials=0),
+        dict(trials=150, block=100),
+        dict(block=-1),
+        dict(trials=1.5),
+        dict(trials=True),
+        dict(camera="yes"),
+        dict(parp_memory_limit=0),
+    ],
+)
 def test_bad_job_config(kwargs):
     with pytest.raises(ConfigError) as e:
         JobConfig(**kwargs)
@@ -32,10 +39,18 @@ def test_bad_soccer_override_cites_the_simulator():
 
 
 @pytest.mark.spec("REP-2")
-@pytest.mark.parametrize("args", [
-    ("sarsa", None, 0), ("improved_parp", None, 0), ("paps", 0.8, 0), ("improved_parp", 1.5, 0),
-    ("improved_parp", float("nan"), 0), ("random", None, -1), ("random", None, 1.0),
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("sarsa", None, 0),
+        ("improved_parp", None, 0),
+        ("paps", 0.8, 0),
+        ("improved_parp", 1.5, 0),
+        ("improved_parp", float("nan"), 0),
+        ("random", None, -1),
+        ("random", None, 1.0),
+    ],
+)
 def test_bad_job(args):
     with pytest.raises(ConfigError) as e:
         Job(*args, TINY_JOB)
@@ -43,10 +58,18 @@ def test_bad_job(args):
 
 
 @pytest.mark.spec("REP-2")
-@pytest.mark.parametrize("kwargs", [
-    dict(methods=()), dict(methods=("paps", "paps")), dict(methods=("improved_parp",), gammas=()),
-    dict(gammas=(0.8, 0.8)), dict(seeds=()), dict(seeds=(1, 1)), dict(methods=("dqn",)),
-])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        dict(methods=()),
+        dict(methods=("paps", "paps")),
+        dict(methods=("improved_parp",), gammas=()),
+        dict(gammas=(0.8, 0.8)),
+        dict(seeds=()),
+        dict(seeds=(1, 1)),
+        dict(methods=("dqn",)),
+    ],
+)
 def test_bad_experiment(kwargs):
     base = dict(name="x", methods=("improved_parp", "random"), gammas=(0.8,), seeds=(0,), job=TINY_JOB)
     with pytest.raises(ConfigError) as e:

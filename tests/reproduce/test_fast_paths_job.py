@@ -40,7 +40,11 @@ def test_a_job_is_the_same_bytes_with_the_fast_and_the_spec_paths(method, gamma)
 def test_the_first_block_of_a_committed_example_job_is_reproduced(name):
     committed = json.loads((EXAMPLE / name).read_text(encoding="utf-8"))
     cfg = committed["config"]
-    job = Job(committed["method"], committed["gamma"], committed["seed"],
-              JobConfig(trials=cfg["block"], block=cfg["block"], soccer=tuple(cfg["soccer"].items())))
+    job = Job(
+        committed["method"],
+        committed["gamma"],
+        committed["seed"],
+        JobConfig(trials=cfg["block"], block=cfg["block"], soccer=tuple(cfg["soccer"].items())),
+    )
     # The env's trial seeds are a prefix of the committed job's, so the first block is the same trials.
     assert run_job(job)["blocks"][0] == committed["blocks"][0]

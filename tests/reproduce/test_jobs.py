@@ -68,7 +68,9 @@ def test_parp_stops_at_its_memory_limit_and_keeps_its_blocks():
     assert len(res["blocks"]) == 1
     assert res["memory"]["learner_0"]["bytes"] > 1000
     assert "transitions" in res["memory"]["learner_0"]["tables"]
-    import json, tempfile, pathlib  # noqa: E401
+    import json  # noqa: E401
+    import pathlib
+    import tempfile
 
     with tempfile.TemporaryDirectory() as d:
         p = pathlib.Path(d) / "r.json"

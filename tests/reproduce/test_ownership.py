@@ -19,13 +19,32 @@ import pytest
 from xol import SpecError
 from xol.sim.reproduce import Experiment, Job, JobConfig, run_experiment
 from xol.sim.reproduce.executors import run_pool, run_serial
-from xol.sim.reproduce.store import (FolderInUse, FolderLock, check_result, claim_folder, invalid_jobs, job_path,
-                                     write_json_atomic)
+from xol.sim.reproduce.store import (
+    FolderInUse,
+    FolderLock,
+    check_result,
+    claim_folder,
+    invalid_jobs,
+    job_path,
+    write_json_atomic,
+)
 
 from .conftest import TINY_JOB
 
-BASE = ["--preset", "test", "--block", "3", "--decision-period", "40", "--methods", "improved_parp", "random",
-        "--gammas", "0.8", "--no-progress"]
+BASE = [
+    "--preset",
+    "test",
+    "--block",
+    "3",
+    "--decision-period",
+    "40",
+    "--methods",
+    "improved_parp",
+    "random",
+    "--gammas",
+    "0.8",
+    "--no-progress",
+]
 
 
 def cli(out: Path, *extra: str) -> list[str]:
@@ -55,8 +74,12 @@ def wait_for(pred, timeout=120.0):
 @pytest.mark.spec("REP-18", "REP-19")
 def test_two_concurrent_runs_into_one_folder(tmp_path):
     out = tmp_path / "shared"
-    first = subprocess.Popen(cli(out, "--trials", "12", "--seeds", "2", "--workers", "1"),
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    first = subprocess.Popen(
+        cli(out, "--trials", "12", "--seeds", "2", "--workers", "1"),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     assert wait_for(lambda: (out / "experiment.json").exists())
     # Same configuration, and another one: both refused while the first is alive.
     same = xol(out, "--trials", "12", "--seeds", "2")
@@ -76,10 +99,18 @@ def test_two_concurrent_runs_into_one_folder(tmp_path):
 
 @pytest.mark.spec("REP-18")
 def test_a_dead_holder_never_blocks_the_folder(tmp_path):
-    holder = subprocess.Popen([sys.executable, "-c", (
-        "import sys, time; from xol.sim.reproduce.store import FolderLock; "
-        f"FolderLock({str(tmp_path)!r}).acquire(); print('held', flush=True); time.sleep(600)")],
-        stdout=subprocess.PIPE, text=True)
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            (
+                "import sys, time; from xol.sim.reproduce.store import FolderLock; "
+                f"FolderLock({str(tmp_path)!r}).acquire(); print('held', flush=True); time.sleep(600)"
+            ),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     assert holder.stdout.readline().strip() == "held"
     with pytest.raises(FolderInUse, match=f"pid {holder.pid}"):
         FolderLock(tmp_path).acquire()
@@ -92,7 +123,6 @@ def test_a_dead_holder_never_blocks_the_folder(tmp_path):
 
 @pytest.mark.spec("REP-19")
 def test_another_configuration_is_refused_unless_new(tmp_path, capsys):
-    from xol.sim.reproduce.cli import main
 
     exp = Experiment("t", ("random",), (), (0,), TINY_JOB)
     run_experiment(exp, tmp_path, executor="serial", progress=False)
@@ -140,24 +170,43 @@ def fake(job: Job, **block_changes) -> dict:
     from xol.sim.reproduce.experiment import JOB_FORMAT
 
     b = job.config.block
-    block = {"trials": b, "success": 1, "intercept": 0, "timeout": b - 1, "short_pass": 0, "decisions": 10 * b,
-             "steps": 100 * b, **block_changes}
+    block = {
+        "trials": b,
+        "success": 1,
+        "intercept": 0,
+        "timeout": b - 1,
+        "short_pass": 0,
+        "decisions": 10 * b,
+        "steps": 100 * b,
+        **block_changes,
+    }
     n = job.config.blocks
-    return {"format": JOB_FORMAT, "method": job.method, "gamma": job.gamma, "seed": job.seed,
-            "digest": job.config.digest(), "status": "complete", "blocks": [block] * n,
-            "decisions": block["decisions"] * n, "steps": block["steps"] * n}
+    return {
+        "format": JOB_FORMAT,
+        "method": job.method,
+        "gamma": job.gamma,
+        "seed": job.seed,
+        "digest": job.config.digest(),
+        "status": "complete",
+        "blocks": [block] * n,
+        "decisions": block["decisions"] * n,
+        "steps": block["steps"] * n,
+    }
 
 
 @pytest.mark.spec("REP-11a")
-@pytest.mark.parametrize("changes", [
-    {"success": 50, "timeout": -3 - 44},  # the 500 % success, with a negative TimeOut
-    {"success": 3, "timeout": 1},  # outcomes sum to 4 of 3 trials
-    {"timeout": -1, "success": 4},  # a negative count even though the sum is right
-    {"trials": 10},  # not the configured block
-    {"decisions": 1},  # fewer decisions than trials
-    {"success": True, "timeout": 2},  # a bool is not a count
-    {"success": 0.5, "timeout": 2.5},  # nor a float
-])
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"success": 50, "timeout": -3 - 44},  # the 500 % success, with a negative TimeOut
+        {"success": 3, "timeout": 1},  # outcomes sum to 4 of 3 trials
+        {"timeout": -1, "success": 4},  # a negative count even though the sum is right
+        {"trials": 10},  # not the configured block
+        {"decisions": 1},  # fewer decisions than trials
+        {"success": True, "timeout": 2},  # a bool is not a count
+        {"success": 0.5, "timeout": 2.5},  # nor a float
+    ],
+)
 def test_invariant_breaking_job_files_never_count(tmp_path, changes):
     job = Job("random", None, 0, TINY_JOB)
     assert check_result(fake(job), job) is None
@@ -229,8 +278,11 @@ def alive(pid: int) -> bool:
 @pytest.mark.spec("REP-13b")
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
 def test_killing_only_the_main_process_ends_its_workers(tmp_path, sig):
-    proc = subprocess.Popen(cli(tmp_path / "r", "--trials", "60", "--seeds", "2", "--workers", "2"),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        cli(tmp_path / "r", "--trials", "60", "--seeds", "2", "--workers", "2"),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         # Two workers and the resource tracker; wait until the workers are busy.
         assert wait_for(lambda: len(children(proc.pid)) >= 3, 600), children(proc.pid)

@@ -71,8 +71,7 @@ def test_local_is_not_an_address(recorded, monkeypatch):
     monkeypatch.delenv("RAY_ADDRESS", raising=False)
     with pytest.raises(ConnectionError):
         executors.run_ray([], None, workers=3)
-    assert recorded == [{"num_cpus": 3, "include_dashboard": False, "log_to_driver": False,
-                         "configure_logging": False}]
+    assert recorded == [{"num_cpus": 3, "include_dashboard": False, "log_to_driver": False, "configure_logging": False}]
 
 
 def test_an_unreachable_address_gives_up_within_the_bound(recorded, monkeypatch, tmp_path, capsys):
@@ -90,13 +89,27 @@ def test_an_unreachable_address_gives_up_within_the_bound(recorded, monkeypatch,
 def test_auto_without_a_cluster_is_one_line(tmp_path):
     import subprocess
     import sys
-    from pathlib import Path
 
     if _gcs_running():
         pytest.skip("a Ray instance runs on this machine (another test's?), so `auto` finds one")
-    proc = subprocess.run([sys.executable, "-m", "xol.cli", "reproduce", "--preset", "test", "--out",
-                           str(tmp_path / "r"), "--ray", "auto", "--no-progress"],
-                          capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "xol.cli",
+            "reproduce",
+            "--preset",
+            "test",
+            "--out",
+            str(tmp_path / "r"),
+            "--ray",
+            "auto",
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
     assert proc.returncode == 2 and len(lines) == 1, proc.stderr
     assert "cannot connect to Ray at auto" in lines[0]

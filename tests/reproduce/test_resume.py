@@ -15,8 +15,24 @@ from xol.sim.reproduce.store import TMP_PREFIX
 
 from .conftest import TINY_JOB, strip_timing
 
-ARGS = ["--preset", "test", "--trials", "6", "--block", "3", "--decision-period", "40", "--seeds", "3",
-        "--methods", "improved_parp", "random", "--gammas", "0.8", "--no-progress"]
+ARGS = [
+    "--preset",
+    "test",
+    "--trials",
+    "6",
+    "--block",
+    "3",
+    "--decision-period",
+    "40",
+    "--seeds",
+    "3",
+    "--methods",
+    "improved_parp",
+    "random",
+    "--gammas",
+    "0.8",
+    "--no-progress",
+]
 SWEEP = Experiment("test", ("improved_parp", "random"), (0.8,), (0, 1, 2), TINY_JOB)
 
 
@@ -52,8 +68,22 @@ def test_kill_9_then_resume_matches_an_uninterrupted_run(tmp_path):
     # A torn temporary file, as a kill during a write would leave it.
     (killed / "jobs" / f"{TMP_PREFIX}random-s0002.json.abc").write_text('{"format": "xol.rep')
 
-    subprocess.run([sys.executable, "-m", "xol.cli", "reproduce", "--resume", "--out", str(killed),
-                    "--no-progress", "--workers", "2"], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "xol.cli",
+            "reproduce",
+            "--resume",
+            "--out",
+            str(killed),
+            "--no-progress",
+            "--workers",
+            "2",
+        ],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
     after = job_files(killed)
     assert all(after[name] == result for name, result in before.items())  # nothing finished was lost
     assert not list(killed.rglob(TMP_PREFIX + "*"))  # no partial file left

@@ -14,12 +14,27 @@ from .conftest import TINY, TINY_JOB
 def fake_result(job: Job, blocks=None) -> dict:
     from xol.sim.reproduce.experiment import JOB_FORMAT
 
-    block = {"trials": job.config.block, "success": 1, "intercept": 0, "timeout": job.config.block - 1,
-             "short_pass": 0, "decisions": 10, "steps": 100}
+    block = {
+        "trials": job.config.block,
+        "success": 1,
+        "intercept": 0,
+        "timeout": job.config.block - 1,
+        "short_pass": 0,
+        "decisions": 10,
+        "steps": 100,
+    }
     n = job.config.blocks if blocks is None else blocks
-    return {"format": JOB_FORMAT, "method": job.method, "gamma": job.gamma, "seed": job.seed,
-            "digest": job.config.digest(), "status": "complete", "blocks": [block] * n,
-            "decisions": 10 * n, "steps": 100 * n}
+    return {
+        "format": JOB_FORMAT,
+        "method": job.method,
+        "gamma": job.gamma,
+        "seed": job.seed,
+        "digest": job.config.digest(),
+        "status": "complete",
+        "blocks": [block] * n,
+        "decisions": 10 * n,
+        "steps": 100 * n,
+    }
 
 
 @pytest.mark.spec("REP-10")

@@ -32,9 +32,13 @@ def test_fig2_episode_mark_needs_every_successor_in_the_episode_marked():
 
 ACTS = ["a", "b", "c"]
 programs = st.lists(
-    st.tuples(st.lists(st.tuples(st.integers(0, 5), st.sampled_from(ACTS)), min_size=1, max_size=12),
-              st.sampled_from(["reward", "penalty"])),
-    min_size=1, max_size=20)
+    st.tuples(
+        st.lists(st.tuples(st.integers(0, 5), st.sampled_from(ACTS)), min_size=1, max_size=12),
+        st.sampled_from(["reward", "penalty"]),
+    ),
+    min_size=1,
+    max_size=20,
+)
 
 
 @pytest.mark.spec("PARP-4")

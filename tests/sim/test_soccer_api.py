@@ -12,7 +12,7 @@ from PIL import Image
 from xol.sim.soccer import GYM_ID, parallel_env, pass_policy, stop_policy
 from xol.sim.soccer.cli import main as soccer_main
 from xol.sim.soccer.gym_env import SoccerPassGymEnv
-from xol.sim.soccer.render import ROBOT, BALL
+from xol.sim.soccer.render import BALL, ROBOT
 
 
 @pytest.mark.spec("SOC-15")
@@ -55,8 +55,12 @@ def test_render_top_view():
     assert frame.dtype == np.uint8 and frame.shape == (336, 496, 3)
 
     def pixel(x, y):
-        return tuple(frame[round((cfg.field_width / 2 + cfg.wall_thickness - y) * 160),
-                           round((x + cfg.field_length / 2 + cfg.wall_thickness) * 160)])
+        return tuple(
+            frame[
+                round((cfg.field_width / 2 + cfg.wall_thickness - y) * 160),
+                round((x + cfg.field_length / 2 + cfg.wall_thickness) * 160),
+            ]
+        )
 
     bx, by = env.poses().ball
     assert pixel(bx, by) == BALL

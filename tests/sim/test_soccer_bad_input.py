@@ -21,9 +21,19 @@ def test_unknown_config_key(make):
 @pytest.mark.parametrize(
     "key, value",
     [
-        ("dt", 0.0), ("dt", -0.003), ("dt", math.nan), ("robot_radius", 0.0), ("ball_radius", -0.02),
-        ("field_length", -3.0), ("field_width", 0), ("robot_mass", 0.0), ("drive_max_force", -1.0),
-        ("timeout", 0.0), ("pass_speed", math.inf), ("move_noise", -1e-4), ("dt", "0.003"),
+        ("dt", 0.0),
+        ("dt", -0.003),
+        ("dt", math.nan),
+        ("robot_radius", 0.0),
+        ("ball_radius", -0.02),
+        ("field_length", -3.0),
+        ("field_width", 0),
+        ("robot_mass", 0.0),
+        ("drive_max_force", -1.0),
+        ("timeout", 0.0),
+        ("pass_speed", math.inf),
+        ("move_noise", -1e-4),
+        ("dt", "0.003"),
     ],
 )
 def test_non_positive_value(key, value):
@@ -49,10 +59,10 @@ def test_timeout_must_be_whole_steps():
 @pytest.mark.parametrize(
     "key, pose",
     [
-        ("learner_0_start", (-1.45, 0.0, 0.0)),   # 9 cm radius crosses the wall at x = -1.5
+        ("learner_0_start", (-1.45, 0.0, 0.0)),  # 9 cm radius crosses the wall at x = -1.5
         ("opponent_start", (0.0, 2.0, 0.0)),
-        ("ball_start", (-0.55, -0.3)),            # inside learner_0
-        ("learner_1_start", (0.6, 0.0)),          # no heading
+        ("ball_start", (-0.55, -0.3)),  # inside learner_0
+        ("learner_1_start", (0.6, 0.0)),  # no heading
     ],
 )
 def test_bad_start_pose(key, pose):

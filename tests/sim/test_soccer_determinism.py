@@ -37,7 +37,12 @@ def trajectory(seed: int, decision_period: int = 1, env=None, **config) -> list[
 
 def _row(env, obs, actions, rewards, outcome) -> list[str]:
     poses = [float.hex(float(v)) for pose in env.poses() for v in pose]
-    return poses + [repr(sorted(obs.items())), repr(sorted(actions.items())), repr(sorted(rewards.items())), repr(outcome)]
+    return poses + [
+        repr(sorted(obs.items())),
+        repr(sorted(actions.items())),
+        repr(sorted(rewards.items())),
+        repr(outcome),
+    ]
 
 
 def assert_same(a, b) -> None:

@@ -59,9 +59,17 @@ def _run(env, seed, trials, action_seed):
         while env.agents:
             actions = {a: int(rng.integers(7)) for a in env.agents}
             obs, rewards, terms, truncs, infos = env.step(actions)
-            rows.append((sorted(obs.items()), sorted(rewards.items()), sorted(terms.items()),
-                         sorted(truncs.items()), infos["learner_0"]["outcome"], infos["learner_0"]["steps"],
-                         tuple(float.hex(v) for p in env.poses() for v in p)))
+            rows.append(
+                (
+                    sorted(obs.items()),
+                    sorted(rewards.items()),
+                    sorted(terms.items()),
+                    sorted(truncs.items()),
+                    infos["learner_0"]["outcome"],
+                    infos["learner_0"]["steps"],
+                    tuple(float.hex(v) for p in env.poses() for v in p),
+                )
+            )
     return rows
 
 
@@ -126,9 +134,16 @@ def test_render_fps_is_one_frame_per_decision_in_simulated_time(period):
 def test_render_colours_lie_in_their_table_2_boxes():
     from xol.sim.vision.colours import RENDER_COLOURS, THRESHOLDS, classify_pixel
 
-    drawn = {"field": soccer_render.FIELD, "wall": soccer_render.WALL, "robot": soccer_render.ROBOT,
-             "ball": soccer_render.BALL, "yellow": soccer_render.YELLOW, "blue": soccer_render.BLUE,
-             "light_green": soccer_render.LIGHT_GREEN, "cyan": soccer_render.CYAN}
+    drawn = {
+        "field": soccer_render.FIELD,
+        "wall": soccer_render.WALL,
+        "robot": soccer_render.ROBOT,
+        "ball": soccer_render.BALL,
+        "yellow": soccer_render.YELLOW,
+        "blue": soccer_render.BLUE,
+        "light_green": soccer_render.LIGHT_GREEN,
+        "cyan": soccer_render.CYAN,
+    }
     for name, rgb in drawn.items():
         box = THRESHOLDS[name]
         assert all(lo <= v <= hi for v, (lo, hi) in zip(rgb, box)), name
@@ -180,8 +195,9 @@ def test_numpy_integers_are_accepted_wherever_ints_are():
 
 @pytest.mark.spec("SOC-16")
 def test_make_vec_with_pass_policy():
-    envs = gym.make_vec(GYM_ID, num_envs=2, vectorization_mode="sync", partner_policy=pass_policy,
-                        agent="learner_1", decision_period=10)
+    envs = gym.make_vec(
+        GYM_ID, num_envs=2, vectorization_mode="sync", partner_policy=pass_policy, agent="learner_1", decision_period=10
+    )
     obs, _ = envs.reset(seed=0)
     assert obs.shape == (2,)
     for _ in range(30):

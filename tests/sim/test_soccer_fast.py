@@ -34,8 +34,12 @@ EXAMPLE = Path(__file__).parents[2] / "sim" / "reproduce" / "example"
 
 # Angles on and next to the sector edges (multiples of 5°, 36°, 45°), where a bin could flip.
 _edges = st.sampled_from([k * math.pi / 180 * d for d in (5, 36, 45) for k in range(-8, 9)])
-_angle = st.one_of(st.floats(-math.pi, math.pi), _edges,
-                   _edges.map(lambda a: math.nextafter(a, math.inf)), _edges.map(lambda a: math.nextafter(a, -math.inf)))
+_angle = st.one_of(
+    st.floats(-math.pi, math.pi),
+    _edges,
+    _edges.map(lambda a: math.nextafter(a, math.inf)),
+    _edges.map(lambda a: math.nextafter(a, -math.inf)),
+)
 _x = st.floats(-1.41, 1.41, allow_subnormal=False)
 _y = st.floats(-0.91, 0.91, allow_subnormal=False)
 
@@ -43,7 +47,8 @@ _y = st.floats(-0.91, 0.91, allow_subnormal=False)
 def _near(centre, r):
     """Points at distances around ``r`` (the bins' thresholds) from ``centre`` in any direction."""
     return st.tuples(st.floats(0.98 * r, 1.02 * r), st.floats(-math.pi, math.pi)).map(
-        lambda p: (centre[0] + p[0] * math.cos(p[1]), centre[1] + p[0] * math.sin(p[1])))
+        lambda p: (centre[0] + p[0] * math.cos(p[1]), centre[1] + p[0] * math.sin(p[1]))
+    )
 
 
 @st.composite
@@ -76,7 +81,7 @@ def test_noise_rows_equal_the_table_and_leave_the_generator_alike(seed, reach, s
     rows = NoiseRows(fast_rng, cfg)
     for step in sorted(r % cfg.timeout_steps for r in reach):
         got = rows.more(step)
-        assert len(got) > step and got == table[:len(got)]
+        assert len(got) > step and got == table[: len(got)]
     rows.finish()
     assert fast_rng.bit_generator.state == spec_rng.bit_generator.state
     assert np.array_equal(noise_table_spec(fast_rng, cfg), noise_table_spec(spec_rng, cfg))
@@ -100,13 +105,24 @@ def _scripted(env, seed, trials):
         rows.append(repr((sorted(obs.items()), infos)))
         while env.agents:
             # mostly the scripted pass policy, with random turns, forwards and kicks mixed in
-            acts = {a: (soccer.pass_policy(obs[a], rng) if rng.random() < 0.6 else int(rng.integers(7)))
-                    for a in env.agents}
+            acts = {
+                a: (soccer.pass_policy(obs[a], rng) if rng.random() < 0.6 else int(rng.integers(7))) for a in env.agents
+            }
             acts["learner_1"] = np.int64(acts["learner_1"])  # numpy actions take the checked path
             obs, rewards, terms, truncs, infos = env.step(acts)
-            rows.append(repr((sorted(obs.items()), sorted(rewards.items()), terms, truncs, infos,
-                              [float.hex(float(v)) for pose in env.poses() for v in pose],
-                              env.world.commands)))
+            rows.append(
+                repr(
+                    (
+                        sorted(obs.items()),
+                        sorted(rewards.items()),
+                        terms,
+                        truncs,
+                        infos,
+                        [float.hex(float(v)) for pose in env.poses() for v in pose],
+                        env.world.commands,
+                    )
+                )
+            )
     return rows
 
 
@@ -208,8 +224,9 @@ def test_a_world_built_without_space_add_s_checks_is_the_world_space_add_builds(
     assert all(s.space is w.space for s in w.space.shapes) and all(b.space is w.space for b in w.space.bodies)
     cfg = make_config(decision_period=5)
     spec = _scripted(SoccerPassSpecEnv(cfg), 5, 4)
-    monkeypatch.setattr(physics, "_add", lambda space, bodies, shapes, constraints:
-                        space.add(*bodies, *shapes, *constraints))
+    monkeypatch.setattr(
+        physics, "_add", lambda space, bodies, shapes, constraints: space.add(*bodies, *shapes, *constraints)
+    )
     assert_same(_scripted(SoccerPassSpecEnv(cfg), 5, 4), spec)
 
 
@@ -261,7 +278,12 @@ def test_a_lean_world_frees_its_bare_objects_before_pymunk_frees_its_own():
 
 @pytest.mark.spec("SOC-19", "SOC-10")
 @settings(max_examples=300, deadline=None)
-@given(st.one_of(st.floats(-20.0, 20.0), st.sampled_from([0.0, -0.0, -1e-300, -1e-17, 2 * math.pi, math.nextafter(2 * math.pi, 0)])))
+@given(
+    st.one_of(
+        st.floats(-20.0, 20.0),
+        st.sampled_from([0.0, -0.0, -1e-300, -1e-17, 2 * math.pi, math.nextafter(2 * math.pi, 0)]),
+    )
+)
 def test_the_sector_tables_equal_int_floor_mod(beta):
     # observe_pair looks up int(x // width) % n of x = (beta + offset) % 2π in a table
     from xol.sim.soccer.observation import _FIFTH, _QUARTER, _SECTOR4, _SECTOR5, TWO_PI

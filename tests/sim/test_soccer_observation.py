@@ -23,10 +23,29 @@ DEG = math.pi / 180
 def test_sector_edges():
     # half-open sectors: an edge belongs to the sector counter-clockwise of it
     assert [quadrant(b * DEG) for b in (0, 44.9, 45, 134.9, 135, 180, -135.1, -135, -45.1, -45)] == [
-        0, 0, 1, 1, 2, 2, 2, 3, 3, 0,
+        0,
+        0,
+        1,
+        1,
+        2,
+        2,
+        2,
+        3,
+        3,
+        0,
     ]
     assert [pentant(b * DEG) for b in (0, 35.9, 36, 107.9, 108, 179, -180, -108.1, -108, -36.1, -36)] == [
-        0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 0,
+        0,
+        0,
+        1,
+        1,
+        2,
+        2,
+        3,
+        3,
+        4,
+        4,
+        0,
     ]
 
 
@@ -67,12 +86,12 @@ def test_scene_two():
 @pytest.mark.parametrize(
     "gap, angle_deg, expected",
     [
-        (0.005, 0, 0),      # at feet
-        (0.005, 29, 0),     # still inside the ±30° kick cone
-        (0.005, 31, 1),     # front quadrant, near: 1+2*0+0
-        (0.005, 180, 5),    # touching but behind: back quadrant, near: 1+2*2+0
-        (0.015, 0, 1),      # 1.5 cm gap is beyond the 1 cm kick reach
-        (0.6, -90, 8),      # right quadrant, far: 1+2*3+1
+        (0.005, 0, 0),  # at feet
+        (0.005, 29, 0),  # still inside the ±30° kick cone
+        (0.005, 31, 1),  # front quadrant, near: 1+2*0+0
+        (0.005, 180, 5),  # touching but behind: back quadrant, near: 1+2*2+0
+        (0.015, 0, 1),  # 1.5 cm gap is beyond the 1 cm kick reach
+        (0.6, -90, 8),  # right quadrant, far: 1+2*3+1
     ],
 )
 def test_ball_bin(gap, angle_deg, expected):
@@ -91,7 +110,14 @@ def test_destination_and_mate_distance_edges():
         return observation_from_poses(p, CFG)[0][3]
 
     assert [dest(4.9), dest(-4.9), dest(5.1), dest(-5.1), dest(89), dest(-89), dest(100), dest(-170)] == [
-        0, 0, 1, 2, 1, 2, 3, 3,
+        0,
+        0,
+        1,
+        2,
+        1,
+        2,
+        3,
+        3,
     ]
     # mates exactly 0.40 m apart count as close (the short-pass threshold), 0.41 m not
     near = Poses((0.0, 0.0, 0.0), (0.40, 0.0, 0.0), (-1.0, 0.8, 0.0), (0.0, -0.5))
@@ -103,7 +129,10 @@ def test_destination_and_mate_distance_edges():
 @pytest.mark.spec("SOC-10")
 def test_flat_encoding():
     assert [flatten(t) for t in [(1, 0, 0, 0, 0), (0, 1, 0, 0, 0), (0, 0, 1, 0, 0), (0, 0, 0, 1, 0)]] == [
-        1000, 100, 20, 5,
+        1000,
+        100,
+        20,
+        5,
     ]
     assert flatten((8, 9, 4, 3, 4)) == 8999
     assert all(flatten(unflatten(i)) == i for i in range(0, 9000, 7))

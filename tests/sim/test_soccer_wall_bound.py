@@ -44,8 +44,13 @@ def test_speeds_beyond_the_bound_are_refused():
     cfg = make_config()
     assert _bound(cfg) == pytest.approx(14.5)  # (0.0215 + 0.025) / 0.003 - 2 * 0.5
     make_config(pass_speed=_bound(cfg) * (1 - 1e-9))
-    for key, value in (("pass_speed", 20.0), ("pass_speed", _bound(cfg) * (1 + 1e-9)), ("dribble_speed", 16.0),
-                       ("forward_speed", 7.0), ("dt", 0.02)):
+    for key, value in (
+        ("pass_speed", 20.0),
+        ("pass_speed", _bound(cfg) * (1 + 1e-9)),
+        ("dribble_speed", 16.0),
+        ("forward_speed", 7.0),
+        ("dt", 0.02),
+    ):
         with pytest.raises(ConfigError, match="SOC-3.*pass through a wall"):
             make_config(**{key: value})
 

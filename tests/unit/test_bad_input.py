@@ -4,7 +4,13 @@ import pytest
 
 import xol
 
-FUNCS_ON_EPISODES = [xol.detour_free_path, xol.detours, xol.rational_rules, lambda e: xol.classify([e]), lambda e: xol.prj_episode(e, set())]
+FUNCS_ON_EPISODES = [
+    xol.detour_free_path,
+    xol.detours,
+    xol.rational_rules,
+    lambda e: xol.classify([e]),
+    lambda e: xol.prj_episode(e, set()),
+]
 
 
 @pytest.mark.spec("EPI-2", "ERR-1")

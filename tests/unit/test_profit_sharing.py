@@ -51,7 +51,16 @@ def test_reinforce_adds_each_occurrence():
 @pytest.mark.spec("PS-2", "ERR-1")
 @pytest.mark.parametrize(
     "args",
-    [(3, float("nan"), 0.5), (3, float("inf"), 0.5), (3, 1.0, float("nan")), (3, 1.0, 0.0), (3, 1.0, 1.5), (3, 1.0, -0.5), (3, -1.0, 0.5), (3, 0.0, 0.5)],
+    [
+        (3, float("nan"), 0.5),
+        (3, float("inf"), 0.5),
+        (3, 1.0, float("nan")),
+        (3, 1.0, 0.0),
+        (3, 1.0, 1.5),
+        (3, 1.0, -0.5),
+        (3, -1.0, 0.5),
+        (3, 0.0, 0.5),
+    ],
 )
 def test_bad_reward_or_ratio(args):
     with pytest.raises(xol.SpecError, match=r"\[PS-2\]"):

@@ -10,7 +10,9 @@ ACTS = ["a", "b", "c"]
 
 @pytest.mark.spec("SEL-2", "SEL-3", "SEL-6")
 def test_roulette_over_rational_non_penalty_only():
-    d = xol.penalty_avoiding_policy(ACTS, rational={"a", "b", "c"}, penalty={"c"}, weights={"a": 1, "b": 3, "c": 100}, levels={})
+    d = xol.penalty_avoiding_policy(
+        ACTS, rational={"a", "b", "c"}, penalty={"c"}, weights={"a": 1, "b": 3, "c": 100}, levels={}
+    )
     assert d == {"a": 0.25, "b": 0.75, "c": 0.0}
     assert list(d) == ACTS
 
@@ -30,19 +32,25 @@ def test_all_zero_weights_uniform_over_candidates():
 
 @pytest.mark.spec("SEL-4")
 def test_rpm_mode_uniform_over_candidates():
-    d = xol.penalty_avoiding_policy(ACTS, rational={"a", "b"}, penalty=set(), weights={"a": 1, "b": 3}, levels={}, mode="rpm")
+    d = xol.penalty_avoiding_policy(
+        ACTS, rational={"a", "b"}, penalty=set(), weights={"a": 1, "b": 3}, levels={}, mode="rpm"
+    )
     assert d == {"a": 0.5, "b": 0.5, "c": 0.0}
 
 
 @pytest.mark.spec("SEL-5", "PL-1")
 def test_no_candidate_least_level_and_unselected_is_zero():
-    d = xol.penalty_avoiding_policy(ACTS, rational={"a", "b"}, penalty={"a", "b"}, weights={"a": 5}, levels={"a": 0.9, "b": 0.95})
+    d = xol.penalty_avoiding_policy(
+        ACTS, rational={"a", "b"}, penalty={"a", "b"}, weights={"a": 5}, levels={"a": 0.9, "b": 0.95}
+    )
     assert d == {"a": 0.0, "b": 0.0, "c": 1.0}
 
 
 @pytest.mark.spec("SEL-5")
 def test_ties_are_uniform_not_first():
-    d = xol.penalty_avoiding_policy(ACTS, rational=set(), penalty=set(), weights={}, levels={"a": 0.5, "b": 0.2, "c": 0.2})
+    d = xol.penalty_avoiding_policy(
+        ACTS, rational=set(), penalty=set(), weights={}, levels={"a": 0.5, "b": 0.2, "c": 0.2}
+    )
     assert d == {"a": 0.0, "b": 0.5, "c": 0.5}
     d0 = xol.penalty_avoiding_policy(ACTS, rational=set(), penalty=set(), weights={}, levels={})
     assert d0 == {a: pytest.approx(1 / 3) for a in ACTS}
@@ -110,7 +118,9 @@ def test_action_subsets_must_be_collections(bad):
 
 
 @pytest.mark.spec("SEL-7", "ERR-1")
-@pytest.mark.parametrize("dist", [{"a": 0.1, "b": 0.1}, {"a": float("nan"), "b": 1.0}, {"a": -0.5, "b": 1.5}, [("a", 1.0)], {"a": "1"}])
+@pytest.mark.parametrize(
+    "dist", [{"a": 0.1, "b": 0.1}, {"a": float("nan"), "b": 1.0}, {"a": -0.5, "b": 1.5}, [("a", 1.0)], {"a": "1"}]
+)
 def test_sampling_rejects_bad_distributions(dist):
     with pytest.raises(xol.SpecError, match=r"\[SEL-7\]"):
         xol.sample(dist, np.random.default_rng(0))

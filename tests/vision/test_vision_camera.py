@@ -48,7 +48,10 @@ def test_what_is_drawn_where(camera, config, scene):
     assert at(*scene.ball) == CLASS_ID["ball"]
     x, y, theta = scene.learner_1
     r = config.robot_radius
-    assert at(x + 0.85 * r * math.cos(theta + math.pi / 2), y + 0.85 * r * math.sin(theta + math.pi / 2)) == CLASS_ID["robot"]
+    assert (
+        at(x + 0.85 * r * math.cos(theta + math.pi / 2), y + 0.85 * r * math.sin(theta + math.pi / 2))
+        == CLASS_ID["robot"]
+    )
     (cx, cy), (ox, oy) = camera.marker_centres(scene.learner_1)
     assert at(cx, cy) == CLASS_ID["yellow"] and at(ox, oy) == CLASS_ID["cyan"]
     (cx, cy), (ox, oy) = camera.marker_centres(scene.opponent)
@@ -95,11 +98,19 @@ def test_a_noisy_camera_needs_a_generator(config, scene):
 
 
 @pytest.mark.spec("VIS-1", "VIS-2")
-@pytest.mark.parametrize("kwargs, clause", [
-    ({"width": 0}, "VIS-1"), ({"height": 480.0}, "VIS-1"), ({"width": True}, "VIS-1"),
-    ({"pixel_noise": -1.0}, "VIS-2"), ({"lighting": 0.7}, "VIS-2"), ({"pixel_noise": math.nan}, "VIS-2"),
-    ({"marker_radius": 0.5}, "VIS-1"), ({"marker_offset": 0.9}, "VIS-1"),
-])
+@pytest.mark.parametrize(
+    "kwargs, clause",
+    [
+        ({"width": 0}, "VIS-1"),
+        ({"height": 480.0}, "VIS-1"),
+        ({"width": True}, "VIS-1"),
+        ({"pixel_noise": -1.0}, "VIS-2"),
+        ({"lighting": 0.7}, "VIS-2"),
+        ({"pixel_noise": math.nan}, "VIS-2"),
+        ({"marker_radius": 0.5}, "VIS-1"),
+        ({"marker_offset": 0.9}, "VIS-1"),
+    ],
+)
 def test_bad_camera_config(kwargs, clause):
     with pytest.raises(ConfigError) as info:
         CameraConfig(**kwargs)

@@ -6,7 +6,14 @@ import importlib
 import pytest
 
 #: module -> the clause its examples illustrate
-MODULES = {"__init__": "VIS-8", "colours": "VIS-3", "markers": "VIS-8", "measure": "VIS-9", "protocol": "UDP-1", "camera_loop": "VIS-12"}
+MODULES = {
+    "__init__": "VIS-8",
+    "colours": "VIS-3",
+    "markers": "VIS-8",
+    "measure": "VIS-9",
+    "protocol": "UDP-1",
+    "camera_loop": "VIS-12",
+}
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.spec(c)) for n, c in MODULES.items()])

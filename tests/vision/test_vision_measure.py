@@ -118,15 +118,20 @@ def test_touching_robots_are_not_confused(camera, vision, config):
 
 @pytest.mark.spec("VIS-7")
 def test_marker_pairs_by_spacing():
-    blobs = {"yellow": [(0.0, 0.0), (1.0, 0.0)], "light_green": [(0.07, 0.0)], "cyan": [(1.0, 0.072)],
-             "blue": [(3.0, 3.0)]}
+    blobs = {
+        "yellow": [(0.0, 0.0), (1.0, 0.0)],
+        "light_green": [(0.07, 0.0)],
+        "cyan": [(1.0, 0.072)],
+        "blue": [(3.0, 3.0)],
+    }
     pairs = marker_pairs(blobs, spacing=0.072, tolerance=0.0135)
     assert pairs == {"learner_0": ((0.0, 0.0), (0.07, 0.0)), "learner_1": ((1.0, 0.0), (1.0, 0.072))}
 
 
 @pytest.mark.spec("VIS-9")
-@pytest.mark.parametrize("body, which", [("learner_0", 0), ("learner_0", 1), ("learner_1", 1), ("opponent", 0),
-                                         ("opponent", 1)])
+@pytest.mark.parametrize(
+    "body, which", [("learner_0", 0), ("learner_0", 1), ("learner_1", 1), ("opponent", 0), ("opponent", 1)]
+)
 def test_a_hidden_marker_makes_its_robot_missing(camera, vision, scene, config, body, which):
     frame = camera.render(scene)
     marker = camera.marker_centres(getattr(scene, body))[which]
@@ -164,7 +169,8 @@ def test_blobs_are_components_with_centroids(camera, scene):
     frame = camera.render(scene)
     blobs = find_blobs(frame, 10)
     assert sorted(b.colour for b in blobs) == sorted(
-        ["ball", "yellow", "light_green", "yellow", "cyan", "blue", "light_green"])
+        ["ball", "yellow", "light_green", "yellow", "cyan", "blue", "light_green"]
+    )
     ball = next(b for b in blobs if b.colour == "ball")
     assert math.dist(camera.to_field(ball.u, ball.v), scene.ball) < 1 / camera.scale
 
@@ -172,8 +178,8 @@ def test_blobs_are_components_with_centroids(camera, scene):
 @pytest.mark.spec("VIS-5")
 def test_specks_are_ignored_and_diagonal_pixels_connect(vision):
     frame = np.zeros((480, 640, 3), dtype=np.uint8)
-    frame[100, 100] = RENDER_COLOURS["yellow"]             # a speck
-    for k in range(30):                                     # a diagonal line: one 8-connected blob
+    frame[100, 100] = RENDER_COLOURS["yellow"]  # a speck
+    for k in range(30):  # a diagonal line: one 8-connected blob
         frame[200 + k, 300 + k] = RENDER_COLOURS["cyan"]
     blobs = find_blobs(frame, vision.min_area)
     assert [(b.colour, b.area) for b in blobs] == [("cyan", 30)]
@@ -181,14 +187,17 @@ def test_specks_are_ignored_and_diagonal_pixels_connect(vision):
 
 
 @pytest.mark.spec("VIS-6")
-@pytest.mark.parametrize("frame, what", [
-    (np.zeros((480, 640, 3), dtype=np.float64), "dtype"),
-    (np.zeros((480, 640), dtype=np.uint8), "shape"),
-    (np.zeros((480, 640, 4), dtype=np.uint8), "shape"),
-    (np.zeros((240, 320, 3), dtype=np.uint8), "shape"),
-    ([[[0, 0, 0]]], "numpy array"),
-    (None, "numpy array"),
-])
+@pytest.mark.parametrize(
+    "frame, what",
+    [
+        (np.zeros((480, 640, 3), dtype=np.float64), "dtype"),
+        (np.zeros((480, 640), dtype=np.uint8), "shape"),
+        (np.zeros((480, 640, 4), dtype=np.uint8), "shape"),
+        (np.zeros((240, 320, 3), dtype=np.uint8), "shape"),
+        ([[[0, 0, 0]]], "numpy array"),
+        (None, "numpy array"),
+    ],
+)
 def test_a_bad_frame_is_rejected(vision, frame, what):
     with pytest.raises(ObservationError) as info:
         vision.measure(frame)

@@ -22,24 +22,32 @@ def test_round_trip():
     assert message["seq"] == 17 and message["t"] == pytest.approx(0.051)
     assert message["poses"]["learner_1"] is None and message["poses"]["ball"] == [-0.4855, -0.3]
     assert decode(encode(actions_message(3, 1.5, 17, {"learner_0": 1, "learner_1": 6})))["actions"] == {
-        "learner_0": 1, "learner_1": 6}
+        "learner_0": 1,
+        "learner_1": 6,
+    }
     assert decode(encode(end_message(0, 2.0, 5, "success", 7)))["trials"] == 5
 
 
 @pytest.mark.spec("UDP-1")
-@pytest.mark.parametrize("data", [
-    b"\xff\xfe", b"not json", b"[1, 2]", b'{"kind": "hello", "seq": 0, "t": 0}',
-    b'{"kind": "end", "seq": 0, "t": 0, "trials": 1}',
-    b'{"kind": "end", "seq": 0, "t": 0, "trials": 1, "previous": null, "sent": 0, "x": 1}',
-    b'{"kind": "end", "seq": -1, "t": 0, "trials": 1, "previous": null, "sent": 0}',
-    b'{"kind": "end", "seq": 1.0, "t": 0, "trials": 1, "previous": null, "sent": 0}',
-    b'{"kind": "end", "seq": 0, "t": NaN, "trials": 1, "previous": null, "sent": 0}',
-    b'{"kind": "end", "seq": 0, "t": "now", "trials": 1, "previous": null, "sent": 0}',
-    b'{"kind": "end", "seq": 0, "t": 0, "trials": 1, "previous": "draw", "sent": 0}',
-    b'{"kind": "actions", "seq": 0, "t": 0, "ack": 0, "actions": {"learner_0": 7, "learner_1": 0}}',
-    b'{"kind": "actions", "seq": 0, "t": 0, "ack": 0, "actions": {"learner_0": 1}}',
-    b'{"kind": "poses", "seq": 0, "t": 0, "trial": 0, "previous": null, "poses": {"ball": [0, 0]}}',
-])
+@pytest.mark.parametrize(
+    "data",
+    [
+        b"\xff\xfe",
+        b"not json",
+        b"[1, 2]",
+        b'{"kind": "hello", "seq": 0, "t": 0}',
+        b'{"kind": "end", "seq": 0, "t": 0, "trials": 1}',
+        b'{"kind": "end", "seq": 0, "t": 0, "trials": 1, "previous": null, "sent": 0, "x": 1}',
+        b'{"kind": "end", "seq": -1, "t": 0, "trials": 1, "previous": null, "sent": 0}',
+        b'{"kind": "end", "seq": 1.0, "t": 0, "trials": 1, "previous": null, "sent": 0}',
+        b'{"kind": "end", "seq": 0, "t": NaN, "trials": 1, "previous": null, "sent": 0}',
+        b'{"kind": "end", "seq": 0, "t": "now", "trials": 1, "previous": null, "sent": 0}',
+        b'{"kind": "end", "seq": 0, "t": 0, "trials": 1, "previous": "draw", "sent": 0}',
+        b'{"kind": "actions", "seq": 0, "t": 0, "ack": 0, "actions": {"learner_0": 7, "learner_1": 0}}',
+        b'{"kind": "actions", "seq": 0, "t": 0, "ack": 0, "actions": {"learner_0": 1}}',
+        b'{"kind": "poses", "seq": 0, "t": 0, "trial": 0, "previous": null, "poses": {"ball": [0, 0]}}',
+    ],
+)
 def test_malformed_datagrams_are_rejected(data):
     with pytest.raises(ProtocolError) as info:
         decode(data)
@@ -68,8 +76,9 @@ def test_oversized_datagrams_are_rejected():
 
 @pytest.mark.spec("UDP-2")
 def test_a_full_poses_datagram_is_far_below_the_limit():
-    full = MeasuredPoses((-1.234567, -0.987654, -3.141592), (1.234567, 0.987654, 3.141592),
-                         (-1.234567, 0.987654, 2.5), (-1.4, -0.9))
+    full = MeasuredPoses(
+        (-1.234567, -0.987654, -3.141592), (1.234567, 0.987654, 3.141592), (-1.234567, 0.987654, 2.5), (-1.4, -0.9)
+    )
     assert len(encode(poses_message(10**9, 12345.678901, 10**6, "short_pass", full))) < MAX_DATAGRAM // 2
 
 
@@ -95,8 +104,12 @@ def test_the_newest_of_a_drain_is_used_and_the_rest_superseded():
 @pytest.mark.spec("UDP-5")
 def test_malformed_datagrams_are_counted_and_skipped():
     rx = PoseReceiver()
-    junk = [b"\x00", b"{" + b" " * 2000 + b"}", b'{"kind":"poses"}',
-            encode(actions_message(0, 0.0, 0, {"learner_0": 0, "learner_1": 0}))]
+    junk = [
+        b"\x00",
+        b"{" + b" " * 2000 + b"}",
+        b'{"kind":"poses"}',
+        encode(actions_message(0, 0.0, 0, {"learner_0": 0, "learner_1": 0})),
+    ]
     assert rx.newest([poses(0), *junk, poses(1)])["seq"] == 1
     assert rx.counts.malformed == 4 and rx.counts.errors == {"UDP-1": 3, "UDP-2": 1}
     assert rx.counts.lost == 0

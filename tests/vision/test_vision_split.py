@@ -11,8 +11,16 @@ pytestmark = pytest.mark.xdist_group("vision-udp")
 def lossy():
     """One run of 2 trials with 10 % loss, 10 % swaps, 10 % duplicates and 10 % malformed datagrams."""
     relay = {"seed": 3, "drop": 0.1, "swap": 0.1, "duplicate": 0.1, "garbage": 0.1}
-    return run_split(2, method="improved_parp", seed=1, soccer={"decision_period": 40}, noise="none",
-                     relay=relay, wait=0.03, deadline=90.0)
+    return run_split(
+        2,
+        method="improved_parp",
+        seed=1,
+        soccer={"decision_period": 40},
+        noise="none",
+        relay=relay,
+        wait=0.03,
+        deadline=90.0,
+    )
 
 
 @pytest.mark.spec("UDP-6", "UDP-7", "UDP-8")

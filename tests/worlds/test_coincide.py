@@ -20,8 +20,16 @@ def quick():
 @pytest.mark.spec("WLD-14", "PARP-3", "IPARP-4", "AG-4")
 def test_same_judgment_at_a_state_with_a_candidate_gives_the_same_policy(quick):
     _, worlds = quick
-    assert {w["world"] for w in worlds} >= {"MDP N=6", "MDP N=10", "MDP N=20", "POMDP N=6", "POMDP N=10",
-                                           "POMDP N=20", "FrozenLake 4x4", "CliffWalking"}
+    assert {w["world"] for w in worlds} >= {
+        "MDP N=6",
+        "MDP N=10",
+        "MDP N=20",
+        "POMDP N=6",
+        "POMDP N=10",
+        "POMDP N=20",
+        "FrozenLake 4x4",
+        "CliffWalking",
+    }
     for w in worlds:
         assert w["policy_checks"] > 0, w["world"]  # the property was put to the test in every world
         assert w["policy_mismatches"] == 0, w["world"]
@@ -63,10 +71,22 @@ def _rows(parp, iparp):
     for name, table in (("PARP", parp), ("Improved PARP γ=0", iparp)):
         for seed, blocks in enumerate(table):
             for b, rate in enumerate(blocks):
-                out.append({"world": "w", "seed": seed, "learner": name, "trial": 10 * (b + 1), "success_rate": rate,
-                            "penalty_fraction": 0.5, "same_sets": 1.0, "set_difference": 0.0,
-                            "fallback_share": 0.0, "state_agreement": 1.0, "policy_checks": 1,
-                            "policy_mismatches": 0})
+                out.append(
+                    {
+                        "world": "w",
+                        "seed": seed,
+                        "learner": name,
+                        "trial": 10 * (b + 1),
+                        "success_rate": rate,
+                        "penalty_fraction": 0.5,
+                        "same_sets": 1.0,
+                        "set_difference": 0.0,
+                        "fallback_share": 0.0,
+                        "state_agreement": 1.0,
+                        "policy_checks": 1,
+                        "policy_mismatches": 0,
+                    }
+                )
     return out
 
 
@@ -87,8 +107,10 @@ def test_verdict_names_each_reason():
     assert verdict(base) == "unexplained"
     assert verdict({**base, "state_agreement": 0.9}) == "penalty rules differ"
     assert verdict({**base, "iparp0_fallback_share": 0.2}) == "penalty levels differ"
-    assert verdict({**base, "state_agreement": 0.9, "parp_fallback_share": 0.2}) == \
-        "penalty rules differ and penalty levels differ"
+    assert (
+        verdict({**base, "state_agreement": 0.9, "parp_fallback_share": 0.2})
+        == "penalty rules differ and penalty levels differ"
+    )
 
 
 def test_cli_writes_the_tables(tmp_path, monkeypatch):

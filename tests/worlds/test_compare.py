@@ -14,8 +14,17 @@ from xol import cli
 from xol.sim import compare
 from xol.sim.compare import fit_exponent, fixed_overhead, traced_bytes, trials_to_90
 
-OUTPUTS = ("learning.csv", "curves.csv", "summary.csv", "memory.csv", "ps_minus.csv", "fits.json", "learning.png",
-           "memory.png", "report.md")
+OUTPUTS = (
+    "learning.csv",
+    "curves.csv",
+    "summary.csv",
+    "memory.csv",
+    "ps_minus.csv",
+    "fits.json",
+    "learning.png",
+    "memory.png",
+    "report.md",
+)
 LABELS = {"PARP", "Improved PARP γ=0", "Improved PARP γ=0.8", "PAPS", "Q-learning", "random"}
 
 
@@ -57,9 +66,12 @@ def test_the_curve_is_the_success_rate_of_each_twentieth(quick):
     for r in one:
         assert float(r["success_rate"]) * block == pytest.approx(round(float(r["success_rate"]) * block))
     # the last fifth of the curve is the summary's success rate
-    row = next(r for r in _csv(quick / "learning.csv")
-               if (r["family"], r["n_states"], r["seed"], r["agent"]) == ("MDP", "10", "0", "PARP"))
-    tail = one[-compare.CURVE_POINTS // 5:]
+    row = next(
+        r
+        for r in _csv(quick / "learning.csv")
+        if (r["family"], r["n_states"], r["seed"], r["agent"]) == ("MDP", "10", "0", "PARP")
+    )
+    tail = one[-compare.CURVE_POINTS // 5 :]
     assert np.mean([float(r["success_rate"]) for r in tail]) == pytest.approx(float(row["success_rate"]))
 
 
@@ -89,18 +101,23 @@ def test_exponents_come_from_the_memory_csv(quick):
         for r in rs:  # net = traced less the overhead of a just-constructed learner
             assert int(r["traced_net_bytes"]) == int(r["traced_bytes"]) - int(r["overhead_bytes"]) > 0
         ns = sorted({int(r["n_states"]) for r in rs})
-        mean = {f: [np.mean([float(r[f]) for r in rs if int(r["n_states"]) == n]) for n in ns]
-                for f in ("bytes", "traced_net_bytes", "traced_bytes")}
-        by_hand = {k: np.polyfit(np.log(ns), np.log(mean[f]), 1)[0]
-                   for k, f in (("dense", "bytes"), ("dense_traced_net", "traced_net_bytes"),
-                                ("dense_traced", "traced_bytes"))}
+        mean = {
+            f: [np.mean([float(r[f]) for r in rs if int(r["n_states"]) == n]) for n in ns]
+            for f in ("bytes", "traced_net_bytes", "traced_bytes")
+        }
+        by_hand = {
+            k: np.polyfit(np.log(ns), np.log(mean[f]), 1)[0]
+            for k, f in (("dense", "bytes"), ("dense_traced_net", "traced_net_bytes"), ("dense_traced", "traced_bytes"))
+        }
         for k, v in by_hand.items():
             assert exps[k][name] == pytest.approx(v)
-        row = re.search(rf"^\| {name} \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9]+) \|$",
-                        text, re.M)
+        row = re.search(
+            rf"^\| {name} \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9]+) \|$", text, re.M
+        )
         assert row, name
-        assert [float(x) for x in row.groups()[:3]] == [round(by_hand[k], 2) for k in
-                                                        ("dense", "dense_traced_net", "dense_traced")]
+        assert [float(x) for x in row.groups()[:3]] == [
+            round(by_hand[k], 2) for k in ("dense", "dense_traced_net", "dense_traced")
+        ]
     for k in ("dense", "dense_traced_net"):
         assert exps[k]["PARP"] > exps[k]["Improved PARP"] + 0.5  # O(MN²) against O(MN), by both measures
 
@@ -136,8 +153,9 @@ def test_fixed_overhead_leaves_out_the_tables():
     assert tables == 16 * 2 * 17  # IPARP-6: 17 bytes per rule
     # what the emptying leaves out is the tables' data (tracemalloc varies by a few hundred bytes from call to call)
     assert abs(traced_bytes(agent) - fixed_overhead(agent) - tables) < 400
-    fresh = [fixed_overhead(compare.make_agent(name, 2, seed, None)) for name in compare.MEMORY_AGENTS
-             for seed in (0, 1)]
+    fresh = [
+        fixed_overhead(compare.make_agent(name, 2, seed, None)) for name in compare.MEMORY_AGENTS for seed in (0, 1)
+    ]
     assert all(v > 0 for v in fresh)
 
 
@@ -151,14 +169,17 @@ def test_helpers():
     assert compare.agent_names(["Improved PARP"], [0.0])[0][0] == "Improved PARP γ=0"
 
 
-@pytest.mark.parametrize("args,words", [
-    (["--agents", "SARSA"], "unknown agents"),
-    (["--gammas", "0,2"], "PL-4"),
-    (["--sizes", "10,0"], "WLD-1"),
-    (["--memory-sizes", "2"], "WLD-1"),
-    (["--seeds", "0"], "--seeds"),
-    (["--trials", "0"], "--trials"),
-])
+@pytest.mark.parametrize(
+    "args,words",
+    [
+        (["--agents", "SARSA"], "unknown agents"),
+        (["--gammas", "0,2"], "PL-4"),
+        (["--sizes", "10,0"], "WLD-1"),
+        (["--memory-sizes", "2"], "WLD-1"),
+        (["--seeds", "0"], "--seeds"),
+        (["--trials", "0"], "--trials"),
+    ],
+)
 def test_bad_arguments_are_one_line_errors(args, words, tmp_path, capsys):
     try:  # a number refused at parse time exits like argparse does, with one line (CLI-1)
         status = cli.main(["compare", "--quick", "--out", str(tmp_path / "x"), *args])

@@ -21,7 +21,6 @@ from xol.sim.gym import (
     make_agent,
     normalize,
     preset,
-    run_episode,
     sparse,
     train,
 )
@@ -66,8 +65,9 @@ class Scripted(xol.RandomAgent):
         return a
 
     def end_episode(self, outcome, kind=None):
-        self.calls.append(("end", str(outcome.value if hasattr(outcome, "value") else outcome), kind,
-                           len(self.episode)))
+        self.calls.append(
+            ("end", str(outcome.value if hasattr(outcome, "value") else outcome), kind, len(self.episode))
+        )
         super().end_episode(outcome, kind)
 
     def reset_episode(self):
@@ -79,11 +79,18 @@ class Scripted(xol.RandomAgent):
 
 
 @pytest.mark.spec("GYM-1")
-@pytest.mark.parametrize("space,raw,seen", [
-    (spaces.Discrete(5, start=2), np.int64(3), 3),
-    (spaces.MultiDiscrete([3, 4]), np.array([2, 1]), (2, 1)),
-    (spaces.Tuple((spaces.Discrete(32), spaces.Discrete(11), spaces.Discrete(2))), (np.int64(14), 10, 0), (14, 10, 0)),
-])
+@pytest.mark.parametrize(
+    "space,raw,seen",
+    [
+        (spaces.Discrete(5, start=2), np.int64(3), 3),
+        (spaces.MultiDiscrete([3, 4]), np.array([2, 1]), (2, 1)),
+        (
+            spaces.Tuple((spaces.Discrete(32), spaces.Discrete(11), spaces.Discrete(2))),
+            (np.int64(14), 10, 0),
+            (14, 10, 0),
+        ),
+    ],
+)
 def test_discrete_spaces_reach_the_agent_as_python_ints(space, raw, seen):
     env = ScriptEnv([(raw, 1.0, True, False)], observation_space=space, first=raw)
     ag = Scripted([0, 1], seed=0)
@@ -129,7 +136,9 @@ def test_make_agent_fits_the_spaces():
 
 
 @pytest.mark.spec("GYM-2")
-@pytest.mark.parametrize("bad", [1.0, "win", ("reward", "x"), ("penalty",), ("penalty", "a", "b"), ("penalty", [1]), True])
+@pytest.mark.parametrize(
+    "bad", [1.0, "win", ("reward", "x"), ("penalty",), ("penalty", "a", "b"), ("penalty", [1]), True]
+)
 def test_outcome_values_outside_the_four_forms_are_refused(bad):
     env = ScriptEnv([(1, 0.0, True, False)])
     with pytest.raises(xol.SpecError, match="GYM-2"):
@@ -147,19 +156,25 @@ def test_the_outcome_function_is_called_once_per_step_with_the_step():
 
     train(xol.RandomAgent(2, seed=0), ScriptEnv(script), 1, outcome=outcome, progress=False)
     assert calls == [(0.5, False, False, {}), (-2.0, False, False, {}), (7.0, True, False, {})]
-    assert normalize(("penalty", "k")) == (xol.Outcome.PENALTY, "k") and normalize("reward") == (xol.Outcome.REWARD, None)
+    assert normalize(("penalty", "k")) == (xol.Outcome.PENALTY, "k") and normalize("reward") == (
+        xol.Outcome.REWARD,
+        None,
+    )
 
 
 @pytest.mark.spec("GYM-3")
-@pytest.mark.parametrize("step,discard,penalty", [
-    ((1.0, True, False), "reward", "reward"),
-    ((-1.0, True, False), "penalty", "penalty"),
-    ((0.0, True, False), None, None),
-    ((5.0, False, False), None, None),     # sparse: a reward that does not terminate is nothing
-    ((-5.0, False, False), None, None),
-    ((0.0, False, True), None, ("penalty", "timeout")),
-    ((1.0, True, True), "reward", "reward"),
-])
+@pytest.mark.parametrize(
+    "step,discard,penalty",
+    [
+        ((1.0, True, False), "reward", "reward"),
+        ((-1.0, True, False), "penalty", "penalty"),
+        ((0.0, True, False), None, None),
+        ((5.0, False, False), None, None),  # sparse: a reward that does not terminate is nothing
+        ((-5.0, False, False), None, None),
+        ((0.0, False, True), None, ("penalty", "timeout")),
+        ((1.0, True, True), "reward", "reward"),
+    ],
+)
 def test_sparse_mapping(step, discard, penalty):
     assert sparse()(*step, {}) == discard
     assert sparse("penalty")(*step, {}) == penalty
@@ -204,22 +219,34 @@ def test_an_environment_episode_without_outcome_discards_the_agents():
     env.script = [(1, 0.0, True, False)]
     log2 = train(ag, env, 1, progress=False)
     assert log2.outcomes == ["none"] and ag.episode == ()
-    timed = train(ag, ScriptEnv([(1, 0.0, False, False), (2, 0.0, False, True)]), 1,
-                  outcome=sparse("penalty"), progress=False)
-    assert timed.outcomes == ["penalty"] and timed.penalties == [1] and ag.n_penalty[1].sum() >= 1  # the last rule, at 1
+    timed = train(
+        ag, ScriptEnv([(1, 0.0, False, False), (2, 0.0, False, True)]), 1, outcome=sparse("penalty"), progress=False
+    )
+    assert (
+        timed.outcomes == ["penalty"] and timed.penalties == [1] and ag.n_penalty[1].sum() >= 1
+    )  # the last rule, at 1
 
 
 @pytest.mark.spec("GYM-5")
 def test_log_success_rate_and_csv(tmp_path):
     log = TrainingLog()
-    for o, r, s, p in [("penalty", -1.0, 3, 1), ("reward", 0.1 + 0.2, 5, 2), ("truncated", 0.0, 9, 0),
-                       ("reward", 1.0, 4, 0), ("none", 0.0, 1, 0)]:
+    for o, r, s, p in [
+        ("penalty", -1.0, 3, 1),
+        ("reward", 0.1 + 0.2, 5, 2),
+        ("truncated", 0.0, 9, 0),
+        ("reward", 1.0, 4, 0),
+        ("none", 0.0, 1, 0),
+    ]:
         log.append(o, r, s, p)
     assert log.success_rate() == 2 / 5 and log.success_rate(last=2) == 1 / 2 and log.success_rate(last=50) == 2 / 5
     assert np.isnan(TrainingLog().success_rate())
     back = TrainingLog.read_csv(log.write_csv(tmp_path / "log.csv"))
-    assert (back.outcomes, back.returns, back.steps, back.penalties) == (log.outcomes, log.returns, log.steps,
-                                                                         log.penalties)
+    assert (back.outcomes, back.returns, back.steps, back.penalties) == (
+        log.outcomes,
+        log.returns,
+        log.steps,
+        log.penalties,
+    )
     assert (tmp_path / "log.csv").read_text().splitlines()[0] == "episode,outcome,return,steps,penalties"
 
 
@@ -294,22 +321,25 @@ def test_every_registered_toy_text_id_has_a_preset():
 
 
 @pytest.mark.spec("GYM-7")
-@pytest.mark.parametrize("rule,reward,terminated,expected", [
-    (frozen_lake_rule, 1.0, True, ("reward", None)),
-    (frozen_lake_rule, 0.0, True, ("penalty", "hole")),
-    (frozen_lake_rule, 0.0, False, (None, None)),
-    (cliff_rule, -100.0, False, ("penalty", "cliff")),
-    (cliff_rule, -1.0, True, ("reward", None)),
-    (cliff_rule, -1.0, False, (None, None)),
-    (taxi_rule, 20.0, True, ("reward", None)),
-    (taxi_rule, -10.0, False, ("penalty", "illegal")),
-    (taxi_rule, -1.0, False, (None, None)),
-    (blackjack_rule, 1.0, True, ("reward", None)),
-    (blackjack_rule, 1.5, True, ("reward", None)),
-    (blackjack_rule, -1.0, True, ("penalty", "loss")),
-    (blackjack_rule, 0.0, True, (None, None)),
-    (blackjack_rule, 0.0, False, (None, None)),
-])
+@pytest.mark.parametrize(
+    "rule,reward,terminated,expected",
+    [
+        (frozen_lake_rule, 1.0, True, ("reward", None)),
+        (frozen_lake_rule, 0.0, True, ("penalty", "hole")),
+        (frozen_lake_rule, 0.0, False, (None, None)),
+        (cliff_rule, -100.0, False, ("penalty", "cliff")),
+        (cliff_rule, -1.0, True, ("reward", None)),
+        (cliff_rule, -1.0, False, (None, None)),
+        (taxi_rule, 20.0, True, ("reward", None)),
+        (taxi_rule, -10.0, False, ("penalty", "illegal")),
+        (taxi_rule, -1.0, False, (None, None)),
+        (blackjack_rule, 1.0, True, ("reward", None)),
+        (blackjack_rule, 1.5, True, ("reward", None)),
+        (blackjack_rule, -1.0, True, ("penalty", "loss")),
+        (blackjack_rule, 0.0, True, (None, None)),
+        (blackjack_rule, 0.0, False, (None, None)),
+    ],
+)
 def test_preset_rules(rule, reward, terminated, expected):
     assert rule(reward, terminated) == expected
 

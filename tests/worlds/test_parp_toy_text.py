@@ -17,8 +17,7 @@ def success_rate(env_id, seed, trials, first, timeout_penalty=False, **kwargs):
     agent = xol.PARP(int(env.action_space.n), seed=seed)
     wins = []
     for t in range(trials):
-        res = run_episode(env, env_id, agent, seed=seed * 100_003 if t == 0 else None,
-                          timeout_penalty=timeout_penalty)
+        res = run_episode(env, env_id, agent, seed=seed * 100_003 if t == 0 else None, timeout_penalty=timeout_penalty)
         wins.append(res["success"])
     env.close()
     return sum(wins[first:]) / (trials - first)
@@ -41,5 +40,4 @@ def test_parp_crosses_frozen_lake_without_slipping(seed):
     # discarded, and where a state's only exits are penalty rules its wall
     # rules stay untried for ever, for PARP as for Improved PARP (module
     # xol.sim.toy_text); L-3 gives those numbers too.
-    assert success_rate("FrozenLake-v1", seed, 400, 300, timeout_penalty=True,
-                        map_name="4x4", is_slippery=False) >= 0.8
+    assert success_rate("FrozenLake-v1", seed, 400, 300, timeout_penalty=True, map_name="4x4", is_slippery=False) >= 0.8

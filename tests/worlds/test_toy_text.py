@@ -7,19 +7,22 @@ from xol.sim.toy_text import make_env, map_outcome, run_episode
 
 
 @pytest.mark.spec("WLD-10")
-@pytest.mark.parametrize("env_id,reward,terminated,truncated,expected", [
-    ("FrozenLake-v1", 1.0, True, False, ("reward", None)),
-    ("FrozenLake-v1", 0.0, True, False, ("penalty", "hole")),
-    ("FrozenLake-v1", 0.0, False, False, (None, None)),
-    ("FrozenLake-v1", 0.0, False, True, (None, None)),
-    ("CliffWalking-v1", -1.0, False, False, (None, None)),
-    ("CliffWalking-v1", -100.0, False, False, ("penalty", "cliff")),
-    ("CliffWalking-v1", -1.0, True, False, ("reward", None)),
-    ("Taxi-v4", -1.0, False, False, (None, None)),
-    ("Taxi-v4", -10.0, False, False, ("penalty", "illegal")),
-    ("Taxi-v4", 20.0, True, False, ("reward", None)),
-    ("Taxi-v4", -1.0, False, True, (None, None)),
-])
+@pytest.mark.parametrize(
+    "env_id,reward,terminated,truncated,expected",
+    [
+        ("FrozenLake-v1", 1.0, True, False, ("reward", None)),
+        ("FrozenLake-v1", 0.0, True, False, ("penalty", "hole")),
+        ("FrozenLake-v1", 0.0, False, False, (None, None)),
+        ("FrozenLake-v1", 0.0, False, True, (None, None)),
+        ("CliffWalking-v1", -1.0, False, False, (None, None)),
+        ("CliffWalking-v1", -100.0, False, False, ("penalty", "cliff")),
+        ("CliffWalking-v1", -1.0, True, False, ("reward", None)),
+        ("Taxi-v4", -1.0, False, False, (None, None)),
+        ("Taxi-v4", -10.0, False, False, ("penalty", "illegal")),
+        ("Taxi-v4", 20.0, True, False, ("reward", None)),
+        ("Taxi-v4", -1.0, False, True, (None, None)),
+    ],
+)
 def test_mapping(env_id, reward, terminated, truncated, expected):
     step = map_outcome(env_id, reward, terminated, truncated)
     assert (step.outcome, step.kind) == expected
@@ -128,13 +131,16 @@ def test_frozen_lake_timeouts_as_penalties_free_paps_from_the_wall():
 
 
 @pytest.mark.spec("WLD-10", "GYM-7")
-@pytest.mark.parametrize("env_id,reward,terminated,expected", [
-    ("FrozenLake8x8-v1", 0.0, True, ("penalty", "hole")),
-    ("CliffWalkingSlippery-v1", -100.0, False, ("penalty", "cliff")),
-    ("Blackjack-v1", -1.0, True, ("penalty", "loss")),
-    ("Blackjack-v1", 1.0, True, ("reward", None)),
-    ("Blackjack-v1", 0.0, True, (None, None)),
-])
+@pytest.mark.parametrize(
+    "env_id,reward,terminated,expected",
+    [
+        ("FrozenLake8x8-v1", 0.0, True, ("penalty", "hole")),
+        ("CliffWalkingSlippery-v1", -100.0, False, ("penalty", "cliff")),
+        ("Blackjack-v1", -1.0, True, ("penalty", "loss")),
+        ("Blackjack-v1", 1.0, True, ("reward", None)),
+        ("Blackjack-v1", 0.0, True, (None, None)),
+    ],
+)
 def test_the_other_toy_text_ids_are_mapped_by_their_presets(env_id, reward, terminated, expected):
     # Issue 16: these ids were refused with WLD-10 before the presets.
     step = map_outcome(env_id, reward, terminated, False)

@@ -11,16 +11,42 @@ import xol
 from xol.sim.worlds import PENALTY, REWARD, TRAP, WorldConfig, WorldEnv, generate_world, ps_minus_world, run_trial
 
 configs = st.builds(
-    lambda n, m, b, r, p, t, k: dict(n_states=n, n_actions=m, branching=min(b, n), n_reward=r, n_penalty=p,
-                                     n_traps=t, n_observations=(None if k is None else min(k, n - 1))),
-    st.integers(8, 40), st.integers(1, 4), st.integers(1, 6), st.integers(1, 2), st.integers(1, 2),
-    st.integers(0, 3), st.none() | st.integers(1, 10))
+    lambda n, m, b, r, p, t, k: dict(
+        n_states=n,
+        n_actions=m,
+        branching=min(b, n),
+        n_reward=r,
+        n_penalty=p,
+        n_traps=t,
+        n_observations=(None if k is None else min(k, n - 1)),
+    ),
+    st.integers(8, 40),
+    st.integers(1, 4),
+    st.integers(1, 6),
+    st.integers(1, 2),
+    st.integers(1, 2),
+    st.integers(0, 3),
+    st.none() | st.integers(1, 10),
+)
 
 
 @pytest.mark.spec("WLD-1")
-@pytest.mark.parametrize("bad", [dict(n_states=2), dict(n_actions=0), dict(branching=0), dict(branching=21),
-                                 dict(n_reward=0), dict(n_penalty=0), dict(n_traps=-1), dict(n_traps=18),
-                                 dict(n_observations=20), dict(n_observations=0), dict(n_states=5.0)])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        dict(n_states=2),
+        dict(n_actions=0),
+        dict(branching=0),
+        dict(branching=21),
+        dict(n_reward=0),
+        dict(n_penalty=0),
+        dict(n_traps=-1),
+        dict(n_traps=18),
+        dict(n_observations=20),
+        dict(n_observations=0),
+        dict(n_states=5.0),
+    ],
+)
 def test_bad_configurations(bad):
     with pytest.raises(xol.ConfigError, match="WLD-1"):
         WorldConfig(**bad)

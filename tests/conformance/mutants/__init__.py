@@ -12,22 +12,22 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
+from collections.abc import Callable
 from contextlib import ExitStack
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Callable
 from unittest import mock
 
 import numpy as np
 
 import xol
 from xol.agent import Outcome
-from xol.tables import IRRATIONAL, RATIONAL, rules_where
 from xol.conformance import encoding, operations
 from xol.conformance.adapter import ReferenceAdapter
 from xol.conformance.learner_families import _maker, reference_learners
 from xol.conformance.operations import reference_core, sample_walk
 from xol.parp import wilson_upper
+from xol.tables import IRRATIONAL, RATIONAL, rules_where
 
 __all__ = ["Mutant", "MUTANTS"]
 
@@ -240,6 +240,7 @@ def _reinforce_once(weights, episode, reward, ratio):
 
 def _prj_string_one_is_integer_one(transitions, penalized, irrational=frozenset()):
     """PRJ keying states by their text, so the string "1" and the integer 1 are one state (VEC-8)."""
+
     def key(rule):
         return (str(rule[0]), rule[1])
 
@@ -250,7 +251,9 @@ def _prj_string_one_is_integer_one(transitions, penalized, irrational=frozenset(
     )
     known = set(transitions) | set(penalized) | set(irrational)
     states = {r[0] for r in known} | {s for succ in transitions.values() for s in succ}
-    return xol.Judgment(frozenset(r for r in known if key(r) in j.rules), frozenset(s for s in states if str(s) in j.states))
+    return xol.Judgment(
+        frozenset(r for r in known if key(r) in j.rules), frozenset(s for s in states if str(s) in j.states)
+    )
 
 
 def _prj_irrational_not_known(transitions, penalized, irrational=frozenset()):
@@ -443,7 +446,6 @@ class _ProfitSharingLearnsFromPenalty(xol.ProfitSharing):
         super()._learn(Outcome.REWARD, kind)
 
 
-
 class _QLearningUpdatesAtTheEnd(xol.QLearning):
     """Q-learning that makes QL-2's step updates only when the episode ends, not at the next selection."""
 
@@ -459,78 +461,180 @@ class _QLearningUpdatesAtTheEnd(xol.QLearning):
 
 
 MUTANTS: list[Mutant] = [
-    Mutant("detour_first_occurrence", "the detour walk jumps to the first occurrence instead of the last",
-           core_mutant(detour_free_path=_path_first_occurrence)),
+    Mutant(
+        "detour_first_occurrence",
+        "the detour walk jumps to the first occurrence instead of the last",
+        core_mutant(detour_free_path=_path_first_occurrence),
+    ),
     Mutant("detours_closed_ranges", "detours reported as closed ranges", core_mutant(detours=_detours_closed)),
     Mutant("rational_all_rules", "every rule of an episode rational", core_mutant(rational_rules=_rational_all_rules)),
-    Mutant("rational_from_penalty_episodes", "rational rules taken from penalty episodes",
-           core_mutant(classify_outcomes=_classify_with_penalty_episodes)),
-    Mutant("classify_last_episode_only", "rationality forgotten between episodes",
-           core_mutant(classify_outcomes=_classify_last_episode_only)),
-    Mutant("prj_ignores_irrational", "PRJ marks a state only when all its rules are penalty rules, ignoring irrational ones",
-           core_mutant(prj=_prj_ignoring_irrational)),
-    Mutant("prj_all_successors", "a rule marked only when all its successors are penalty states",
-           core_mutant(prj=_prj_all_successors)),
-    Mutant("prj_unknown_state_penal", "a state with no known rule counted as a penalty state",
-           core_mutant(prj=_prj_unknown_states_penal)),
-    Mutant("prj_episode_ignores_known", "PRJ[episode] ignoring the agent's known rules",
-           core_mutant(prj_episode=_prj_episode_ignoring_known)),
-    Mutant("prj_episode_keeps_prior", "PRJ[episode] returns prior penalty rules it did not judge",
-           core_mutant(prj_episode=_prj_episode_keeps_prior)),
+    Mutant(
+        "rational_from_penalty_episodes",
+        "rational rules taken from penalty episodes",
+        core_mutant(classify_outcomes=_classify_with_penalty_episodes),
+    ),
+    Mutant(
+        "classify_last_episode_only",
+        "rationality forgotten between episodes",
+        core_mutant(classify_outcomes=_classify_last_episode_only),
+    ),
+    Mutant(
+        "prj_ignores_irrational",
+        "PRJ marks a state only when all its rules are penalty rules, ignoring irrational ones",
+        core_mutant(prj=_prj_ignoring_irrational),
+    ),
+    Mutant(
+        "prj_all_successors",
+        "a rule marked only when all its successors are penalty states",
+        core_mutant(prj=_prj_all_successors),
+    ),
+    Mutant(
+        "prj_unknown_state_penal",
+        "a state with no known rule counted as a penalty state",
+        core_mutant(prj=_prj_unknown_states_penal),
+    ),
+    Mutant(
+        "prj_episode_ignores_known",
+        "PRJ[episode] ignoring the agent's known rules",
+        core_mutant(prj_episode=_prj_episode_ignoring_known),
+    ),
+    Mutant(
+        "prj_episode_keeps_prior",
+        "PRJ[episode] returns prior penalty rules it did not judge",
+        core_mutant(prj_episode=_prj_episode_keeps_prior),
+    ),
     Mutant("pl_ge_gamma", "PL >= gamma instead of >", core_mutant(is_penalty_rule=_is_penalty_rule_ge)),
-    Mutant("unselected_pl_one", "unselected rules given PL 1", core_mutant(penalty_level=_penalty_level_unselected_one)),
-    Mutant("np_once", "Np grows by one per judged rule instead of by its selections",
-           core_mutant(np_increments=_np_increments_once)),
-    Mutant("roulette_all_rules", "roulette over all rules instead of the candidates",
-           core_mutant(penalty_avoiding_policy=_policy_roulette_all)),
-    Mutant("ties_first_action", "ties broken by first action instead of uniformly",
-           core_mutant(penalty_avoiding_policy=_policy_ties_first)),
-    Mutant("unclassified_candidates", "unclassified and irrational rules taken as candidates",
-           core_mutant(penalty_avoiding_policy=_policy_unclassified_candidates)),
-    Mutant("zero_weights_to_levels", "candidates of weight 0 ignored", core_mutant(penalty_avoiding_policy=_policy_zero_weights_to_levels)),
+    Mutant(
+        "unselected_pl_one", "unselected rules given PL 1", core_mutant(penalty_level=_penalty_level_unselected_one)
+    ),
+    Mutant(
+        "np_once",
+        "Np grows by one per judged rule instead of by its selections",
+        core_mutant(np_increments=_np_increments_once),
+    ),
+    Mutant(
+        "roulette_all_rules",
+        "roulette over all rules instead of the candidates",
+        core_mutant(penalty_avoiding_policy=_policy_roulette_all),
+    ),
+    Mutant(
+        "ties_first_action",
+        "ties broken by first action instead of uniformly",
+        core_mutant(penalty_avoiding_policy=_policy_ties_first),
+    ),
+    Mutant(
+        "unclassified_candidates",
+        "unclassified and irrational rules taken as candidates",
+        core_mutant(penalty_avoiding_policy=_policy_unclassified_candidates),
+    ),
+    Mutant(
+        "zero_weights_to_levels",
+        "candidates of weight 0 ignored",
+        core_mutant(penalty_avoiding_policy=_policy_zero_weights_to_levels),
+    ),
     Mutant("sample_walk_le", "the sampling walk compares u <= cumulative", core_mutant(sample_walk=_sample_walk_le)),
     Mutant("ps_credit_off_by_one", "a PS credit off by one step", core_mutant(ps_credits=_ps_credits_off_by_one)),
-    Mutant("rationality_le", "the PS rationality condition with <=", core_mutant(satisfies_rationality=_satisfies_rationality_le)),
+    Mutant(
+        "rationality_le",
+        "the PS rationality condition with <=",
+        core_mutant(satisfies_rationality=_satisfies_rationality_le),
+    ),
     Mutant("reinforce_once", "a repeated rule reinforced once", core_mutant(reinforce=_reinforce_once)),
-    Mutant("episode_kept_after_penalty", "the episode not cleared after a penalty",
-           learner_mutant("ImprovedPARP", _KeepsEpisodeAfterPenalty)),
-    Mutant("unclassified_as_irrational", "unclassified rules counted as irrational (in Improved PARP's PRJ[episode])",
-           learner_mutant("ImprovedPARP", _UnclassifiedAsIrrational)),
-    Mutant("n_once_per_episode", "N counted once per episode instead of per selection",
-           learner_mutant("ImprovedPARP", _PenaltyCountsSelectionsOnce)),
-    Mutant("parp_wilson_upper", "PARP's level the Wilson upper bound with untried rules at 1 (the old L-3)",
-           learner_mutant("PARP", _ParpWilsonUpper)),
-    Mutant("parp_never_unmarks", "PARP keeps its marks when a penalty state gains a live rule",
-           learner_mutant("PARP", _ParpNeverUnmarks)),
-    Mutant("ps_learns_from_penalty", "Profit Sharing reinforced by penalty-ended episodes too",
-           learner_mutant("ProfitSharing", _ProfitSharingLearnsFromPenalty)),
-    Mutant("q_updates_at_episode_end", "Q-learning's step updates (QL-2) deferred to the end of the episode",
-           learner_mutant("QLearning", _QLearningUpdatesAtTheEnd)),
-    Mutant("no_irrational_flag", "Improved PARP forgets which rules are irrational",
-           learner_mutant("ImprovedPARP", _NoIrrationalFlag)),
+    Mutant(
+        "episode_kept_after_penalty",
+        "the episode not cleared after a penalty",
+        learner_mutant("ImprovedPARP", _KeepsEpisodeAfterPenalty),
+    ),
+    Mutant(
+        "unclassified_as_irrational",
+        "unclassified rules counted as irrational (in Improved PARP's PRJ[episode])",
+        learner_mutant("ImprovedPARP", _UnclassifiedAsIrrational),
+    ),
+    Mutant(
+        "n_once_per_episode",
+        "N counted once per episode instead of per selection",
+        learner_mutant("ImprovedPARP", _PenaltyCountsSelectionsOnce),
+    ),
+    Mutant(
+        "parp_wilson_upper",
+        "PARP's level the Wilson upper bound with untried rules at 1 (the old L-3)",
+        learner_mutant("PARP", _ParpWilsonUpper),
+    ),
+    Mutant(
+        "parp_never_unmarks",
+        "PARP keeps its marks when a penalty state gains a live rule",
+        learner_mutant("PARP", _ParpNeverUnmarks),
+    ),
+    Mutant(
+        "ps_learns_from_penalty",
+        "Profit Sharing reinforced by penalty-ended episodes too",
+        learner_mutant("ProfitSharing", _ProfitSharingLearnsFromPenalty),
+    ),
+    Mutant(
+        "q_updates_at_episode_end",
+        "Q-learning's step updates (QL-2) deferred to the end of the episode",
+        learner_mutant("QLearning", _QLearningUpdatesAtTheEnd),
+    ),
+    Mutant(
+        "no_irrational_flag",
+        "Improved PARP forgets which rules are irrational",
+        learner_mutant("ImprovedPARP", _NoIrrationalFlag),
+    ),
     # issue 15: the misreadings that survived version 1 of the suite, and their kin
-    Mutant("prj_string_one_is_integer_one", "PRJ conflates the string \"1\" with the integer 1",
-           core_mutant(prj=_prj_string_one_is_integer_one)),
-    Mutant("prj_irrational_not_known", "PRJ does not count an irrational rule outside transitions as known",
-           core_mutant(prj=_prj_irrational_not_known)),
-    Mutant("level_times_reciprocal", "PL = Np * (1/N) instead of Np / N",
-           core_mutant(penalty_level=_penalty_level_times_reciprocal)),
+    Mutant(
+        "prj_string_one_is_integer_one",
+        'PRJ conflates the string "1" with the integer 1',
+        core_mutant(prj=_prj_string_one_is_integer_one),
+    ),
+    Mutant(
+        "prj_irrational_not_known",
+        "PRJ does not count an irrational rule outside transitions as known",
+        core_mutant(prj=_prj_irrational_not_known),
+    ),
+    Mutant(
+        "level_times_reciprocal",
+        "PL = Np * (1/N) instead of Np / N",
+        core_mutant(penalty_level=_penalty_level_times_reciprocal),
+    ),
     Mutant("integral_floats_rejected", "whole numbers written 2.0 rejected as fractional", _IntegralFloatsRejected),
-    Mutant("np_zero_entries", "the np map lists unjudged rules with 0", core_mutant(np_increments=_np_with_zero_entries)),
-    Mutant("levels_with_tolerance", "near-equal least penalty levels tied within 1e-9",
-           core_mutant(penalty_avoiding_policy=_policy_levels_with_tolerance)),
-    Mutant("sample_past_total_last_action", "u past the total returns the last action even of probability 0",
-           core_mutant(sample_walk=_sample_walk_last_action)),
-    Mutant("rationality_float_sum", "the PS rationality test summed in floats",
-           core_mutant(satisfies_rationality=_satisfies_rationality_float)),
-    Mutant("rationality_credits_reversed", "the credits of the rationality test read from the end",
-           core_mutant(satisfies_rationality=_satisfies_rationality_reversed)),
-    Mutant("prj_episode_ignores_prior", "PRJ[episode] ignores the current penalty rules",
-           core_mutant(prj_episode=_prj_episode_ignores_prior)),
-    Mutant("prj_episode_ignores_irrational", "PRJ[episode] ignores the irrational flags",
-           core_mutant(prj_episode=_prj_episode_ignores_irrational)),
-    Mutant("prj_episode_last_position", "PRJ[episode] judges a repeated rule at its last position only",
-           core_mutant(prj_episode=_prj_episode_last_position)),
+    Mutant(
+        "np_zero_entries", "the np map lists unjudged rules with 0", core_mutant(np_increments=_np_with_zero_entries)
+    ),
+    Mutant(
+        "levels_with_tolerance",
+        "near-equal least penalty levels tied within 1e-9",
+        core_mutant(penalty_avoiding_policy=_policy_levels_with_tolerance),
+    ),
+    Mutant(
+        "sample_past_total_last_action",
+        "u past the total returns the last action even of probability 0",
+        core_mutant(sample_walk=_sample_walk_last_action),
+    ),
+    Mutant(
+        "rationality_float_sum",
+        "the PS rationality test summed in floats",
+        core_mutant(satisfies_rationality=_satisfies_rationality_float),
+    ),
+    Mutant(
+        "rationality_credits_reversed",
+        "the credits of the rationality test read from the end",
+        core_mutant(satisfies_rationality=_satisfies_rationality_reversed),
+    ),
+    Mutant(
+        "prj_episode_ignores_prior",
+        "PRJ[episode] ignores the current penalty rules",
+        core_mutant(prj_episode=_prj_episode_ignores_prior),
+    ),
+    Mutant(
+        "prj_episode_ignores_irrational",
+        "PRJ[episode] ignores the irrational flags",
+        core_mutant(prj_episode=_prj_episode_ignores_irrational),
+    ),
+    Mutant(
+        "prj_episode_last_position",
+        "PRJ[episode] judges a repeated rule at its last position only",
+        core_mutant(prj_episode=_prj_episode_last_position),
+    ),
     Mutant("lax_states", "booleans and floats accepted as states and actions", _LaxStates),
 ]
 
