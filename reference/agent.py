@@ -37,6 +37,7 @@ __all__ = [
     "Outcome",
     "Agent",
     "AgentConfig",
+    "stated_fields",
     "CreditConfig",
     "check_outcome",
     "make_rng",
