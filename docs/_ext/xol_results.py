@@ -58,6 +58,11 @@ FIGURES = {
         "Every method of the sweep on one plot (not a figure of the paper).",
         "Success rate of every method of the sweep against trials.",
     ),
+    "late_success_by_seed": (
+        "Late success seed by seed (REP-17a; not a figure of the paper): one dot per seed, the mean as a bar "
+        "and the median as a diamond, with the seeds that learned and that are stuck counted above each column.",
+        "Late success rate of every seed, one column per method.",
+    ),
 }
 
 _CLAIM_ROW = re.compile(r"^\| (C\d)\. (.*?) \| (.*?) \| \*\*([a-z ]+)\*\* \|$", re.M)
