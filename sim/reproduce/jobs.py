@@ -15,7 +15,6 @@ Glossary: ``ss`` a SeedSequence, ``obs`` the learners' flat observations,
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import socket
 import time
@@ -27,7 +26,7 @@ import numpy as np
 import xol
 
 from .camera import camera_env
-from .experiment import JOB_FORMAT, METHODS, Job, learner_config, learner_configs
+from .experiment import JOB_FORMAT, METHODS, Job, digest_fields, learner_config, learner_configs
 
 __all__ = [
     "run_job",
@@ -178,7 +177,8 @@ def run_job(
         "seed": job.seed,
         "digest": cfg.digest(),
         "config": cfg.as_dict(),
-        "learner_config": {k: repr(v) for k, v in dataclasses.asdict(learners[0].config).items()},
+        # stated_fields: an option added later is absent at its default, so the file is what it was (REP-3a).
+        "learner_config": {k: repr(v) for k, v in digest_fields(learners[0].config).items()},
         "status": status,
         "blocks": blocks,
         "decisions": sum(b["decisions"] for b in blocks),

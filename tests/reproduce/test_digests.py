@@ -107,3 +107,20 @@ SOCCER_FIELDS = {
     "wall_elasticity",
     "wall_thickness",
 }
+
+
+@pytest.mark.spec("REP-3a")
+def test_a_job_file_names_no_neutral_option_at_its_default():
+    # Improved PARP's kinds (None) is a neutral option: a job file written today must read like one
+    # written before it existed, key for key (the committed example and the full run mix both).
+    import json
+    from pathlib import Path
+
+    from xol.sim.reproduce import run_job
+    from xol.sim.reproduce.experiment import Job
+
+    committed = json.loads(
+        (Path(__file__).resolve().parents[2] / "sim/reproduce/example/jobs/improved_parp-g0.8-s0001.json").read_text()
+    )
+    job = Job("improved_parp", 0.8, 1, JobConfig(trials=10, block=10, soccer=(("decision_period", 25),)))
+    assert run_job(job)["learner_config"] == committed["learner_config"]
