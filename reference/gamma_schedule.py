@@ -38,6 +38,7 @@ def _check_value(value: Any, clause: str) -> Any:
 class constant:  # noqa: N801  (a schedule reads as a function: constant(0.8))
     """γ is ``value`` at every trial."""
 
+    #: The cut: a number, or a mapping kind -> number for a learner with kinds.
     value: Any
 
     def __post_init__(self) -> None:
@@ -51,8 +52,11 @@ class constant:  # noqa: N801  (a schedule reads as a function: constant(0.8))
 class linear:  # noqa: N801
     """γ moves from ``start`` at ``t = 0`` to ``end`` at ``t = trials - 1`` in equal steps, then stays at ``end``."""
 
+    #: γ at trial 0.
     start: float
+    #: γ from trial ``trials - 1`` on.
     end: float
+    #: The trials over which γ moves (at least 1).
     trials: int
 
     def __post_init__(self) -> None:
@@ -70,6 +74,7 @@ class linear:  # noqa: N801
 class steps:  # noqa: N801
     """γ is the value of the largest key ``t_i <= t``; the first key must be 0."""
 
+    #: ``{first trial: γ}``; the keys are whole numbers and the first is 0.
     values: Mapping[int, Any]
 
     def __post_init__(self) -> None:

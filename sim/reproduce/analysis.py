@@ -173,11 +173,13 @@ class SeedSpread:
 
     #: Seeds with a finished job.
     n: int
-    #: Mean and median of the seeds' late success, in %.
+    #: Mean of the seeds' late success, in %.
     mean: float
+    #: Median of the seeds' late success, in %.
     median: float
-    #: Seeds whose late success is at least 90 % ("learned") and at most 10 % ("stuck").
+    #: Seeds whose late success is at least 90 % (learned).
     learned: int
+    #: Seeds whose late success is at most 10 % (stuck).
     stuck: int
     #: ``(seed, late success)`` of every finished seed, in seed order.
     values: tuple
