@@ -129,6 +129,7 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
             "xol.sim.reproduce.analysis",
             "xol.sim.reproduce.figures",
             "xol.sim.reproduce.report",
+            "xol.sim.reproduce.diagnose",
             "xol.sim.reproduce.camera",
             "xol.sim.reproduce.cli",
             "xol.sim.reproduce.*",

@@ -30,10 +30,11 @@ from xol.errors import ConfigError, SpecError
 
 from .analysis import evaluate_claims, final_table
 from .camera import require_camera
+from .diagnose import diagnose_folder
 from .experiment import METHODS, PRESETS, Experiment, camera_sweep, preset
 from .report import write_comparison
 from .run import load_experiment, run_experiment, write_outputs
-from .store import FolderLock, claim_folder, describe, invalid_jobs
+from .store import FolderLock, claim_folder, describe, finished_jobs, invalid_jobs
 
 __all__ = ["main", "run_demo", "build_parser", "experiment_from_args"]
 
@@ -102,6 +103,15 @@ def build_parser() -> argparse.ArgumentParser:
         "the simulated camera (xol.sim.vision), beside the true-state run",
     )
     p.add_argument("--report-only", action="store_true", help="only regenerate summary, figures and report")
+    p.add_argument(
+        "--diagnose",
+        nargs="?",
+        const=2,
+        type=int,
+        metavar="N",
+        help="on a finished folder: rerun up to N (default 2) stuck seeds per arm of Improved PARP and PAPS "
+        "and report what holds them (REP-17b); implies --report-only",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -195,6 +205,10 @@ def _main(args: argparse.Namespace) -> int:
         )
     if args.camera:
         require_camera()  # CameraUnavailable (REP-14): one line, exit status 2
+    if args.diagnose is not None:
+        if args.diagnose < 1:
+            raise ConfigError("REP-17b", "--diagnose takes a number of seeds per arm >= 1", args.diagnose)
+        args.report_only = True
     if args.resume or args.report_only:
         if args.out is None:
             args.out = DEFAULT_ROOT / ((args.preset or "quick") + ("-camera" if args.camera else ""))
@@ -222,6 +236,8 @@ def _main(args: argparse.Namespace) -> int:
     try:
         if args.report_only:
             _report_invalid(exp, out)
+            if args.diagnose is not None:
+                diagnose_folder(out, exp, finished_jobs(out, exp), args.diagnose, progress=not args.no_progress)
             made = write_outputs(exp, out)
             _print_summary(made["rates"], made, out)
             return 0

@@ -134,6 +134,7 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
             f"| {method_label(*arm)} | {sp.n} | {sp.mean:.1f} | {sp.median:.1f} | {sp.learned} | "
             f"{sp.stuck} | {sp.n - sp.learned - sp.stuck} |"
         )
+    lines += _diagnosis_section(out)
     lines += ["", "## Figures", "", f"In the style of the paper's figures; mean line, {BAND}.", ""]
     for f in figures:
         rel = os.path.relpath(f, out)
@@ -191,6 +192,47 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
         "",
     ]
     return "\n".join(lines)
+
+
+def _diagnosis_section(out: Path) -> list[str]:
+    """What holds the stuck seeds, from ``OUT/diagnosis/*.json`` if ``xol reproduce --diagnose`` made them (REP-17b)."""
+    import json
+
+    from .diagnose import CAUSES
+
+    files = sorted((Path(out) / "diagnosis").glob("*.json"))
+    if not files:
+        return []
+    lines = [
+        "",
+        "## Stuck seeds: what holds them",
+        "",
+        "Each stuck job was rerun (its block counts checked against its job file) and its learners watched in "
+        "the last block: the share of the decisions made in failed trials that each branch of the selection "
+        "took, and the cause read from the largest share (`xol reproduce --diagnose`, `spec/reproduce.md` "
+        "REP-17b). Branches: " + "; ".join(f"*{b}*: {c}" for b, c in CAUSES.items()) + ".",
+        "",
+        "| job | late success | learner | failed-trial decisions | branches | cause | busiest observation: policy |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for f in files:
+        d = json.loads(f.read_text(encoding="utf-8"))
+        j = d["job"]
+        name = method_label(j["method"], j["gamma"]) + f", seed {j['seed']}"
+        for learner, v in d["learners"].items():
+            shares = ", ".join(f"{b} {100 * x:.0f} %" for b, x in v["branches"].items())
+            top = v["top"][0] if v["top"] else None
+            where = (
+                (f"{top['observation']} ({top['decisions']:,} decisions): " + " ".join(f"{p:g}" for p in top["policy"]))
+                if top
+                else "–"
+            )
+            lines.append(
+                f"| {name} | {d['late_success']:.0f} % | {learner} | {v['decisions_in_failed_trials']:,} | "
+                f"{shares} | {v['cause'].split(':')[0]} | {where} |"
+            )
+    lines += ["", "The tables of each learner at its busiest observations are in `diagnosis/<job>.json`.", ""]
+    return lines
 
 
 def write_comparison(cam_exp, cam_out, true_exp, true_out) -> None:
