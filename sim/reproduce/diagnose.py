@@ -45,7 +45,7 @@ from xol.errors import ConfigError, SpecError
 from xol.tables import RATIONAL
 
 from .experiment import Experiment, Job
-from .jobs import OUTCOME_KINDS, job_env, make_learner, run_trials, streams
+from .jobs import OUTCOME_KINDS, job_parts, run_trials
 
 __all__ = ["DIAGNOSED", "CAUSES", "diagnose_job", "stuck_jobs", "diagnose_folder", "STUCK"]
 
@@ -155,19 +155,13 @@ def diagnose_job(job: Job, committed: dict | None = None) -> dict:
         (share of failed-trial decisions per branch), ``cause``, and ``top``
         (the observations of most failed-trial decisions, with their rows).
     """
-    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS
+    from xol.sim.soccer import LEARNERS
 
     if job.method not in DIAGNOSED:
         raise ConfigError("REP-17b", f"only {DIAGNOSED} are diagnosed", job.method)
     cfg = job.config
-    ss_env, ss_0, ss_1 = streams(job)
-    env = job_env(job, ss_env)
-    n_actions = env.action_space(LEARNERS[0]).n
-    learners = [
-        make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS) for ss in (ss_0, ss_1)
-    ]
+    env, learners, trial_seeds = job_parts(job)
     watched = [_Watched(le, job.method) for le in learners]
-    trial_seeds = ss_env.generate_state(cfg.trials, dtype=np.uint32).tolist()
     start = cfg.trials - cfg.block
     blocks: list[Counter] = [Counter() for _ in range(cfg.blocks)]
     failed_at: list[Counter] = [Counter() for _ in watched]

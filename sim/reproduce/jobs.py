@@ -31,6 +31,7 @@ from .experiment import JOB_FORMAT, METHODS, Job, digest_fields, learner_config,
 __all__ = [
     "run_job",
     "run_trials",
+    "job_parts",
     "make_learner",
     "learner_config",
     "learner_configs",
@@ -112,6 +113,22 @@ def job_env(job: Job, ss_env: np.random.SeedSequence):
     return env
 
 
+def job_parts(job: Job) -> tuple[Any, list, list[int]]:
+    """The job's env, its two learners and its trial seeds, all from the job's streams (REP-4).
+
+    One env seed per trial, so any single trial can be replayed on its own.
+    """
+    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS
+
+    ss_env, ss_0, ss_1 = streams(job)
+    env = job_env(job, ss_env)
+    n_actions = env.action_space(LEARNERS[0]).n
+    learners = [
+        make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS) for ss in (ss_0, ss_1)
+    ]
+    return env, learners, ss_env.generate_state(job.config.trials, dtype=np.uint32).tolist()
+
+
 def run_job(
     job: Job, *, on_step: Callable[[Any, dict], None] | None = None, on_trial: Callable[[str], None] | None = None
 ) -> dict:
@@ -142,18 +159,11 @@ def run_job(
     -----
     The trials are :func:`run_trials`.
     """
-    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS
+    from xol.sim.soccer import LEARNERS
 
     wall0, cpu0 = time.perf_counter(), time.process_time()
     cfg = job.config
-    ss_env, ss_0, ss_1 = streams(job)
-    env = job_env(job, ss_env)
-    n_actions = env.action_space(LEARNERS[0]).n
-    learners = [
-        make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS) for ss in (ss_0, ss_1)
-    ]
-    # One env seed per trial, so any single trial can be replayed on its own.
-    trial_seeds = ss_env.generate_state(cfg.trials, dtype=np.uint32).tolist()
+    env, learners, trial_seeds = job_parts(job)
     blocks: list[dict] = []
     status = "complete"
     block = _empty_block()
