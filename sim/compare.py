@@ -85,7 +85,10 @@ DEFAULT_GAMMA = xol.PAPER_GAMMA
 
 
 def known_agents() -> dict[str, xol.LearnerEntry]:
-    """The learners ``--agents`` names: display name -> entry of :data:`xol.registry.LEARNERS`, read at each call (REG-1)."""
+    """The learners ``--agents`` names.
+
+    Display name -> entry of :data:`xol.registry.LEARNERS`, read at each call (REG-1).
+    """
     return {e.name: e for e in xol.LEARNERS.values()}
 
 
@@ -127,7 +130,10 @@ def agent_names(agents: list[str], gammas: list[float]) -> list[tuple[str, str, 
 
 
 def make_agent(name: str, m: int, seed: int, observations, gamma: float = DEFAULT_GAMMA) -> xol.Agent:
-    """A fresh agent of :func:`known_agents` (``gamma`` is given to a learner that takes one, :func:`xol.make_learner`)."""
+    """A fresh agent of :func:`known_agents`.
+
+    ``gamma`` is given to a learner that takes one (:func:`xol.make_learner`).
+    """
     entry = known_agents()[name]
     config = {"gamma": gamma} if entry.takes_gamma else {}
     return xol.make_learner(entry.key, m, seed=seed, observations=observations, **config)

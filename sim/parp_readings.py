@@ -272,7 +272,7 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
         world = sparse_world(args[0], seed)
         agent = learner(name, world.n_actions, seed)
         rng = np.random.default_rng(seed + 7)
-        for t in range(n_trials):
+        for _ in range(n_trials):
             successes.append(run_trial(world, agent, rng, 200)[0] == "reward")
             fractions.append(agent.penalty_fraction())
     return {

@@ -46,7 +46,8 @@ __all__ = [
     "TRAP",
 ]
 
-#: The name of a kind of state (WLD-2): free, reward (entering it ends the episode with a reward), penalty (ends it with a penalty) or trap (leads only to traps and penalty states).
+#: The name of a kind of state (WLD-2): free, reward (entering it ends the episode with a reward),
+#: penalty (ends it with a penalty) or trap (leads only to traps and penalty states).
 FREE, REWARD, PENALTY, TRAP = "free", "reward", "penalty", "trap"
 #: The kinds of state (WLD-2).
 KINDS = (FREE, REWARD, PENALTY, TRAP)
@@ -343,7 +344,10 @@ class WorldEnv(gym.Env):
         return self.world.observation[self.state], {"state": self.state}
 
     def step(self, action):
-        """Take ``action``: the successor is drawn from the env's generator (WLD-4); a reward or penalty state terminates, ``max_steps`` truncates (WLD-8)."""
+        """Take ``action``: the successor is drawn from the env's generator (WLD-4).
+
+        A reward or penalty state terminates, ``max_steps`` truncates (WLD-8).
+        """
         if not self.action_space.contains(action):
             raise ConfigError("WLD-8", "action outside the action space", action)
         self.state = self.world.step(self.state, int(action), float(self.np_random.random()))

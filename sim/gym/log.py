@@ -48,7 +48,9 @@ class TrainingLog:
 
     Examples
     --------
-    >>> log = TrainingLog(["penalty", "reward", "reward", "truncated"], [-1.0, 1.0, 1.0, 0.0], [3, 5, 4, 9], [1, 0, 0, 0])
+    >>> log = TrainingLog(
+    ...     ["penalty", "reward", "reward", "truncated"], [-1.0, 1.0, 1.0, 0.0], [3, 5, 4, 9], [1, 0, 0, 0]
+    ... )
     >>> log.success_rate(), log.success_rate(last=2)
     (0.5, 0.5)
     """

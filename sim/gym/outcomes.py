@@ -76,7 +76,8 @@ class StepMapping:
     """
 
     rule: Rule = sparse_rule
-    #: ``"discard"`` or ``"penalty"``: what a truncated step with no outcome from the rule becomes (nothing, or a ``"timeout"`` penalty).
+    #: ``"discard"`` or ``"penalty"``: what a truncated step with no outcome from the rule becomes
+    #: (nothing, or a ``"timeout"`` penalty).
     truncation: str = "discard"
 
     def __post_init__(self) -> None:

@@ -1,4 +1,6 @@
-"""Reproduce the paper's experiments: the γ sweep, PAPS, PARP, Q-learning and random on the soccer task (spec/reproduce.md).
+"""Reproduce the paper's experiments on the soccer task (spec/reproduce.md).
+
+The γ sweep, PAPS, PARP, Q-learning and random.
 
 ``xol reproduce --quick`` runs a small sweep in minutes; ``--full`` the
 paper's settings (§4.1: 100 seeds; §4.2: γ every 0.1 from 0.5 to 1.0), on

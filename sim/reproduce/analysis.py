@@ -192,7 +192,8 @@ def seed_spread(rates: Rates, arm: tuple) -> SeedSpread:
 
     >>> import numpy as np
     >>> from xol.sim.reproduce.experiment import PRESETS
-    >>> r = Rates(PRESETS["test"], (0, 1, 2), {("random", None): {"success": np.array([[0., 100.], [0., 0.], [50., 95.]])}}, {})
+    >>> success = np.array([[0., 100.], [0., 0.], [50., 95.]])
+    >>> r = Rates(PRESETS["test"], (0, 1, 2), {("random", None): {"success": success}}, {})
     >>> seed_spread(r, ("random", None))
     SeedSpread(n=3, mean=65.0, median=95.0, learned=2, stuck=1, values=((0, 100.0), (1, 0.0), (2, 95.0)))
     """

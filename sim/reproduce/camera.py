@@ -43,5 +43,8 @@ def require_camera():
 
 
 def camera_env(env: Any, rng: Any) -> Any:
-    """``env`` with every learner's observation measured through the camera pipeline, its noise drawn from ``rng`` (REP-14)."""
+    """``env`` with every learner's observation measured through the camera pipeline.
+
+    Its noise is drawn from ``rng`` (REP-14).
+    """
     return require_camera()(env, rng)

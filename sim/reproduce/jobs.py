@@ -4,10 +4,10 @@ The job builds the soccer env and two learners of its method (one agent
 instance per learner, paper §4.1 "two learning agents"), runs
 ``config.trials`` trials (:func:`run_trials`, the one learning-trial loop of
 the soccer learners, which the camera rerun of :mod:`xol.sim.vision.experiment`
-runs too) and counts, per block of trials, how each trial ended.  Every random number comes from one ``numpy.random.SeedSequence``
-keyed by the job, so the result is the same bit for bit whichever process,
-machine or executor runs it (REP-1).  Spec ``spec/reproduce.md``; paper
-§4.1, §4.2.
+runs too) and counts, per block of trials, how each trial ended.  Every random
+number comes from one ``numpy.random.SeedSequence`` keyed by the job, so the
+result is the same bit for bit whichever process, machine or executor runs it
+(REP-1).  Spec ``spec/reproduce.md``; paper §4.1, §4.2.
 
 Glossary: ``ss`` a SeedSequence, ``obs`` the learners' flat observations,
 ``kind`` the outcome of a trial (success, intercept, timeout, short_pass).
@@ -65,7 +65,10 @@ def streams(job: Job) -> tuple[np.random.SeedSequence, np.random.SeedSequence, n
 
 
 def make_learner(method: str, gamma: float | None, rng: np.random.Generator, n_actions: int, n_observations: int):
-    """A learner of ``method`` (:func:`xol.make_learner`) over the soccer task's actions and declared observation space."""
+    """A learner of ``method`` (:func:`xol.make_learner`).
+
+    Over the soccer task's actions and its declared observation space.
+    """
     config = {} if gamma is None else {"gamma": gamma}
     return xol.make_learner(method, n_actions, seed=rng, observations=n_observations, **config)
 

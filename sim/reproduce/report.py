@@ -1,4 +1,6 @@
-"""The generated ``report.md``: departures, the claims with their numbers and verdicts, figures, memory, speed (REP-15, REP-16).
+"""The generated ``report.md`` (REP-15, REP-16).
+
+Departures, the claims with their numbers and verdicts, figures, memory, speed.
 
 Built from the job files alone (and ``run.json`` for the wall time), so it
 can be regenerated at any time with ``xol reproduce --report-only``.

@@ -149,7 +149,10 @@ class SoccerPassEnv(ParallelEnv):
     # One space object for both learners, returned on every call (pettingzoo
     # requires the same object each time).
     def observation_space(self, agent: str) -> spaces.Discrete:
-        """The observation space of ``agent``: ``Discrete(9000)``, the same object for both learners and every call (SOC-10)."""
+        """The observation space of ``agent``: ``Discrete(9000)``.
+
+        The same object for both learners and every call (SOC-10).
+        """
         return self._observation_space
 
     def action_space(self, agent: str) -> spaces.Discrete:

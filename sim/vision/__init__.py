@@ -1,4 +1,6 @@
-"""The real-robot perception of paper §5 against the simulator: a camera view, colour-threshold vision and the host/vision split over UDP (spec/vision.md).
+"""The real-robot perception of paper §5 against the simulator (spec/vision.md).
+
+A camera view, colour-threshold vision and the host/vision split over UDP.
 
 >>> import numpy as np
 >>> from xol.sim.soccer import SoccerPassEnv

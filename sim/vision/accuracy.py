@@ -101,7 +101,7 @@ def table(frames: int = 400, seed: int = 0) -> str:
         mm_px = result["mm_per_pixel"]
         s = summary(result)
         sigma, light = NOISE_LEVELS[level]
-        (p50, p95, pmax), (o50, o95, omax), (b50, b95, bmax) = s["position_mm"], s["orientation_deg"], s["ball_mm"]
+        (p50, p95, pmax), (o50, o95, omax), (b50, b95, _bmax) = s["position_mm"], s["orientation_deg"], s["ball_mm"]
         rows.append(
             f"| {level} | {sigma:g} | {100 * light:g} % | {p50:.2f} | {p95:.2f} | {pmax:.2f} "
             f"| {o50:.2f} | {o95:.2f} | {omax:.2f} | {b50:.2f} | {b95:.2f} | {s['missing_pct']:.2f} % |"

@@ -1,4 +1,6 @@
-"""The overhead camera's view of the simulator: rendered RGB frames with seeded pixel noise and lighting (VIS-1, VIS-2; paper §5.3, Fig. 15).
+"""The overhead camera's view of the simulator (VIS-1, VIS-2; paper §5.3, Fig. 15).
+
+Rendered RGB frames with seeded pixel noise and lighting.
 
 The camera looks straight down on the field: a green field inside white
 walls, black round robot bodies, each carrying its two Table 1 markers, and

@@ -1,7 +1,10 @@
-"""The soccer pass env with the camera in the loop: the learners observe through rendered frames and the vision pipeline (VIS-12; paper §5.4, Fig. 16).
+"""The soccer pass env with the camera in the loop (VIS-12; paper §5.4, Fig. 16).
+
+The learners observe through rendered frames and the vision pipeline.
 
 :func:`make_camera_env` builds one and :func:`camera_env` wraps an existing
-simulator (the hook ``f(env, rng)`` of the reproduction's ``--camera``).  The env is :class:`~xol.sim.soccer.env.SoccerPassEnv` unchanged
+simulator (the hook ``f(env, rng)`` of the reproduction's ``--camera``).  The
+env is :class:`~xol.sim.soccer.env.SoccerPassEnv` unchanged
 (physics, opponent, outcomes and rewards all use the true state); only the
 learners' observations differ: at each decision the camera renders the true
 poses with its noise, :class:`~xol.sim.vision.measure.Vision` measures them,
@@ -118,7 +121,10 @@ class CameraPassEnv(ParallelEnv):
 
     @property
     def outcome(self) -> str | None:
-        """How the trial ended (``success``, ``intercept``, ``timeout``, ``short_pass``), or None while it runs (SOC-12)."""
+        """How the trial ended, or None while it runs (SOC-12).
+
+        One of ``success``, ``intercept``, ``timeout``, ``short_pass``.
+        """
         return self.env.outcome
 
     @property

@@ -1,4 +1,6 @@
-"""Table 2 of the paper as data: the RGB thresholds of each colour, and the classifier they define (VIS-3..VIS-5; paper §5.3).
+"""Table 2 of the paper as data (VIS-3..VIS-5; paper §5.3).
+
+The RGB thresholds of each colour, and the classifier they define.
 
 A *colour class* is one of the eight names of Table 2.  A pixel belongs to a
 class when each of its channels lies in the class's closed range.  Ranges
@@ -100,7 +102,7 @@ def check_colour(name: object) -> str:
     >>> check_colour("magenta")
     Traceback (most recent call last):
     ...
-    xol.errors.ConfigError: [VIS-3] unknown colour name (Table 2 has field, robot, wall, ball, yellow, blue, light_green, cyan); got 'magenta'
+    xol.errors.ConfigError: [VIS-3] unknown colour name (Table 2 has field, robot, wall, ..., cyan); got 'magenta'
     """
     if not isinstance(name, str) or name not in THRESHOLDS:
         raise ConfigError("VIS-3", f"unknown colour name (Table 2 has {', '.join(THRESHOLDS)})", name)
@@ -122,7 +124,9 @@ def _check_thresholds(thresholds) -> dict:
 
 
 def channel_tables(thresholds=THRESHOLDS, colours=PRIORITY) -> np.ndarray:
-    """Per-channel bit tables: ``tables[c][level]`` has bit ``i`` set iff ``level`` lies in ``colours[i]``'s range of channel ``c``.
+    """Per-channel bit tables.
+
+    ``tables[c][level]`` has bit ``i`` set iff ``level`` lies in ``colours[i]``'s range of channel ``c``.
 
     A pixel ``(r, g, b)`` is inside the box of ``colours[i]`` iff bit ``i``
     of ``tables[0][r] & tables[1][g] & tables[2][b]`` is set, so the box test

@@ -1,4 +1,6 @@
-"""Which robot wears which markers (Table 1), and a robot's pose from its two markers (Eq. 2) (VIS-7..VIS-9; paper §5.2, §5.3).
+"""Which robot wears which markers, and a robot's pose from them (VIS-7..VIS-9; paper §5.2, §5.3).
+
+Table 1 gives the markers, Eq. 2 the pose from a robot's two markers.
 
 Table 1 gives each robot a pair of colours.  Robots 1 and 2 share yellow
 and robots 1 and 3 share light green, so one marker never names a robot;
