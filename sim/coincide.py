@@ -94,14 +94,14 @@ CASES = {
 }
 
 
-def make_learner(name: str, m: int, seed: int, observations: int) -> xol.Agent:
+def make_learner(name: str, m: int, seed: int, observations: int) -> xol.PARP | xol.ImprovedPARP:
     """PARP or Improved PARP at γ = 0, with the observation space declared (so rows are observations)."""
     if name == "PARP":
         return xol.PARP(m, seed=seed, observations=observations)
     return xol.ImprovedPARP(m, xol.ImprovedPARPConfig(gamma=0.0), seed=seed, observations=observations)
 
 
-def penalty_rules(agent: xol.Agent, known: set) -> frozenset:
+def penalty_rules(agent: xol.PARP | xol.ImprovedPARP, known: set) -> frozenset:
     """The learner's current penalty rules, as ``(observation, action)``: PARP's judgment (PARP-2), or
     the known rules with ``PL > γ`` (PL-3, I-8)."""
     if isinstance(agent, xol.ImprovedPARP):
@@ -118,7 +118,7 @@ class _Tee:
     candidate (judgments change only at an episode's end, so they are cached).
     """
 
-    def __init__(self, main: xol.Agent, shadow: xol.Agent):
+    def __init__(self, main: xol.PARP | xol.ImprovedPARP, shadow: xol.PARP | xol.ImprovedPARP):
         self.main, self.shadow = main, shadow
         self.known: set = set()
         self._pending: list = []

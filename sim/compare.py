@@ -51,8 +51,10 @@ import pickle
 import sys
 import time
 import tracemalloc
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy import stats
@@ -97,7 +99,7 @@ MEMORY_AGENTS = ("PARP", "Improved PARP", "PAPS")
 FAMILIES = ("MDP", "POMDP")
 CURVE_POINTS = 20
 
-PRESETS = {
+PRESETS: dict[str, dict[str, Any]] = {
     "default": dict(
         sizes=[10, 100, 1000],
         seeds=5,
@@ -198,7 +200,7 @@ def fixed_overhead(agent: xol.Agent) -> int:
     return traced_bytes(bare)
 
 
-def trials_to_90(successes: list[int], final: float) -> int:
+def trials_to_90(successes: Sequence[int], final: float) -> int:
     """Trials until the moving success rate (window ``len/10``) first reaches 90 % of ``final``.
 
     The count runs to the end of the first window whose mean is at least

@@ -41,6 +41,7 @@ import argparse
 import time
 from collections import defaultdict
 from statistics import fmean
+from typing import Any
 
 import numpy as np
 
@@ -223,7 +224,7 @@ def learner(name: str, n_actions: int, seed: int):
 #: task -> (kind, arguments, trials, window (first, last) of trials scored, seeds).  Gymnasium tasks
 #: use the toy-text adapter's default mapping (a truncated episode is discarded) unless their name
 #: says ``+timeout`` (a truncation is a penalty, the paper's TimeOut, §4.1).
-TASKS = {
+TASKS: dict[str, tuple[Any, ...]] = {
     "CliffWalking": ("gym", ("CliffWalking-v1", {}), 600, (200, 600), 2),
     "FrozenLake": ("gym", ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": False}), 400, (300, 400), 5),
     "FrozenLake-slippery": ("gym", ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": True}), 1000, (800, 1000), 3),

@@ -285,7 +285,9 @@ def ps_minus_world(chain: int = 6, short_risk: float = 0.1, long_risk: float = 0
     """
     n = chain + 3
     reward, penalty = chain + 1, chain + 2
-    P = [((((1 - short_risk), reward), (short_risk, penalty)), ((1.0, 1),))]
+    P: list[tuple[tuple[tuple[float, int], ...], ...]] = [
+        ((((1 - short_risk), reward), (short_risk, penalty)), ((1.0, 1),))
+    ]
     for i in range(1, chain + 1):
         moves = ((1.0, i + 1),) if i < chain else ((1 - long_risk, reward), (long_risk, penalty))
         P.append((moves, moves))

@@ -188,8 +188,10 @@ def train(
     """
     episodes = check_whole(episodes, "GYM-6", "episodes", error=ConfigError)
     schedule = None
+    set_gamma: Callable[[Any], None] | None = None
     if gamma is not None:
-        if not callable(getattr(agent, "set_gamma", None)):
+        set_gamma = getattr(agent, "set_gamma", None)
+        if not callable(set_gamma):
             raise ConfigError("GAM-4", f"a gamma schedule needs a learner with set_gamma, not {agent.name}", gamma)
         schedule = schedule_of(gamma)
     read, mapping = _prepare(agent, env, outcome)
@@ -207,8 +209,8 @@ def train(
     log = TrainingLog(seed=seed)
     try:
         for i in range(episodes):
-            if schedule is not None:
-                agent.set_gamma(gamma_for_trial(schedule, i, log.outcomes))
+            if schedule is not None and set_gamma is not None:
+                set_gamma(gamma_for_trial(schedule, i, log.outcomes))
             r = _episode(agent, env, read, mapping, seed if i == 0 else None)
             log.append(r.ending, r.ret, r.steps, len(r.penalty_kinds))
             if bar is not None:

@@ -12,6 +12,7 @@ Spec ``spec/worlds.md`` section *Training on Gymnasium environments*.
 from __future__ import annotations
 
 from collections.abc import Callable, Hashable
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -35,7 +36,7 @@ def _is_tuple_of_discrete(space: spaces.Space) -> bool:
     )
 
 
-def observation_reader(space: spaces.Space) -> Callable[[object], Hashable]:
+def observation_reader(space: spaces.Space) -> Callable[[Any], Hashable]:
     """The function that turns one observation of ``space`` into what the agent is given (GYM-1).
 
     ``Discrete``: ``int(obs)``; ``MultiDiscrete`` (one-dimensional) and a

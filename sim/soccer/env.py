@@ -128,8 +128,12 @@ class SoccerPassEnv(ParallelEnv):
         self._action_space = spaces.Discrete(len(ACTIONS))
         self._rng: np.random.Generator | None = None
         self._noise_rows: NoiseRows | None = None
-        self._views: tuple | None = None  # World.views() of the current world, and their layout
-        self._layout: tuple[int, int, int] | None = None
+        # What step() reads of the current trial: its world, the world's space and its noise rows, and
+        # World.views() of the world; () before reset and after close.
+        self._trial: tuple = ()
+        self._views: tuple = ()
+        self._layout: tuple[int, int, int] = (0, 0, 0)  # the layout (P, V, A) of those views, set by reset
+        self._poses: Poses | None = None
         #: The physics of the current trial (:class:`~xol.sim.soccer.physics.World`; a
         #: :class:`~xol.sim.soccer.physics.LeanWorld` in the fast env), None before ``reset``.
         self.world: World | None = None
@@ -180,10 +184,12 @@ class SoccerPassEnv(ParallelEnv):
         rng = self._new_generator(seed)
         cfg = self.config
         start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
-        self.world = LeanWorld(cfg, start)
-        self._views, self._layout = self.world.views()
+        self.world = world = LeanWorld(cfg, start)
+        views, self._layout = world.views()
         self._closed = False
-        self._noise_rows = NoiseRows(rng, cfg, self._noise_bounds)
+        self._noise_rows = noise_rows = NoiseRows(rng, cfg, self._noise_bounds)
+        self._trial = (world, world._cp[0], noise_rows)
+        self._views = views
         (ax, ay, at), (bx, by, bt), (ox, oy, ot), (qx, qy) = start
         self._state = (ax, ay, at, bx, by, bt, ox, oy, ot, qx, qy)
         self._poses = start
@@ -232,15 +238,14 @@ class SoccerPassEnv(ParallelEnv):
             plain = False
         if not plain:
             a0, a1 = _check_actions(actions, self.agents)
-        world = self.world
-        space = world._cp[0]
         # the bodies' state read and written in place (physics.body_view): p, v, a at P, V, A
+        world, space, noise_rows = self._trial
         w0, w1, w2, u0, u1, u2, wb = self._views
         ax, ay, at, bx, by, bt, ox, oy, ot, qx, qy = self._state
         k = self._steps
-        rows = self._noise_rows.rows
+        rows = noise_rows.rows
         if k >= len(rows):
-            rows = self._noise_rows.more(k)
+            rows = noise_rows.more(k)
         noise = rows[k]
         # the learners' actions, learner_0 first (SOC-9, SOC-6); stop commands standing still
         c0 = c1 = _STILL
@@ -305,7 +310,7 @@ class SoccerPassEnv(ParallelEnv):
             if not period:
                 break
             if k >= len(rows):
-                rows = self._noise_rows.more(k)
+                rows = noise_rows.more(k)
             noise = rows[k]
         at, bt, ot = w0[A], w1[A], w2[A]
         self._state = (ax, ay, at, bx, by, bt, ox, oy, ot, qx, qy)
@@ -412,7 +417,7 @@ class SoccerPassEnv(ParallelEnv):
 
     def close(self) -> None:
         """Release the world and the window; ``step`` then raises until the next ``reset``."""
-        self._views = None
+        self._trial = self._views = ()
         self.world = None
         self.agents = []
         self._closed = True
@@ -455,10 +460,12 @@ class SoccerPassSpecEnv(SoccerPassEnv):
         if not self.agents:
             return self._ended(actions)
         cfg, world, poses = self.config, self.world, self._poses
+        if world is None or poses is None:  # not reached: agents are live only between reset and close
+            raise SpecError("SOC-15", "call reset() before step()", None, has_value=False)
         chosen = _check_actions(actions, self.agents)
         noise = self._noise[self._steps]
         for i, a in enumerate(chosen):
-            self._act(i, a, poses, noise)
+            self._act(world, i, a, poses, noise)
         vx, vy = opponent_velocity(poses, cfg)
         world.drive(2, vx, vy)
         if vx or vy:
@@ -493,14 +500,14 @@ class SoccerPassSpecEnv(SoccerPassEnv):
             self.render()
         return obs, rewards, terms, truncs, infos
 
-    def _act(self, i: int, a: int, poses: Poses, noise: list[float]) -> None:
+    def _act(self, world: World, i: int, a: int, poses: Poses, noise: list[float]) -> None:
         """Turn the action ``a`` of learner ``i`` into drive, turn and kick commands (SOC-9).
 
         Actions do not persist: every action but ``forward`` commands the
         drive to stand still for the decision interval.
         """
-        cfg, world = self.config, self.world
-        me = poses[i]
+        cfg = self.config
+        me = poses.learner_1 if i else poses.learner_0
         if a == FORWARD:
             world.drive(i, cfg.forward_speed * math.cos(me[2]), cfg.forward_speed * math.sin(me[2]))
             return
@@ -519,7 +526,7 @@ class SoccerPassSpecEnv(SoccerPassEnv):
 
     def poses(self) -> Poses:
         """The true poses now (SOC-11); a ``SpecError`` citing SOC-15 before :meth:`reset`."""
-        if self.world is None:
+        if self.world is None or self._poses is None:
             raise ObservationError("SOC-15", "call reset() before poses()", None, has_value=False)
         return self._poses
 

@@ -9,7 +9,7 @@ wrapped into ``[-π, π)``.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from xol.errors import ObservationError
 
@@ -77,14 +77,16 @@ def check_poses(poses: object) -> Poses:
         ``SOC-11`` if ``poses`` is not four entries (three robot poses of
         three finite numbers and a ball of two).
     """
+    given: Any = poses  # anything; unpacked under the try
     try:
-        l0, l1, opp, ball = poses  # type: ignore[misc]
+        l0, l1, opp, b = given
         robots = tuple(tuple(float(v) for v in p) for p in (l0, l1, opp))
-        ball = tuple(float(v) for v in ball)
+        ball = tuple(float(v) for v in b)
     except (TypeError, ValueError):
         raise ObservationError("SOC-11", "poses must be (learner_0, learner_1, opponent, ball)", poses) from None
     if any(len(p) != 3 for p in robots) or len(ball) != 2:
         raise ObservationError("SOC-11", "robot poses are (x, y, θ) and the ball is (x, y)", poses)
     if not all(math.isfinite(v) for p in (*robots, ball) for v in p):
         raise ObservationError("SOC-11", "poses must be finite", poses)
-    return Poses(*robots, ball)
+    (x0, y0, t0), (x1, y1, t1), (x2, y2, t2) = robots
+    return Poses((x0, y0, t0), (x1, y1, t1), (x2, y2, t2), (ball[0], ball[1]))

@@ -87,5 +87,6 @@ class NoiseRows:
         """Advance the generator past the rows not drawn, as if the whole table had been."""
         left = self._total - self._drawn
         if left:
-            self._rng.bit_generator.advance(left * N_COLUMNS)
+            # numpy's stubs give BitGenerator no advance(); the env's generator is a PCG64, which has it
+            self._rng.bit_generator.advance(left * N_COLUMNS)  # type: ignore[attr-defined]
             self._drawn = self._total

@@ -192,7 +192,7 @@ def unflatten(index: int) -> tuple[int, int, int, int, int]:
     for n in reversed(SIZES):
         index, v = divmod(index, n)
         out.append(v)
-    return tuple(reversed(out))
+    return out[4], out[3], out[2], out[1], out[0]
 
 
 # --- the fast twin -------------------------------------------------------------

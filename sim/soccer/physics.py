@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 import weakref
+from typing import Any
 
 import pymunk
 from pymunk._chipmunk_cffi import ffi as _ffi
@@ -57,11 +58,13 @@ def _add(space: pymunk.Space, bodies: tuple, shapes: tuple, constraints: tuple) 
     """
     ref = weakref.ref(space)
     cp_space = space._space
-    for objects, kind, known, add, pointer in (
+    # (objects, their pymunk class, the space's registry of them, the Chipmunk add, the pointer's attribute)
+    groups: tuple[tuple[Any, type, dict[Any, None], Any, str], ...] = (
         (bodies, pymunk.Body, space._bodies, _lib.cpSpaceAddBody, "_body"),
         (shapes, pymunk.Shape, space._shapes, _lib.cpSpaceAddShape, "_shape"),
         (constraints, pymunk.Constraint, space._constraints, _lib.cpSpaceAddConstraint, "_constraint"),
-    ):
+    )
+    for objects, kind, known, add, pointer in groups:
         for obj in objects:
             if isinstance(obj, kind):
                 if kind is not pymunk.Constraint:  # a constraint keeps no reference to its space
@@ -125,7 +128,7 @@ class World:
 
     def __del__(self) -> None:
         # drop the raw pointers before pymunk's objects go, so pymunk frees in its own order
-        self._cp = None
+        self._cp = ()
 
     # --- construction ---------------------------------------------------------
     def _add_walls(self) -> None:
@@ -201,7 +204,8 @@ class World:
         """
         body = self.robots[robot]
         pose = (body.position.x, body.position.y, body.angle)
-        if not ball_at_feet(pose, tuple(self.ball.position), self.config):
+        ball = self.ball.position
+        if not ball_at_feet(pose, (ball.x, ball.y), self.config):
             return False
         direction = body.angle + angle_noise
         self.ball.velocity = (speed * math.cos(direction), speed * math.sin(direction))
@@ -282,7 +286,7 @@ class LeanWorld(World):
         super().__init__(config, poses)
 
     def __del__(self) -> None:
-        self._cp = None
+        self._cp = ()
         bare = getattr(self, "_bare", None)
         space = getattr(self, "space", None)
         if not bare or space is None:
@@ -347,7 +351,7 @@ _PROBE_DOUBLES = 24
 def _probe_layout() -> tuple[int, int, int] | None:
     """The offsets, in doubles, of a cpBody's ``p``, ``v`` and ``a``, or None if they cannot be located."""
     try:
-        found = None
+        found: tuple[int, int, int] | None = None
         for px, py, vx, vy, a in ((1.25, -2.5, 3.75, 4.125, 0.3125), (-7.0625, 0.5625, -0.875, 6.5, -1.8125)):
             body = pymunk.Body(1.0, math.inf)
             _lib.cpBodySetPosition(body._body, (px, py))
@@ -355,8 +359,7 @@ def _probe_layout() -> tuple[int, int, int] | None:
             _lib.cpBodySetAngle(body._body, a)
             view = body_view(body._body)
             values = list(view)
-            offsets = tuple(values.index(x) for x in (px, vx, a))
-            P, V, A = offsets
+            P, V, A = offsets = (values.index(px), values.index(vx), values.index(a))
             if values[P + 1] != py or values[V + 1] != vy or found not in (None, offsets):
                 return None
             view[V] = vy  # a write lands where the API reads
@@ -368,7 +371,7 @@ def _probe_layout() -> tuple[int, int, int] | None:
         return None
 
 
-def body_view(cp_body) -> memoryview:
+def body_view(cp_body) -> memoryview[float]:
     """The first doubles of the cpBody ``cp_body`` as a writable memoryview (see :data:`BODY_LAYOUT`)."""
     return memoryview(_ffi.buffer(_ffi.cast("char *", cp_body), _PROBE_DOUBLES * 8)).cast("d")
 
