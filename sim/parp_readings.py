@@ -254,11 +254,16 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
         lo, hi, n_trials = lo * trials // n_trials, hi * trials // n_trials, trials
     successes, fractions = [], []
     if kind == "gym":
+        from gymnasium.spaces import Discrete
+
         from xol.sim.toy_text import make_env, run_episode
 
         env_id, kwargs, timeout_penalty = (*args, False)[:3]
         env = make_env(env_id, **kwargs)
-        agent = learner(name, int(env.action_space.n), seed)
+        actions = env.action_space
+        if not isinstance(actions, Discrete):  # the toy-text tasks all act in a Discrete space
+            raise TypeError(f"{env_id}: a Discrete action space is needed, got {actions!r}")
+        agent = learner(name, int(actions.n), seed)
         for t in range(n_trials):
             res = run_episode(
                 env, env_id, agent, seed=seed * 100_003 if t == 0 else None, timeout_penalty=timeout_penalty

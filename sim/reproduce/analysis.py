@@ -379,6 +379,14 @@ def evaluate_claims(rates: Rates, best_gamma: float = 0.8) -> list[Claim]:
     """Judge every claim of :data:`CLAIMS` on ``rates`` (REP-15)."""
     out = []
     ip = lambda g: rates.arm("improved_parp", g)  # noqa: E731
+
+    def ip_swept(g: float) -> dict:
+        """The Improved PARP arm at a gamma of the sweep, which a sweep with Improved PARP has."""
+        arm = ip(g)
+        if arm is None:
+            raise KeyError(("improved_parp", g))
+        return arm
+
     paps, rnd, ql = rates.arm("paps"), rates.arm("random"), rates.arm("q_learning")
     best = ip(best_gamma)
 
@@ -396,7 +404,7 @@ def evaluate_claims(rates: Rates, best_gamma: float = 0.8) -> list[Claim]:
     if paps and rates.exp.gammas and "improved_parp" in rates.exp.methods:
         rows = []
         for g in rates.exp.gammas:
-            c = paired(late(ip(g)["success"]), late(paps["success"]))
+            c = paired(late(ip_swept(g)["success"]), late(paps["success"]))
             rows.append((f"Improved PARP γ={gamma_text(g)} − PAPS, late success (pp)", c, better(c)))
         if best:
             v = better(paired(late(best["success"]), late(paps["success"])))
@@ -410,7 +418,7 @@ def evaluate_claims(rates: Rates, best_gamma: float = 0.8) -> list[Claim]:
     if best and others:
         rows = []
         for g in others:
-            c = paired(late(best["success"]), late(ip(g)["success"]))
+            c = paired(late(best["success"]), late(ip_swept(g)["success"]))
             rows.append((f"γ={gamma_text(best_gamma)} − γ={gamma_text(g)}, late success (pp)", c, better(c)))
         from .experiment import PAPER_GAMMAS
 

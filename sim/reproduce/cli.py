@@ -149,7 +149,10 @@ def _contradictions(args: argparse.Namespace, recorded: Experiment) -> list[str]
             None if args.gammas is None else tuple(sorted(round(float(g), 6) for g in args.gammas)),
             recorded.gammas,
         ),
-        "methods": (None if args.methods is None else tuple(sorted(args.methods, key=METHODS.get)), recorded.methods),
+        "methods": (
+            None if args.methods is None else tuple(sorted(args.methods, key=METHODS.__getitem__)),
+            recorded.methods,
+        ),
         "decision_period": (args.decision_period, soccer.get("decision_period", 1)),
         "camera": (args.camera or None, job.camera),
     }

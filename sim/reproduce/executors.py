@@ -29,7 +29,7 @@ import sys
 import threading
 import time
 from collections.abc import Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
 from xol.errors import ConfigError
 
@@ -105,7 +105,7 @@ def run_pool(jobs: Sequence[Job], workers: int) -> Iterator[tuple[Job, dict]]:
         max_workers=workers, mp_context=context, initializer=_worker_init, initargs=(os.getpid(),)
     )
     todo = list(jobs)[::-1]
-    running = {}
+    running: dict[Future, Job] = {}
     try:
         while todo or running:
             while todo and len(running) < 2 * workers:
@@ -168,7 +168,7 @@ def _check_reachable(address: str, timeout: float) -> None:
         ) from None
 
 
-def run_ray(jobs: Sequence[Job], address: str, workers: int | None = None) -> Iterator[tuple[Job, dict]]:
+def run_ray(jobs: Sequence[Job], address: str | None, workers: int | None = None) -> Iterator[tuple[Job, dict]]:
     """Run the jobs as Ray tasks, one CPU each (REP-13).
 
     Parameters

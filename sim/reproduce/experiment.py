@@ -358,14 +358,14 @@ class Experiment:
             raise ConfigError("REP-2", "a seed is listed twice", seeds)
         if not isinstance(self.job, JobConfig):
             raise ConfigError("REP-2", "job must be a JobConfig", self.job)
-        order = sorted(methods, key=METHODS.get)
+        order = sorted(methods, key=METHODS.__getitem__)  # every method is known (checked above)
         object.__setattr__(self, "methods", tuple(order))
         object.__setattr__(self, "gammas", tuple(sorted(gammas)))
         object.__setattr__(self, "seeds", seeds)
 
     def arms(self) -> list[tuple[str, float | None]]:
         """The (method, gamma) pairs of the sweep, in table order."""
-        out = []
+        out: list[tuple[str, float | None]] = []
         for m in self.methods:
             out += [(m, g) for g in self.gammas] if takes_gamma(m) else [(m, None)]
         return out

@@ -43,7 +43,7 @@ def random_poses(config: SoccerConfig, rng: np.random.Generator) -> Poses:
         ball = (rng.uniform(-hx + rb, hx - rb), rng.uniform(-hy + rb, hy - rb))
         apart = all(math.dist(a[:2], b[:2]) >= 2 * r for i, a in enumerate(robots) for b in robots[i + 1 :])
         if apart and all(math.dist(p[:2], ball) >= r + rb for p in robots):
-            return Poses(*robots, ball)
+            return Poses(robots[0], robots[1], robots[2], ball)
 
 
 def errors(noise: str, frames: int = 400, seed: int = 0, config: SoccerConfig | None = None) -> dict:

@@ -30,6 +30,7 @@ import json
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
+from typing import Any
 
 import numpy as np
 
@@ -59,7 +60,7 @@ def run_job(method: str, seed: int, camera: bool, trials: int, decision_period: 
         JobConfig(trials=trials, block=trials, soccer=(("decision_period", decision_period),), camera=camera),
     )
     outcomes: list[str] = []
-    seen = {"differ": 0, "env": None}
+    seen: dict[str, Any] = {"differ": 0, "env": None}
 
     def on_step(env, infos: dict) -> None:
         seen["env"] = env

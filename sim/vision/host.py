@@ -141,7 +141,7 @@ def drain(sock: socket.socket, limit: int = 256) -> list[bytes]:
     Datagrams longer than :data:`MAX_DATAGRAM` arrive truncated to one byte
     more, so the decoder still sees them as too long (UDP-2).
     """
-    out = []
+    out: list[bytes] = []
     while len(out) < limit:
         try:
             data, _ = sock.recvfrom(MAX_DATAGRAM + 1)

@@ -57,5 +57,5 @@ class LatestPoses:
                 filled.append(old)
             else:
                 filled.append(tuple(float(v) for v in new))
-        self.poses = Poses(*filled)
+        self.poses = Poses._make(filled)
         return self.poses

@@ -96,4 +96,4 @@ class Vision:
                 points.setdefault(b.colour, []).append(to_field(b.u, b.v))
         pairs = marker_pairs(points, self.spacing, self.tolerance)
         robots = [robot_pose(*pairs[r.body]) if r.body in pairs else None for r in ROBOTS]
-        return MeasuredPoses(*robots, ball)
+        return MeasuredPoses(robots[0], robots[1], robots[2], ball)

@@ -81,7 +81,7 @@ def vision_main(conn, spec: dict) -> None:
     _, destination = conn.recv()
     wait = spec.get("wait", 0.05)
     seq = 0
-    report = {
+    report: dict[str, Any] = {
         "frames": 0,
         "answered": 0,
         "unanswered": 0,
@@ -161,7 +161,13 @@ class RelayPlan:
         self.rng = np.random.default_rng(seed)
         self.drop, self.swap, self.duplicate, self.garbage = drop, swap, duplicate, garbage
         self.held: tuple[bytes, int] | None = None
-        self.log = {"dropped": [], "swapped": [], "duplicated": [], "forwarded": [], "garbage": []}
+        self.log: dict[str, list[Any]] = {
+            "dropped": [],
+            "swapped": [],
+            "duplicated": [],
+            "forwarded": [],
+            "garbage": [],
+        }
 
     def junk(self) -> bytes | None:
         """With probability ``garbage``, a malformed datagram to send as well (UDP-5), in turn: not JSON,
