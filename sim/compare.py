@@ -51,8 +51,10 @@ import pickle
 import sys
 import time
 import tracemalloc
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy import stats
@@ -85,7 +87,10 @@ DEFAULT_GAMMA = xol.PAPER_GAMMA
 
 
 def known_agents() -> dict[str, xol.LearnerEntry]:
-    """The learners ``--agents`` names: display name -> entry of :data:`xol.registry.LEARNERS`, read at each call (REG-1)."""
+    """The learners ``--agents`` names.
+
+    Display name -> entry of :data:`xol.registry.LEARNERS`, read at each call (REG-1).
+    """
     return {e.name: e for e in xol.LEARNERS.values()}
 
 
@@ -94,7 +99,7 @@ MEMORY_AGENTS = ("PARP", "Improved PARP", "PAPS")
 FAMILIES = ("MDP", "POMDP")
 CURVE_POINTS = 20
 
-PRESETS = {
+PRESETS: dict[str, dict[str, Any]] = {
     "default": dict(
         sizes=[10, 100, 1000],
         seeds=5,
@@ -127,7 +132,10 @@ def agent_names(agents: list[str], gammas: list[float]) -> list[tuple[str, str, 
 
 
 def make_agent(name: str, m: int, seed: int, observations, gamma: float = DEFAULT_GAMMA) -> xol.Agent:
-    """A fresh agent of :func:`known_agents` (``gamma`` is given to a learner that takes one, :func:`xol.make_learner`)."""
+    """A fresh agent of :func:`known_agents`.
+
+    ``gamma`` is given to a learner that takes one (:func:`xol.make_learner`).
+    """
     entry = known_agents()[name]
     config = {"gamma": gamma} if entry.takes_gamma else {}
     return xol.make_learner(entry.key, m, seed=seed, observations=observations, **config)
@@ -192,7 +200,7 @@ def fixed_overhead(agent: xol.Agent) -> int:
     return traced_bytes(bare)
 
 
-def trials_to_90(successes: list[int], final: float) -> int:
+def trials_to_90(successes: Sequence[int], final: float) -> int:
     """Trials until the moving success rate (window ``len/10``) first reaches 90 % of ``final``.
 
     The count runs to the end of the first window whose mean is at least

@@ -41,6 +41,7 @@ import argparse
 import time
 from collections import defaultdict
 from statistics import fmean
+from typing import Any
 
 import numpy as np
 
@@ -223,7 +224,7 @@ def learner(name: str, n_actions: int, seed: int):
 #: task -> (kind, arguments, trials, window (first, last) of trials scored, seeds).  Gymnasium tasks
 #: use the toy-text adapter's default mapping (a truncated episode is discarded) unless their name
 #: says ``+timeout`` (a truncation is a penalty, the paper's TimeOut, §4.1).
-TASKS = {
+TASKS: dict[str, tuple[Any, ...]] = {
     "CliffWalking": ("gym", ("CliffWalking-v1", {}), 600, (200, 600), 2),
     "FrozenLake": ("gym", ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": False}), 400, (300, 400), 5),
     "FrozenLake-slippery": ("gym", ("FrozenLake-v1", {"map_name": "4x4", "is_slippery": True}), 1000, (800, 1000), 3),
@@ -253,11 +254,16 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
         lo, hi, n_trials = lo * trials // n_trials, hi * trials // n_trials, trials
     successes, fractions = [], []
     if kind == "gym":
+        from gymnasium.spaces import Discrete
+
         from xol.sim.toy_text import make_env, run_episode
 
         env_id, kwargs, timeout_penalty = (*args, False)[:3]
         env = make_env(env_id, **kwargs)
-        agent = learner(name, int(env.action_space.n), seed)
+        actions = env.action_space
+        if not isinstance(actions, Discrete):  # the toy-text tasks all act in a Discrete space
+            raise TypeError(f"{env_id}: a Discrete action space is needed, got {actions!r}")
+        agent = learner(name, int(actions.n), seed)
         for t in range(n_trials):
             res = run_episode(
                 env, env_id, agent, seed=seed * 100_003 if t == 0 else None, timeout_penalty=timeout_penalty
@@ -272,7 +278,7 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
         world = sparse_world(args[0], seed)
         agent = learner(name, world.n_actions, seed)
         rng = np.random.default_rng(seed + 7)
-        for t in range(n_trials):
+        for _ in range(n_trials):
             successes.append(run_trial(world, agent, rng, 200)[0] == "reward")
             fractions.append(agent.penalty_fraction())
     return {

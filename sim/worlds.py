@@ -46,7 +46,8 @@ __all__ = [
     "TRAP",
 ]
 
-#: The name of a kind of state (WLD-2): free, reward (entering it ends the episode with a reward), penalty (ends it with a penalty) or trap (leads only to traps and penalty states).
+#: The name of a kind of state (WLD-2): free, reward (entering it ends the episode with a reward),
+#: penalty (ends it with a penalty) or trap (leads only to traps and penalty states).
 FREE, REWARD, PENALTY, TRAP = "free", "reward", "penalty", "trap"
 #: The kinds of state (WLD-2).
 KINDS = (FREE, REWARD, PENALTY, TRAP)
@@ -284,7 +285,9 @@ def ps_minus_world(chain: int = 6, short_risk: float = 0.1, long_risk: float = 0
     """
     n = chain + 3
     reward, penalty = chain + 1, chain + 2
-    P = [((((1 - short_risk), reward), (short_risk, penalty)), ((1.0, 1),))]
+    P: list[tuple[tuple[tuple[float, int], ...], ...]] = [
+        ((((1 - short_risk), reward), (short_risk, penalty)), ((1.0, 1),))
+    ]
     for i in range(1, chain + 1):
         moves = ((1.0, i + 1),) if i < chain else ((1 - long_risk, reward), (long_risk, penalty))
         P.append((moves, moves))
@@ -343,7 +346,10 @@ class WorldEnv(gym.Env):
         return self.world.observation[self.state], {"state": self.state}
 
     def step(self, action):
-        """Take ``action``: the successor is drawn from the env's generator (WLD-4); a reward or penalty state terminates, ``max_steps`` truncates (WLD-8)."""
+        """Take ``action``: the successor is drawn from the env's generator (WLD-4).
+
+        A reward or penalty state terminates, ``max_steps`` truncates (WLD-8).
+        """
         if not self.action_space.contains(action):
             raise ConfigError("WLD-8", "action outside the action space", action)
         self.state = self.world.step(self.state, int(action), float(self.np_random.random()))

@@ -43,7 +43,7 @@ def random_poses(config: SoccerConfig, rng: np.random.Generator) -> Poses:
         ball = (rng.uniform(-hx + rb, hx - rb), rng.uniform(-hy + rb, hy - rb))
         apart = all(math.dist(a[:2], b[:2]) >= 2 * r for i, a in enumerate(robots) for b in robots[i + 1 :])
         if apart and all(math.dist(p[:2], ball) >= r + rb for p in robots):
-            return Poses(*robots, ball)
+            return Poses(robots[0], robots[1], robots[2], ball)
 
 
 def errors(noise: str, frames: int = 400, seed: int = 0, config: SoccerConfig | None = None) -> dict:
@@ -101,7 +101,7 @@ def table(frames: int = 400, seed: int = 0) -> str:
         mm_px = result["mm_per_pixel"]
         s = summary(result)
         sigma, light = NOISE_LEVELS[level]
-        (p50, p95, pmax), (o50, o95, omax), (b50, b95, bmax) = s["position_mm"], s["orientation_deg"], s["ball_mm"]
+        (p50, p95, pmax), (o50, o95, omax), (b50, b95, _bmax) = s["position_mm"], s["orientation_deg"], s["ball_mm"]
         rows.append(
             f"| {level} | {sigma:g} | {100 * light:g} % | {p50:.2f} | {p95:.2f} | {pmax:.2f} "
             f"| {o50:.2f} | {o95:.2f} | {omax:.2f} | {b50:.2f} | {b95:.2f} | {s['missing_pct']:.2f} % |"
