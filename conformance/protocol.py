@@ -31,6 +31,7 @@ import time
 import traceback
 import weakref
 from collections.abc import Callable
+from typing import IO, Any
 
 from xol.errors import is_whole
 
@@ -120,7 +121,7 @@ def reply_fault(reply: dict, definition: str) -> tuple[str, str] | None:
 
 def _plain_result(reply: dict) -> bool:
     """Whether ``reply`` is ``{"seq": n, "result": {...}}``, as the schema's ``result`` says."""
-    seq = reply.get("seq")
+    seq: Any = reply.get("seq")  # any JSON value
     return len(reply) == 2 and isinstance(reply.get("result"), dict) and is_whole(seq) and seq >= 0
 
 
@@ -188,8 +189,15 @@ class SubprocessTransport:
         except OSError as exc:
             raise TransportFault("crashed", f"cannot start {self.argv!r}: {exc}") from None
         _LIVE.add(self)
-        for stream in (self.proc.stdin, self.proc.stdout, self.proc.stderr):
+        for stream in self._pipes()[1:]:
             os.set_blocking(stream.fileno(), False)
+
+    def _pipes(self) -> tuple[subprocess.Popen, IO[bytes], IO[bytes], IO[bytes]]:
+        """The running child and its stdin, stdout and stderr pipes; TransportFault if it is not running."""
+        proc = self.proc
+        if proc is None or proc.stdin is None or proc.stdout is None or proc.stderr is None:
+            raise TransportFault("crashed", "the implementation is not running")
+        return proc, proc.stdin, proc.stdout, proc.stderr
 
     def _stderr_tail(self) -> str:
         lines = [ln.strip() for ln in self._err.decode("utf-8", "replace").splitlines() if ln.strip()]
@@ -207,16 +215,16 @@ class SubprocessTransport:
         wanted.  Raises :class:`TransportFault` on a crash, the deadline, or
         a line longer than ``max_line``.
         """
-        proc = self.proc
+        _, stdin, stdout, stderr = self._pipes()
         deadline = time.monotonic() + timeout
         view = memoryview(data)
         sel = selectors.DefaultSelector()
         try:
-            sel.register(proc.stderr, selectors.EVENT_READ, "err")
+            sel.register(stderr, selectors.EVENT_READ, "err")
             if not self._eof:
-                sel.register(proc.stdout, selectors.EVENT_READ, "out")
+                sel.register(stdout, selectors.EVENT_READ, "out")
             if view:
-                sel.register(proc.stdin, selectors.EVENT_WRITE, "in")
+                sel.register(stdin, selectors.EVENT_WRITE, "in")
             while True:
                 if not view:
                     line = self._take_line()
@@ -231,13 +239,14 @@ class SubprocessTransport:
                     if view:
                         raise TransportFault(
                             "timeout",
-                            f"the request was not read within {timeout:g} s ({len(view)} of {len(data)} bytes unwritten: the implementation does not read its stdin)",
+                            f"the request was not read within {timeout:g} s ({len(view)} of {len(data)} bytes "
+                            "unwritten: the implementation does not read its stdin)",
                         )
                     raise TransportFault("timeout", f"no reply within {timeout:g} s")
                 for key, _ in sel.select(min(left, 1.0)):
                     if key.data == "in":
                         try:
-                            n = os.write(proc.stdin.fileno(), view)
+                            n = os.write(stdin.fileno(), view)
                         except BlockingIOError:
                             continue
                         except (BrokenPipeError, OSError):
@@ -245,7 +254,7 @@ class SubprocessTransport:
                             raise TransportFault("crashed", self._crash_detail()) from None
                         view = view[n:]
                         if not view:
-                            sel.unregister(proc.stdin)
+                            sel.unregister(stdin)
                     elif key.data == "out":
                         self._read_out(sel)
                     else:
@@ -254,15 +263,16 @@ class SubprocessTransport:
             sel.close()
 
     def _read_out(self, sel) -> None:
+        stdout = self._pipes()[2]
         try:
-            chunk = os.read(self.proc.stdout.fileno(), 65536)
+            chunk = os.read(stdout.fileno(), 65536)
         except BlockingIOError:
             return
         except OSError:
             chunk = b""
         if not chunk:
             self._eof = True
-            sel.unregister(self.proc.stdout)
+            sel.unregister(stdout)
             return
         self._out += chunk
         # An honest implementation has at most one reply line, of at most
@@ -276,14 +286,15 @@ class SubprocessTransport:
             )
 
     def _read_err(self, sel) -> None:
+        stderr = self._pipes()[3]
         try:
-            chunk = os.read(self.proc.stderr.fileno(), 65536)
+            chunk = os.read(stderr.fileno(), 65536)
         except BlockingIOError:
             return
         except OSError:
             chunk = b""
         if not chunk:
-            sel.unregister(self.proc.stderr)
+            sel.unregister(stderr)
             return
         self._err += chunk
         del self._err[:-STDERR_KEPT]
@@ -306,10 +317,11 @@ class SubprocessTransport:
 
     def _reap(self) -> None:
         """Give an exiting child a moment, then end its group."""
-        try:
-            self.proc.wait(timeout=0.5)
-        except subprocess.TimeoutExpired:
-            pass
+        if self.proc is not None:
+            try:
+                self.proc.wait(timeout=0.5)
+            except subprocess.TimeoutExpired:
+                pass
         self.kill()
 
     def request(self, message: dict, timeout: float) -> dict | None:
@@ -320,6 +332,7 @@ class SubprocessTransport:
         line = self._pump(encode_line(message).encode("utf-8"), timeout, want_line=not stop)
         if stop:
             return None
+        assert line is not None  # _pump returns a line when one is wanted, or raises
         return _decode_reply(line.decode("utf-8", "replace"), self.echo)
 
     def kill(self) -> None:
@@ -337,17 +350,21 @@ class SubprocessTransport:
 
     def close(self, grace: float = STOP_GRACE) -> None:
         """Send ``stop``, wait ``grace`` seconds for the exit, then kill the group (PROTO-10, CONF-15)."""
-        if self.proc is None:
+        proc = self.proc
+        if proc is None:
             return
-        if self.proc.poll() is None:
+        if proc.poll() is None:
             try:
                 self.request({"cmd": "stop"}, grace)
-                self.proc.stdin.close()
-                self.proc.wait(timeout=grace)
+                if proc.stdin is not None:
+                    proc.stdin.close()
+                proc.wait(timeout=grace)
             except (TransportFault, subprocess.TimeoutExpired, OSError, ValueError):
                 pass
         self.kill()  # the group: whatever the child started dies with it
-        for stream in (self.proc.stdin, self.proc.stdout, self.proc.stderr):
+        for stream in (proc.stdin, proc.stdout, proc.stderr):
+            if stream is None:
+                continue
             try:
                 stream.close()
             except (OSError, ValueError):
@@ -369,7 +386,7 @@ class InProcessTransport:
         self.factory = factory
         self.max_line = max_line
         self.echo = echo
-        self.adapter = None
+        self.adapter: object | None = None
         self._inbox: queue.Queue | None = None
         self._outbox: queue.Queue | None = None
 

@@ -17,7 +17,10 @@ from __future__ import annotations
 import math
 import numbers
 import reprlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from fractions import Fraction
 
 __all__ = [
     "SpecError",
@@ -135,7 +138,7 @@ def _picklable(value: Any) -> Any:
     return value
 
 
-def _rebuild(cls: type, text: str, clause: str, value: Any) -> SpecError:
+def _rebuild(cls: type[SpecError], text: str, clause: str, value: Any) -> SpecError:
     """Inverse of :meth:`SpecError.__reduce__`: the same class, message, clause and value."""
     err = cls.__new__(cls)
     ValueError.__init__(err, text)
@@ -221,7 +224,7 @@ def check_mapping(value: Any, clause: str, what: str, *, error: type[SpecError] 
     return value
 
 
-def exact(value: numbers.Real) -> numbers.Real:
+def exact(value: Any) -> int | float | Fraction:
     """``value`` in a form that compares exactly with any other real (PL-3, SEL-5).
 
     Python's ``int``, ``float`` and ``Fraction`` compare with each other

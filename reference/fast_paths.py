@@ -38,6 +38,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .profit_sharing import ps_credits
+from .state_index import StateIndex
 from .tables import IRRATIONAL, RATIONAL, UNCLASSIFIED
 
 __all__ = ["flat", "walk_of", "rational_positions", "prj_episode_rows", "spec_paths", "FastTables", "COUNT_LIMIT"]
@@ -54,7 +55,7 @@ _FORMATS = {
 }
 
 
-def flat(table: np.ndarray) -> memoryview:
+def flat(table: np.ndarray) -> memoryview[Any]:
     """A flat view of a C-contiguous table: cell ``(row, ai)`` is item ``row * M + ai``.
 
     Writes through the view change the table; an int32 view refuses a value
@@ -62,7 +63,8 @@ def flat(table: np.ndarray) -> memoryview:
     """
     if not table.flags.c_contiguous:
         raise ValueError("a table must be C-contiguous")
-    return memoryview(table).cast("B").cast(_FORMATS[table.dtype])
+    # numpy's stubs do not declare ndarray a Buffer, and cast()'s overloads take literal formats only.
+    return memoryview(table).cast("B").cast(_FORMATS[table.dtype])  # type: ignore[arg-type, call-overload]
 
 
 def walk_of(probs: Sequence[float]) -> tuple[tuple[float, int], ...]:
@@ -205,11 +207,20 @@ class FastTables:
     #: ``{table name: view attribute}``.
     VIEWS: ClassVar[dict[str, str]] = {}
     _views: Any = None
+    # Set by the xol.Agent this mixes into (or by the learner's _rebuild / _derive).
+    TABLES: ClassVar[dict[str, tuple[Any, Any]]]
+    n_actions: int
+    ratio: float
+    index: StateIndex
+    _capacity: int
+    _uniform: dict
+    _wv: memoryview[float]
+    _cv: memoryview
     _declared = 0  # the size of a declared count space (rows are the observations), once rebuilt
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         owner = next(k for k in type(self).__mro__ if "FAST_HOOKS" in k.__dict__)
-        overridden = any(getattr(type(self), h) is not getattr(owner, h) for h in owner.FAST_HOOKS)
+        overridden = any(getattr(type(self), h) is not getattr(owner, h) for h in owner.__dict__["FAST_HOOKS"])
         self._spec_paths = _SPEC_PATHS[0]
         self._plain = overridden or self._spec_paths
         self._credit_lists: dict[float, list[float]] = {}
@@ -217,7 +228,7 @@ class FastTables:
 
     def __setattr__(self, name: str, value: Any) -> None:
         object.__setattr__(self, name, value)
-        if name in type(self).TABLES:  # type: ignore[attr-defined]
+        if name in type(self).TABLES:
             object.__setattr__(self, "_views", None)
 
     #: The learner's own derived attributes, made by its ``_derive``.
@@ -242,10 +253,10 @@ class FastTables:
         self._subsets: dict[tuple, tuple] = {}
         self._even_walks: dict[tuple, tuple] = {}
         self._derive()
-        self._walks: list = [None] * self._capacity  # type: ignore[attr-defined]
-        self._declared = self.index._identity  # type: ignore[attr-defined]
-        self._uniform_walk = walk_of(list(self._uniform.values()))  # type: ignore[attr-defined]
-        self._single_walks = [((1.0, ai),) for ai in range(self.n_actions)]  # type: ignore[attr-defined]
+        self._walks: list = [None] * self._capacity
+        self._declared = self.index._identity
+        self._uniform_walk = walk_of(list(self._uniform.values()))
+        self._single_walks = [((1.0, ai),) for ai in range(self.n_actions)]
         self._views = True
 
     def _derive(self) -> None:
@@ -266,7 +277,7 @@ class FastTables:
         walk = self._even_walks.get(actions)
         if walk is None:
             p = 1.0 / len(actions)
-            probs = [0.0] * self.n_actions  # type: ignore[attr-defined]
+            probs = [0.0] * self.n_actions
             for i in actions:
                 probs[i] = p
             walk = self._even_walks[actions] = walk_of(probs)
@@ -274,7 +285,7 @@ class FastTables:
 
     def _roulette(self, row: int, actions: tuple) -> tuple:
         """The walk of roulette over the PS[+] weights of ``actions`` at ``row`` (SEL-3: ``w / fsum``; all 0: even)."""
-        b, wv = row * self.n_actions, self._wv  # type: ignore[attr-defined]
+        b, wv = row * self.n_actions, self._wv
         w = [wv[b + i] for i in actions]
         total = math.fsum(w)
         if total == 0.0:
@@ -295,7 +306,7 @@ class FastTables:
         """The shared tuple of ``actions`` with ``ai`` added."""
         return self._subset(tuple(sorted({*actions, ai})))
 
-    def _add_credits(self, view: memoryview, trace: Sequence[tuple[int, int]], magnitude: float) -> None:
+    def _add_credits(self, view: memoryview[float], trace: Sequence[tuple[int, int]], magnitude: float) -> None:
         """PS reinforcement through a flat view (PS-5, as :func:`xol.credit.add_credits`).
 
         The credits of an episode of length ``W`` are the last ``W`` of the

@@ -130,6 +130,20 @@ class ImprovedPARP(FastTables, Agent):
     VIEWS = {"weights": "_wv", "n": "_nv", "n_penalty": "_pv", "cls": "_cv"}
     DERIVED = ("_penalised", "_rational")
 
+    config: ImprovedPARPConfig
+    # The tables (made from TABLES by Agent._ensure) and their flat views (made by FastTables._rebuild).
+    weights: np.ndarray
+    n: np.ndarray
+    n_penalty: np.ndarray
+    cls: np.ndarray
+    _wv: memoryview[float]
+    _nv: memoryview
+    _pv: memoryview
+    _cv: memoryview
+    #: The cut: a float, or with kinds a dict kind -> cut (set by ``_set_cut``).
+    gamma: Any
+    gammas: tuple[float, ...]
+
     def __init__(self, actions, config=None, seed=None, *, observations=None):
         kinds = getattr(config, "kinds", None)
         #: The penalty kinds, most important first, or None (the paper's one kind; KIND-1).
@@ -297,7 +311,7 @@ class ImprovedPARP(FastTables, Agent):
         if walk is None:
             walk = self._walk(row)
         u = self.rng.random()
-        for cumulative, ai in walk:
+        for cumulative, ai in walk:  # noqa: B007 - ai, the step selected, is read after the loop
             if u < cumulative:
                 break
         try:
@@ -334,7 +348,10 @@ class ImprovedPARP(FastTables, Agent):
                 lowest = min(levels)
                 return self._even(self._subset(tuple(i for i, v in enumerate(levels) if v == lowest)))
         elif len(cand) == 1:  # w / fsum([w]) is w / w = 1.0, as is 1 / 1 (SEL-3, SEL-4)
-            walk = self._single_walks[cand[0]] if self._wv[b + cand[0]] < math.inf else walk_of(self._probs(row))
+            # _probs is None only with no candidate (uniform); here there is one, and no check on the hot path.
+            walk = (
+                self._single_walks[cand[0]] if self._wv[b + cand[0]] < math.inf else walk_of(self._probs(row))  # type: ignore[arg-type]
+            )
         elif self._ps:  # SEL-3: roulette over the candidates' weights
             walk = self._roulette(row, cand)
         else:  # SEL-4: uniform over the candidates
@@ -474,7 +491,10 @@ class ImprovedPARP(FastTables, Agent):
             classify_reward_episode(self.cls, trace)
             return
         table = self._np_table(kind, "KIND-3")
-        gamma = self.gammas[self.kinds.index(kind)]
+        kinds = self.kinds
+        if kinds is None:  # only installed as _learn with kinds (the plain path)
+            raise AssertionError("_learn_kinds needs kinds")
+        gamma = self.gammas[kinds.index(kind)]
         rows = self._states_rows()
         n = self.n[rows]
         levels = np.divide(table[rows], n, out=np.zeros(n.shape), where=n > 0)

@@ -85,6 +85,19 @@ class PAPS(FastTables, Agent):
     VIEWS = {"weights": "_wv", "weights_minus": "_mv", "marked": "_kv", "known": "_nv", "cls": "_cv"}
     DERIVED = ("_free", "_weighted")
 
+    config: PAPSConfig
+    # The tables (made from TABLES by Agent._ensure) and their flat views (made by FastTables._rebuild).
+    weights: np.ndarray
+    weights_minus: np.ndarray
+    marked: np.ndarray
+    known: np.ndarray
+    cls: np.ndarray
+    _wv: memoryview[float]
+    _mv: memoryview[float]
+    _kv: memoryview
+    _nv: memoryview
+    _cv: memoryview
+
     def __init__(self, actions, config=None, seed=None, *, observations=None):
         super().__init__(actions, config, seed, observations=observations)
         if self._spec_paths:
@@ -157,7 +170,7 @@ class PAPS(FastTables, Agent):
         if walk is None:
             walk = self._walk(row)
         u = self.rng.random()
-        for cumulative, ai in walk:
+        for cumulative, ai in walk:  # noqa: B007 - ai, the step selected, is read after the loop
             if u < cumulative:
                 break
         self._nv[row * self.n_actions + ai] = True

@@ -159,6 +159,13 @@ class PARP(Agent):
     #: baseline and the property tests' reference).  Same result (PARP-2).
     _full_recompute = False
 
+    config: PARPConfig
+    # The tables, made from TABLES by Agent._ensure.
+    weights: np.ndarray
+    cls: np.ndarray
+    n_consequences: np.ndarray
+    n_penalized: np.ndarray
+
     def __init__(self, actions, config=None, seed=None, *, observations=None):
         self.transitions: dict[tuple[int, int], dict[int, int]] = {}
         self.leads_to: dict[int, list[tuple[int, int]]] = defaultdict(list)

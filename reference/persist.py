@@ -131,7 +131,8 @@ def save(agent: Agent, file: str | Path | IO[bytes], *, rng: bool = True) -> Non
         loaded agent draws the same actions from there on.
     """
     meta, tables = state(agent, rng=rng)
-    np.savez(file, meta=np.array(json.dumps(meta)), **{f"table/{k}": v for k, v in tables.items()})
+    # numpy's stubs let mypy match the ** of arrays against savez's allow_pickle: bool keyword.
+    np.savez(file, meta=np.array(json.dumps(meta)), **{f"table/{k}": v for k, v in tables.items()})  # type: ignore[arg-type]
 
 
 def _learner(name: Any) -> type[Agent]:

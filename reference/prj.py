@@ -16,11 +16,15 @@ from __future__ import annotations
 from collections import defaultdict, deque
 from collections.abc import Collection, Hashable, Iterable, Mapping
 from dataclasses import dataclass
+from typing import TypeVar
 
 from .errors import SpecError
 from .rules import _PLAIN_TYPES, Rule, check_hashable, check_rule, plain
 
 __all__ = ["Judgment", "prj", "prj_spec", "penalty_states", "check_transitions"]
+
+#: A rule type (``transitions`` is a Mapping, invariant in its keys: a ``dict[tuple[int, int], ...]`` is welcome).
+_R = TypeVar("_R", bound=Rule)
 
 
 @dataclass(frozen=True)
@@ -39,7 +43,7 @@ class Judgment:
     states: frozenset
 
 
-def check_transitions(transitions: Mapping[Rule, Collection[Hashable]]) -> Mapping[Rule, Collection[Hashable]]:
+def check_transitions(transitions: Mapping[_R, Collection[Hashable]]) -> Mapping[_R, Collection[Hashable]]:
     """Check that ``transitions`` maps rules to collections of states (PRJ-1).
 
     Returns the mapping itself, unchanged: the check allocates nothing, so
@@ -66,7 +70,7 @@ def _rule_set(rules: Iterable[Rule], clause: str) -> frozenset:
 
 
 def prj(
-    transitions: Mapping[Rule, Collection[Hashable]],
+    transitions: Mapping[_R, Collection[Hashable]],
     penalized: Iterable[Rule],
     irrational: Iterable[Rule] = frozenset(),
 ) -> Judgment:
@@ -126,6 +130,7 @@ def prj(
     live: dict[Hashable, int] = defaultdict(int)
     leads_to: dict[Hashable, list[Rule]] = defaultdict(list)
     plain_types = _PLAIN_TYPES
+    r: Rule  # a key of transitions, or the rule check_rule gives for it
     for r, successors in transitions.items():
         if (
             not isinstance(r, tuple)
@@ -194,7 +199,7 @@ def penalty_states(known: Iterable[Rule], penalty: frozenset, irrational: frozen
 
 
 def prj_spec(
-    transitions: Mapping[Rule, Collection[Hashable]],
+    transitions: Mapping[_R, Collection[Hashable]],
     penalized: Iterable[Rule],
     irrational: Iterable[Rule] = frozenset(),
 ) -> Judgment:

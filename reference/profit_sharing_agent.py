@@ -62,6 +62,8 @@ class ProfitSharing(Agent):
     Config = ProfitSharingConfig
     name = "PS"
     TABLES = {"weights": (np.float64, "initial_weight")}
+    config: ProfitSharingConfig
+    weights: np.ndarray  # made from TABLES by Agent._ensure
 
     def _distribution(self, row: int) -> dict:
         # PSL-1: roulette over every action's weight (all zero: uniform).

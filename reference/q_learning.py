@@ -79,6 +79,8 @@ class QLearning(Agent):
     Config = QLearningConfig
     name = "Q-learning"
     TABLES = {"q": (np.float64, "initial_q")}
+    config: QLearningConfig
+    q: np.ndarray  # made from TABLES by Agent._ensure
 
     def _distribution(self, row: int) -> dict:
         q = self.q[row].tolist()

@@ -60,7 +60,7 @@ class LearnerEntry:
     """
 
     key: str
-    cls: type
+    cls: type[Agent]
     name: str
     code: int | None = None
 

@@ -46,6 +46,8 @@ class RPM(Agent):
     Config = RPMConfig
     name = "RPM"
     TABLES = {"cls": (np.int8, 0)}
+    config: RPMConfig
+    cls: np.ndarray  # made from TABLES by Agent._ensure
 
     def _distribution(self, row: int) -> dict:
         rational = [a for a, c in zip(self.actions, self.cls[row].tolist()) if c == RATIONAL]

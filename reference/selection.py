@@ -15,11 +15,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Collection, Hashable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .errors import SpecError, check_choice, check_float, check_real, exact
 from .rules import check_hashable, plain
+
+if TYPE_CHECKING:
+    from fractions import Fraction
 
 __all__ = [
     "roulette",
@@ -60,7 +64,7 @@ def _weight(value: object) -> float:
     return w
 
 
-def _level(value: object) -> object:
+def _level(value: Any) -> Any:
     """A penalty level as given (compared exactly, SEL-5): real, finite, in [0, 1]."""
     check_real(value, "SEL-5", "a penalty level")
     if not 0 <= exact(value) <= 1:
@@ -129,7 +133,7 @@ def roulette(weights: Mapping[Hashable, float]) -> dict:
     return {a: math.ldexp(w, -e) / total for a, w in ws.items()}
 
 
-def least(values: Mapping[Hashable, float]) -> dict:
+def least(values: Mapping[Hashable, float | Fraction]) -> dict:
     """Uniform over the actions of least value, by exact comparison (SEL-5).
 
     The values are compared as given (a ``Fraction(1, 3)`` and the float
@@ -152,7 +156,7 @@ def penalty_avoiding_policy(
     rational: Collection[Hashable],
     penalty: Collection[Hashable],
     weights: Mapping[Hashable, float],
-    levels: Mapping[Hashable, float],
+    levels: Mapping[Hashable, float | Fraction],
     *,
     mode: str = "ps",
 ) -> dict:

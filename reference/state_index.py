@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Hashable, Sequence
-from typing import Any
+from typing import Any, Literal, overload
 
 from .errors import ConfigError, ObservationError, check_whole, is_whole
 
@@ -62,6 +62,10 @@ class StateIndex:
         """Rows that tables must hold now: the declared size, or the observations seen."""
         return self._identity or len(self._obs)
 
+    @overload
+    def row(self, s: Hashable, create: Literal[True] = ...) -> int: ...
+    @overload
+    def row(self, s: Hashable, create: bool) -> int | None: ...
     def row(self, s: Hashable, create: bool = True) -> int | None:
         """The row of ``s``; ``None`` for an undeclared space's unseen ``s`` when not ``create``.
 
