@@ -90,7 +90,10 @@ def decisions_per_second(name: str, world, decisions: int) -> tuple[float, int]:
 
 
 def loop_script(episodes: int = LOOP_EPISODES, seed: int = 0) -> tuple[list[list[int]], list[str]]:
-    """The loop's observations (``episodes`` lists of ``LOOP_W``, uniform over ``LOOP_N``) and outcomes (one in two a reward)."""
+    """The loop's observations and outcomes.
+
+    ``episodes`` lists of ``LOOP_W`` observations, uniform over ``LOOP_N``; one outcome in two a reward.
+    """
     rng = np.random.default_rng(seed)
     states = rng.integers(0, LOOP_N, size=(episodes, LOOP_W)).tolist()
     outcomes = ["reward" if r else "penalty" for r in (rng.random(episodes) < 0.5).tolist()]

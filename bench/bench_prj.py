@@ -25,8 +25,9 @@ def graph(n_transitions: int, seed: int = 0, actions: int = 4, branching: int = 
     family, only deeper); each state has ``actions`` rules and
     each rule leads to ``branching`` random states of the next layer.  In the
     last layer 90 % of the rules are penalised directly; 10 % of all rules
-    are irrational.  Marks then propagate back through many layers, the case where iterating the definitions (the spec form) is slow
-    and the worklist is not.
+    are irrational.  Marks then propagate back through many layers, the case
+    where iterating the definitions (the spec form) is slow and the worklist
+    is not.
     """
     rng = np.random.default_rng(seed)
     n_rules = n_transitions // branching
@@ -61,9 +62,9 @@ def main() -> None:
     for n in (10**4, 10**5, 10**6):
         T, pen, irr = graph(n)
         size = sum(len(s) for s in T.values()) + len(T)
-        t = best_of(lambda: xol.prj(T, pen, irr))
+        t = best_of(lambda T=T, pen=pen, irr=irr: xol.prj(T, pen, irr))
         gc.freeze()
-        t_frozen = best_of(lambda: xol.prj(T, pen, irr))
+        t_frozen = best_of(lambda T=T, pen=pen, irr=irr: xol.prj(T, pen, irr))
         gc.unfreeze()
         j = xol.prj(T, pen, irr)
         per[n], per_frozen[n] = t / size, t_frozen / size
@@ -73,7 +74,8 @@ def main() -> None:
         )
     for name, d in (("default GC", per), ("frozen", per_frozen)):
         print(
-            f"  {name}: max/min time per rule+transition across sizes = {max(d.values()) / min(d.values()):.2f} (target <= 1.5)"
+            f"  {name}: max/min time per rule+transition across sizes = "
+            f"{max(d.values()) / min(d.values()):.2f} (target <= 1.5)"
         )
 
     T, pen, irr = graph(10**5)
@@ -88,7 +90,7 @@ def main() -> None:
     rng = np.random.default_rng(1)
     ep = list(zip(rng.integers(0, 200, 10**6).tolist(), rng.integers(0, 4, 10**6).tolist()))
     for f in (xol.detour_free_path, xol.detours, xol.rational_rules):
-        t = best_of(lambda: f(ep), repeat=2)
+        t = best_of(lambda f=f: f(ep), repeat=2)
         print(f"  {f.__name__:<17} {t:6.3f} s (target < 2 s)")
 
 

@@ -1,4 +1,6 @@
-"""Speed of ``xol reproduce`` (spec/reproduce.md, REP-16): decisions per second per core over a sweep, and the speed-up from 1 to 2 workers.
+"""Speed of ``xol reproduce`` (spec/reproduce.md, REP-16).
+
+Decisions per second per core over a sweep, and the speed-up from 1 to 2 workers.
 
 ``python -m bench reproduce``.  The same small sweep (8 jobs) runs on a
 pool of 1 worker and of 2 workers into fresh folders; figures are printed,
@@ -45,7 +47,10 @@ def sweep_seconds(workers: int, exp: Experiment = SWEEP) -> tuple[float, dict]:
 
 
 def learner_share(method: str = "improved_parp", gamma: float | None = PAPER_GAMMA, trials: int = 40) -> None:
-    """Decisions per CPU second of one job at the paper's decision period (every physics step), and the learners' share of it (cProfile)."""
+    """Decisions per CPU second of one job at the paper's decision period (every physics step).
+
+    And the learners' share of it (cProfile).
+    """
     job = Job(method, gamma, 0, JobConfig(trials=trials, block=trials))
     t0 = time.process_time()
     res = run_job(job)

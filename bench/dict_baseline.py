@@ -28,7 +28,7 @@ class DictImprovedPARP:
         return row
 
     def act(self, s):
-        n, npen, w, cls = row = self._row(s)
+        n, npen, w, cls = self._row(s)
         M, gamma = self.M, self.gamma
         levels = [p / k if k else 0.0 for p, k in zip(npen, n)]
         cand = [a for a in range(M) if cls[a] == 2 and not levels[a] > gamma]

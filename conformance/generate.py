@@ -134,7 +134,7 @@ def _classify(rng) -> Iterator[tuple]:
         n = int(rng.integers(1, 5))
         with_penalty = k % 3 == 2
         episodes = []
-        for i in range(n):
+        for _ in range(n):
             outcome = "penalty" if with_penalty and rng.random() < 0.5 else "reward"
             episodes.append({"rules": _ep_json(_episode(rng, states, actions, 8)), "outcome": outcome})
         clauses = ["RAT-2", "RAT-3", "RAT-4"]

@@ -127,7 +127,10 @@ RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
 
 
 def reference_learners() -> dict[str, Callable]:
-    """Learner name -> ``(actions, config dict) -> agent`` for every learner of :data:`xol.registry.LEARNERS`, read at each call."""
+    """Learner name -> ``(actions, config dict) -> agent`` for every learner of :data:`xol.registry.LEARNERS`.
+
+    The registry is read at each call.
+    """
     return {e.cls.__name__: _maker(e.cls) for e in xol.LEARNERS.values()}
 
 

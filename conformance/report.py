@@ -60,14 +60,16 @@ def verdict(run, strict: bool = False) -> tuple[int, str]:
         first = required[0]
         return (
             1,
-            f"{len(required)} required vector(s) failed or errored; first: {first.vector_id or first.file}: {first.message}",
+            f"{len(required)} required vector(s) failed or errored; "
+            f"first: {first.vector_id or first.file}: {first.message}",
         )
     if strict:
         optional = [r for r in run.results if _bad(r)]
         if optional:
             return (
                 1,
-                f"--strict: {len(optional)} optional vector(s) failed; first: {optional[0].vector_id}: {optional[0].message}",
+                f"--strict: {len(optional)} optional vector(s) failed; "
+                f"first: {optional[0].vector_id}: {optional[0].message}",
             )
         skipped = [r for r in run.results if r.status == "skip"]
         if skipped:
@@ -109,8 +111,8 @@ def format_table(run, max_failures: int = 20, strict: bool = False) -> str:
     lines = [head]
     if limits is not None:
         lines.append(
-            f"limits: --timeout {limits.timeout:g} s, --budget {limits.budget:g} s, --max-line {limits.max_line} bytes, "
-            f"--echo {limits.echo} characters, protocol {limits.protocol}"
+            f"limits: --timeout {limits.timeout:g} s, --budget {limits.budget:g} s, "
+            f"--max-line {limits.max_line} bytes, --echo {limits.echo} characters, protocol {limits.protocol}"
             + (" (legacy: any error passes a rejection)" if limits.protocol == 1 else "")
         )
     for k, row in enumerate(rows):

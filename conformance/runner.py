@@ -98,7 +98,10 @@ class Limits:
     protocol: int = PROTOCOL_VERSION
 
     def check(self) -> Limits:
-        """Return ``self`` if every bound is in range, else raise a ``SpecError`` (a ``ValueError``) naming the option (CONF-14)."""
+        """Return ``self`` if every bound is in range.
+
+        Else raise a ``SpecError`` (a ``ValueError``) naming the option (CONF-14).
+        """
         for name in ("timeout", "budget"):
             check_positive(getattr(self, name), "CONF-14", f"--{name} (seconds)", error=SpecError)
         for name, least in (("max_line", 1024), ("echo", 20)):
@@ -143,7 +146,8 @@ class Result:
 class Run:
     """A whole run: the implementation's metadata and one result per vector."""
 
-    #: The implementation's metadata from the handshake reply, its strings cut to ``--echo`` characters; empty if no handshake succeeded.
+    #: The implementation's metadata from the handshake reply, its strings cut to ``--echo`` characters;
+    #: empty if no handshake succeeded.
     implementation: dict = field(default_factory=dict)
     #: One result per vector, malformed vectors and files first, then the vectors run in family order.
     results: list[Result] = field(default_factory=list)

@@ -19,7 +19,8 @@ from pathlib import Path
 
 __all__ = ["parse", "load", "build_index", "main", "CLAUSE_ID", "LEVELS"]
 
-#: Regular expression of a clause id: capitals and digits, a hyphen, a number and an optional lower-case letter (``VEC-1``, ``REP-13c``).
+#: Regular expression of a clause id: capitals and digits, a hyphen, a number and an optional
+#: lower-case letter (``VEC-1``, ``REP-13c``).
 CLAUSE_ID = r"[A-Z][A-Z0-9]*-[0-9]+[a-z]?"
 #: The RFC 2119 levels a clause can have, as written in its ``**ID** (LEVEL).`` head.
 LEVELS = ("MUST", "SHOULD", "MAY")

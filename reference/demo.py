@@ -52,7 +52,8 @@ def fig1(out=print) -> None:
         out(f"    rational rules    {_rules(rational_rules(ep))}   (RAT-1)")
         c = classify(episodes[:k])
         out(
-            f"    after {k} episode(s): rational {_rules(c.rational)}, irrational {_rules(c.irrational)}   (RAT-2, RAT-3)"
+            f"    after {k} episode(s): rational {_rules(c.rational)}, "
+            f"irrational {_rules(c.irrational)}   (RAT-2, RAT-3)"
         )
     out("")
 

@@ -145,7 +145,7 @@ def reinforce(weights: Mapping[Rule, float], episode: Sequence[Rule], reward: fl
     """
     rules = check_episode(episode)
     new = dict(check_mapping(weights, "PS-5", "the weights"))
-    for r, w in new.items():
+    for w in new.values():
         check_real(w, "PS-5", "a weight")
     for r, c in zip(rules, ps_credits(len(rules), reward, ratio)):
         new[r] = new.get(r, 0.0) + c

@@ -510,7 +510,7 @@ def _fix_simple_tables(lines: list[str]) -> None:
     columns = [(m.start(), m.end()) for m in re.finditer(r"=+", border)]
     rows = [lines[i] for i in range(first + 1, last) if i not in borders]
     new = list(border)
-    for (start, end), (next_start, _) in zip(columns, columns[1:]):
+    for (_start, end), (next_start, _) in zip(columns, columns[1:]):
         reach = end
         for row in rows:
             k = end

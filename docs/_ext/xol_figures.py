@@ -207,8 +207,8 @@ def prj_example(path: Path) -> None:
             pos,
             edges,
             node_gap=0.2,
-            colour=lambda e: RED if rule_of[e] in judged.rules else GREY,
-            style=lambda e: "dotted" if rule_of[e] in irrational else "solid",
+            colour=lambda e, judged=judged: RED if rule_of[e] in judged.rules else GREY,
+            style=lambda e, irrational=irrational: "dotted" if rule_of[e] in irrational else "solid",
         )
         for s, (x, y) in pos.items():
             marked = s in judged.states

@@ -86,7 +86,7 @@ def main(argv: list[str]) -> int:
             out("<html>this is not JSON</html>")
         elif mode == "huge-line":
             chunk = "x" * (1 << 20)
-            sys.stdout.write('{"seq": %d, "skipped": {"reason": "' % seq)
+            sys.stdout.write(f'{{"seq": {seq:d}, "skipped": {{"reason": "')
             for _ in range(200):
                 sys.stdout.write(chunk)
             out('"}}')

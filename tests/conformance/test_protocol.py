@@ -64,7 +64,12 @@ def test_the_reference_process_writes_only_reply_lines_and_exits_on_stop():
 
 @pytest.mark.spec("PROTO-10")
 def test_an_implementation_that_ignores_stop_is_killed():
-    script = 'import sys, time\nfor line in sys.stdin:\n    print(\'{"version": 1, "implementation": {"name": "n", "language": "py"}}\', flush=True)\n    time.sleep(600)\n'
+    script = (
+        "import sys, time\n"
+        "for line in sys.stdin:\n"
+        '    print(\'{"version": 1, "implementation": {"name": "n", "language": "py"}}\', flush=True)\n'
+        "    time.sleep(600)\n"
+    )
     t = SubprocessTransport([sys.executable, "-c", script])
     t.open()
     t.request({"cmd": "start", "version": 2}, 30)

@@ -29,7 +29,8 @@ def test_a_page_without_its_article_or_heading_fails():
 def test_search_results_are_read_from_the_result_list():
     dom = (
         '<ul class="bd-toc"><li class="kind-text"><a href="nav.html">nav</a></li></ul>'
-        '<ul role="list" class="search"><li class="kind-object"><a href="reference/api/core.html#x" data-score="2">x</a>'
+        '<ul role="list" class="search"><li class="kind-object">'
+        '<a href="reference/api/core.html#x" data-score="2">x</a>'
         '</li><li class="kind-text"><a href="explanation/rationality-detours.html">R</a></li></ul>'
     )
     assert check.search_results(dom) == ["reference/api/core.html#x", "explanation/rationality-detours.html"]

@@ -247,7 +247,7 @@ def test_the_walk_draws_what_sample_draws(weights, u):
         def random(self, *args, **kwargs):
             return u
 
-    for cumulative, ai in walk_of(list(dist.values())):
+    for cumulative, ai in walk_of(list(dist.values())):  # noqa: B007 - ai, the step selected, is read after the loop
         if u < cumulative:
             break
     assert ai == xol.sample(dist, Fixed())

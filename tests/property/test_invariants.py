@@ -28,7 +28,7 @@ def test_detours_cover_exactly_the_off_path_positions(ep):
     covered = [i for a, b in ds for i in range(a, b)]
     assert sorted(covered) == [i for i in range(len(ep)) if i not in path]
     assert len(covered) == len(set(covered))
-    for (a, b), nxt in zip(ds, ds[1:]):
+    for (_, b), nxt in zip(ds, ds[1:]):
         assert b < nxt[0]  # maximal: separated by at least one path position
     for a, b in ds:
         assert a < b and b in path  # each detour is followed by a path position

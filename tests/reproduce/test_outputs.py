@@ -1,4 +1,7 @@
-"""A tiny sweep end to end: summary CSV, figures with captions, report with departures and verdicts (REP-6, REP-8, REP-15, REP-17)."""
+"""A tiny sweep end to end (REP-6, REP-8, REP-15, REP-17).
+
+Summary CSV, figures with captions, report with departures and verdicts.
+"""
 
 import csv
 

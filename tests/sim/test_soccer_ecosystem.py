@@ -50,7 +50,10 @@ def test_parallel_seed_test(period):
 
 
 def _run(env, seed, trials, action_seed):
-    """Every observation, reward, termination and outcome of ``trials`` trials, the first seeded, the rest continuing."""
+    """Every observation, reward, termination and outcome of ``trials`` trials.
+
+    The first trial is seeded, the rest continue.
+    """
     rng = np.random.default_rng(action_seed)
     rows = []
     for t in range(trials):

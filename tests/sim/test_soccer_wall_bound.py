@@ -22,7 +22,10 @@ def _bound(cfg):
 
 
 def _deepest(cfg, speed, shots, seed=0, steps=500):
-    """How far past the field's edge the ball's centre ever gets, over random shots at ``speed``, and how many end outside."""
+    """How far past the field's edge the ball's centre ever gets, over random shots at ``speed``.
+
+    And how many shots end outside.
+    """
     rng = np.random.default_rng(seed)
     X, Y = cfg.field_length / 2, cfg.field_width / 2
     deepest, outside = -1.0, 0

@@ -257,7 +257,10 @@ def _prj_string_one_is_integer_one(transitions, penalized, irrational=frozenset(
 
 
 def _prj_irrational_not_known(transitions, penalized, irrational=frozenset()):
-    """PRJ whose known rules are the transitions and penalized rules only: an irrational rule elsewhere is unknown (PRJ-3)."""
+    """PRJ whose known rules are the transitions and penalized rules only.
+
+    An irrational rule elsewhere is unknown (PRJ-3).
+    """
     known = set(transitions) | set(penalized)
     return xol.prj(transitions, penalized, frozenset(irrational) & known)
 
