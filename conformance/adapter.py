@@ -76,7 +76,7 @@ class ReferenceAdapter:
         except (KeyError, TypeError, ValueError) as exc:
             return {"seq": seq, "error": {"message": f"malformed input: {exc!r}"}}
 
-    def _answer(self, cmd: str, message: dict) -> dict:
+    def _answer(self, cmd: object, message: dict) -> dict:
         if cmd == "run":
             v = message["vector"]
             op = OPERATIONS.get((v["family"], v["operation"]))

@@ -78,6 +78,7 @@ def _compare_set(want: list, got: Any, path: str) -> tuple[str, str] | None:
     ordered, fault = _as_set(got, path)
     if fault:
         return fault
+    assert ordered is not None  # _as_set gives a list or a fault
     want_keys = {canonical_key(x) for x in want}
     got_keys = {canonical_key(x) for x in ordered}
     missing = sorted(want_keys - got_keys)

@@ -333,9 +333,8 @@ CORE_GENERATORS: dict[str, tuple[Callable, dict]] = {
 
 def _compare_for(family: str, operation: str) -> dict:
     if family == "ps_credits":
-        return {"satisfies_rationality": EXACT, "reinforce": dict(TOLERANCE, maps=["weights"])}.get(
-            operation, TOLERANCE
-        )
+        by_operation: dict[str, dict] = {"satisfies_rationality": EXACT, "reinforce": dict(TOLERANCE, maps=["weights"])}
+        return by_operation.get(operation, TOLERANCE)
     if (family, operation) in (("selection", "sample"), ("penalty_level", "penalty_level")):
         return EXACT
     return CORE_GENERATORS[family][1]

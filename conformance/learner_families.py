@@ -18,6 +18,7 @@ that any distribution within the vector's tolerance samples the same action.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -81,7 +82,7 @@ TOLERANCE = {"mode": "tolerance", "abs": 1e-12, "rel": 1e-12}
 SEED = 4200
 
 #: Small worlds: (name, WorldConfig fields, world seed, episodes, max steps).
-WORLDS = (
+WORLDS: tuple[tuple[str, dict[str, Any], int, int, int], ...] = (
     ("mdp-6x2", {"n_states": 6, "n_actions": 2, "branching": 2, "n_reward": 1, "n_penalty": 2}, 29, 14, 12),
     (
         "mdp-8x3-trap",
@@ -161,11 +162,12 @@ def record_run(agent, world, rng: np.random.Generator, episodes: int, max_steps:
     a step that reaches neither outcome within ``max_steps`` ends the
     episode with a penalty of kind ``"timeout"``.
     """
-    trace, steps = [], []
+    trace: list[dict[str, Any]] = []
+    steps: list[dict[str, Any]] = []
     for _ in range(episodes):
         agent.reset_episode()
         s = world.start
-        end = {"outcome": "penalty", "kind": "timeout"}
+        end: dict[str, str | None] = {"outcome": "penalty", "kind": "timeout"}
         for _ in range(max_steps):
             obs = world.observation[s]
             dist = agent.policy(obs)

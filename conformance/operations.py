@@ -122,7 +122,8 @@ class _FixedDraw(np.random.Generator):
         super().__init__(np.random.PCG64(0))
         self._u = float(u)
 
-    def random(self, *args, **kwargs) -> float:  # the one draw SEL-7 makes
+    # The one draw SEL-7 makes; numpy's overloads of random() (size=, out=) are not kept.
+    def random(self, *args, **kwargs) -> float:  # type: ignore[override]
         return self._u
 
 

@@ -402,11 +402,12 @@ class InProcessTransport:
 
     def request(self, message: dict, timeout: float) -> dict | None:
         """Pass ``message`` through JSON to ``adapter.handle`` and its reply back."""
-        if self.adapter is None:
+        inbox, outbox = self._inbox, self._outbox
+        if self.adapter is None or inbox is None or outbox is None:
             raise TransportFault("crashed", "the implementation is not running")
-        self._inbox.put(encode_line(message))
+        inbox.put(encode_line(message))
         try:
-            status, value = self._outbox.get(timeout=timeout)
+            status, value = outbox.get(timeout=timeout)
         except queue.Empty:
             self._drop()
             raise TransportFault("timeout", f"no reply within {timeout:g} s") from None

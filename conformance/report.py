@@ -84,7 +84,7 @@ def format_table(run, max_failures: int = 20, strict: bool = False) -> str:
     impl = run.implementation or {}
     head = f"implementation: {impl.get('name', '?')} ({impl.get('language', '?')}) {impl.get('version', '')}".rstrip()
     limits = getattr(run, "limits", None)
-    rows = [("family", "pass", "fail", "error", "skip", "total", "verdict")]
+    rows: list[tuple[str, ...]] = [("family", "pass", "fail", "error", "skip", "total", "verdict")]
     totals: Counter = Counter()
     by_family: dict[str, list] = {}
     for r in run.results:

@@ -219,6 +219,7 @@ class Session:
         self.transport.open()
         version = self.limits.protocol
         reply = self._call({"cmd": "start", "version": version})
+        assert reply is not None  # only stop has no reply
         fault = reply_fault(reply, "start_reply")
         if fault is None and reply["version"] != version:
             fault = (
@@ -258,6 +259,7 @@ class Session:
         except TransportFault as exc:
             self._fault(str(exc))
             raise _Fail("error", f"{FAULTS[exc.kind]}: {exc.detail}") from None
+        assert reply is not None  # only stop has no reply
         fault = reply_fault(reply, "reply")
         if fault is None and reply["seq"] != self.seq:
             fault = ("$.seq", f"expected seq {self.seq}, got {reply['seq']}")
@@ -359,6 +361,7 @@ def _run_learner(session: Session, vector: dict) -> None:
             raise _Fail("fail", f"{where}: {diff[1]}", diff[0])
         # The runner samples from the reported distribution with the vector's
         # u, by the SEL-7 walk (PROTO-9): no language's generator is involved.
+        assert dist is not None  # first_difference refused a missing distribution
         action = sample_walk(dict(zip(actions, dist)), event["u"])
         if action != want["action"]:
             raise _Fail(
@@ -567,6 +570,7 @@ def _main(argv: list[str] | None) -> int:
     families = None
     if args.family:
         families = [f.strip() for arg in args.family for f in arg.split(",") if f.strip()]
+    transport: SubprocessTransport | InProcessTransport
     if args.impl:
         transport = SubprocessTransport(args.impl, max_line=limits.max_line, echo=limits.echo)
     else:

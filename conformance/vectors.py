@@ -154,7 +154,7 @@ def load_suite(directory: Path | str = VECTOR_DIR, families: list[str] | None = 
     """
     directory = Path(directory)
     suite = Suite()
-    seen: dict[str, str] = {}
+    seen: dict[str | None, str] = {}
     for path in sorted(directory.rglob("*.json")):
         rel = path.relative_to(directory).as_posix()
         try:
