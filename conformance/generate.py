@@ -134,7 +134,7 @@ def _classify(rng) -> Iterator[tuple]:
         n = int(rng.integers(1, 5))
         with_penalty = k % 3 == 2
         episodes = []
-        for i in range(n):
+        for _ in range(n):
             outcome = "penalty" if with_penalty and rng.random() < 0.5 else "reward"
             episodes.append({"rules": _ep_json(_episode(rng, states, actions, 8)), "outcome": outcome})
         clauses = ["RAT-2", "RAT-3", "RAT-4"]
@@ -333,9 +333,8 @@ CORE_GENERATORS: dict[str, tuple[Callable, dict]] = {
 
 def _compare_for(family: str, operation: str) -> dict:
     if family == "ps_credits":
-        return {"satisfies_rationality": EXACT, "reinforce": dict(TOLERANCE, maps=["weights"])}.get(
-            operation, TOLERANCE
-        )
+        by_operation: dict[str, dict] = {"satisfies_rationality": EXACT, "reinforce": dict(TOLERANCE, maps=["weights"])}
+        return by_operation.get(operation, TOLERANCE)
     if (family, operation) in (("selection", "sample"), ("penalty_level", "penalty_level")):
         return EXACT
     return CORE_GENERATORS[family][1]

@@ -98,7 +98,10 @@ class Limits:
     protocol: int = PROTOCOL_VERSION
 
     def check(self) -> Limits:
-        """Return ``self`` if every bound is in range, else raise a ``SpecError`` (a ``ValueError``) naming the option (CONF-14)."""
+        """Return ``self`` if every bound is in range.
+
+        Else raise a ``SpecError`` (a ``ValueError``) naming the option (CONF-14).
+        """
         for name in ("timeout", "budget"):
             check_positive(getattr(self, name), "CONF-14", f"--{name} (seconds)", error=SpecError)
         for name, least in (("max_line", 1024), ("echo", 20)):
@@ -143,7 +146,8 @@ class Result:
 class Run:
     """A whole run: the implementation's metadata and one result per vector."""
 
-    #: The implementation's metadata from the handshake reply, its strings cut to ``--echo`` characters; empty if no handshake succeeded.
+    #: The implementation's metadata from the handshake reply, its strings cut to ``--echo`` characters;
+    #: empty if no handshake succeeded.
     implementation: dict = field(default_factory=dict)
     #: One result per vector, malformed vectors and files first, then the vectors run in family order.
     results: list[Result] = field(default_factory=list)
@@ -215,6 +219,7 @@ class Session:
         self.transport.open()
         version = self.limits.protocol
         reply = self._call({"cmd": "start", "version": version})
+        assert reply is not None  # only stop has no reply
         fault = reply_fault(reply, "start_reply")
         if fault is None and reply["version"] != version:
             fault = (
@@ -254,6 +259,7 @@ class Session:
         except TransportFault as exc:
             self._fault(str(exc))
             raise _Fail("error", f"{FAULTS[exc.kind]}: {exc.detail}") from None
+        assert reply is not None  # only stop has no reply
         fault = reply_fault(reply, "reply")
         if fault is None and reply["seq"] != self.seq:
             fault = ("$.seq", f"expected seq {self.seq}, got {reply['seq']}")
@@ -355,6 +361,7 @@ def _run_learner(session: Session, vector: dict) -> None:
             raise _Fail("fail", f"{where}: {diff[1]}", diff[0])
         # The runner samples from the reported distribution with the vector's
         # u, by the SEL-7 walk (PROTO-9): no language's generator is involved.
+        assert dist is not None  # first_difference refused a missing distribution
         action = sample_walk(dict(zip(actions, dist)), event["u"])
         if action != want["action"]:
             raise _Fail(
@@ -563,6 +570,7 @@ def _main(argv: list[str] | None) -> int:
     families = None
     if args.family:
         families = [f.strip() for arg in args.family for f in arg.split(",") if f.strip()]
+    transport: SubprocessTransport | InProcessTransport
     if args.impl:
         transport = SubprocessTransport(args.impl, max_line=limits.max_line, echo=limits.echo)
     else:
