@@ -19,7 +19,7 @@ $(STAMP): pyproject.toml setup.py
 demo: $(STAMP)
 	$(PY) -m xol.demo
 
-test: $(STAMP)
+test: lint
 	$(PY) -m pytest -q -n 2 --dist loadgroup
 
 # Lint and format check (ruff) over the whole tree, and a type check (mypy) of

@@ -109,10 +109,10 @@ def learner(key: str) -> LearnerEntry:
     ConfigError
         REG-1 for a key that is not registered.
     """
-    try:
+    # Keys are strings: anything else is refused before it is hashed (a hostile __hash__ may raise anything).
+    if isinstance(key, str) and key in _LEARNERS:
         return _LEARNERS[key]
-    except (KeyError, TypeError):
-        raise ConfigError("REG-1", f"unknown learner; choose from {sorted(_LEARNERS)}", key) from None
+    raise ConfigError("REG-1", f"unknown learner; choose from {sorted(_LEARNERS)}", key)
 
 
 def make_learner(key: str, actions: Any, *, seed: Any, observations: Any = None, **config: Any) -> Agent:

@@ -48,6 +48,7 @@ from collections.abc import Hashable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -146,7 +147,7 @@ class _Tee:
     def act(self, observation: Hashable) -> Hashable:
         self.decisions += 1
         acts = self.main.actions
-        cls = self.main.cls[observation].tolist()  # rows are observations (declared space)
+        cls = self.main.cls[cast(int, observation)].tolist()  # rows are observations (declared space)
         here = self._by_state[0].get(observation, frozenset())
         candidate = any(c == RATIONAL and a not in here for a, c in zip(acts, cls))
         if not candidate:

@@ -380,7 +380,8 @@ def run_trial(
     s = world.start
     agent.reset_episode()
     for t in range(1, max_steps + 1):
-        s = step(s, agent.act(obs[s]), rng.random())
+        # The agent's actions are the world's action numbers (its action set is range(M)).
+        s = step(s, agent.act(obs[s]), rng.random())  # type: ignore[arg-type]
         outcome = outcome_of(s)
         if outcome is not None:
             agent.end_episode(outcome)
