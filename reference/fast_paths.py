@@ -208,9 +208,13 @@ class FastTables:
     VIEWS: ClassVar[dict[str, str]] = {}
     _views: Any = None
     # Set by the xol.Agent this mixes into (or by the learner's _rebuild / _derive).
+    #: The learner's tables (see :attr:`xol.Agent.TABLES`).
     TABLES: ClassVar[dict[str, tuple[Any, Any]]]
+    #: ``M``, the number of actions.
     n_actions: int
+    #: PS's geometric ratio of the credits (PS-3).
     ratio: float
+    #: The observation index: observation -> table row (AG-8).
     index: StateIndex
     _capacity: int
     _uniform: dict

@@ -132,9 +132,13 @@ class ImprovedPARP(FastTables, Agent):
 
     config: ImprovedPARPConfig
     # The tables (made from TABLES by Agent._ensure) and their flat views (made by FastTables._rebuild).
+    #: PS[+] weight of each rule, ``(rows, M)`` float64.
     weights: np.ndarray
+    #: ``N``, the selections of each rule, ``(rows, M)`` int32 (PL-5).
     n: np.ndarray
+    #: ``Np``, selections in episodes that judged the rule, ``(rows, M)`` int32 (PL-6).
     n_penalty: np.ndarray
+    #: Each rule's class: 0 unclassified, 1 irrational, 2 rational, ``(rows, M)`` int8 (RAT-4).
     cls: np.ndarray
     _wv: memoryview[float]
     _nv: memoryview
@@ -142,6 +146,7 @@ class ImprovedPARP(FastTables, Agent):
     _cv: memoryview
     #: The cut: a float, or with kinds a dict kind -> cut (set by ``_set_cut``).
     gamma: Any
+    #: With kinds, the cut of each kind in the order of ``kinds`` (KIND-2).
     gammas: tuple[float, ...]
 
     def __init__(self, actions, config=None, seed=None, *, observations=None):

@@ -87,10 +87,15 @@ class PAPS(FastTables, Agent):
 
     config: PAPSConfig
     # The tables (made from TABLES by Agent._ensure) and their flat views (made by FastTables._rebuild).
+    #: PS[+] weight of each rule, ``(rows, M)`` float64.
     weights: np.ndarray
+    #: PS[-] weight of each rule, ``(rows, M)`` float64 (PAPS-2).
     weights_minus: np.ndarray
+    #: Whether each rule is marked a penalty rule, ``(rows, M)`` bool (PAPS-1).
     marked: np.ndarray
+    #: Whether each rule has been selected, ``(rows, M)`` bool.
     known: np.ndarray
+    #: Each rule's class: 0 unclassified, 1 irrational, 2 rational, ``(rows, M)`` int8 (RAT-4).
     cls: np.ndarray
     _wv: memoryview[float]
     _mv: memoryview[float]

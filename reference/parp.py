@@ -161,9 +161,13 @@ class PARP(Agent):
 
     config: PARPConfig
     # The tables, made from TABLES by Agent._ensure.
+    #: PS[+] weight of each rule, ``(rows, M)`` float64.
     weights: np.ndarray
+    #: Each rule's class: 0 unclassified, 1 irrational, 2 rational, ``(rows, M)`` int8 (RAT-4).
     cls: np.ndarray
+    #: How many consequences (a transition or an outcome) of each rule are recorded, ``(rows, M)`` int64.
     n_consequences: np.ndarray
+    #: How many of each rule's recorded consequences were a penalty, ``(rows, M)`` int64.
     n_penalized: np.ndarray
 
     def __init__(self, actions, config=None, seed=None, *, observations=None):

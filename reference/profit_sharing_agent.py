@@ -63,7 +63,8 @@ class ProfitSharing(Agent):
     name = "PS"
     TABLES = {"weights": (np.float64, "initial_weight")}
     config: ProfitSharingConfig
-    weights: np.ndarray  # made from TABLES by Agent._ensure
+    #: PS weight of each rule, ``(rows, M)`` float64 (made from TABLES).
+    weights: np.ndarray
 
     def _distribution(self, row: int) -> dict:
         # PSL-1: roulette over every action's weight (all zero: uniform).

@@ -80,7 +80,8 @@ class QLearning(Agent):
     name = "Q-learning"
     TABLES = {"q": (np.float64, "initial_q")}
     config: QLearningConfig
-    q: np.ndarray  # made from TABLES by Agent._ensure
+    #: ``Q`` of each rule, ``(rows, M)`` float64 (made from TABLES).
+    q: np.ndarray
 
     def _distribution(self, row: int) -> dict:
         q = self.q[row].tolist()

@@ -47,7 +47,8 @@ class RPM(Agent):
     name = "RPM"
     TABLES = {"cls": (np.int8, 0)}
     config: RPMConfig
-    cls: np.ndarray  # made from TABLES by Agent._ensure
+    #: Each rule's class: 0 unclassified, 1 irrational, 2 rational, ``(rows, M)`` int8 (made from TABLES).
+    cls: np.ndarray
 
     def _distribution(self, row: int) -> dict:
         rational = [a for a, c in zip(self.actions, self.cls[row].tolist()) if c == RATIONAL]

@@ -55,6 +55,8 @@ CASES = [
     ("reproduce", "--preset test --out /dev/null/x"),
     ("reproduce", "--preset test --out {F}/x"),
     ("reproduce", "--preset bogus"),
+    ("reproduce", "--diagnose 0 --out {F}"),
+    ("reproduce", "--diagnose x"),
     ("reproduce", "--quick --full"),
     ("reproduce", "--resume --out {F}"),
     ("reproduce", "--preset test --workers 0"),

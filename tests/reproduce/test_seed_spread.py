@@ -14,7 +14,7 @@ EXAMPLE = Path(__file__).resolve().parents[2] / "sim" / "reproduce" / "example"
 @pytest.mark.spec("REP-17a")
 def test_the_seed_table_and_figure_come_from_the_job_files(tmp_path):
     out = tmp_path / "run"
-    shutil.copytree(EXAMPLE, out, ignore=shutil.ignore_patterns("full-dp1-500-trials"))
+    shutil.copytree(EXAMPLE, out, ignore=shutil.ignore_patterns("full"))
     assert reproduce_main(["--resume", "--report-only", "--out", str(out), "--no-progress"]) in (0, None)
     assert (out / "figures" / "late_success_by_seed.png").stat().st_size > 10_000
     # Recount from the job files: 4 blocks, so late is the last block's success share, in %.
