@@ -48,3 +48,13 @@ def test_the_first_block_of_a_committed_example_job_is_reproduced(name):
     )
     # The env's trial seeds are a prefix of the committed job's, so the first block is the same trials.
     assert run_job(job)["blocks"][0] == committed["blocks"][0]
+
+
+@pytest.mark.spec("REP-1", "REP-3a")
+@pytest.mark.parametrize("name", ["paps-s0000.json", "improved_parp-g1-s0000.json"])
+def test_a_whole_committed_example_job_is_rerun_to_the_same_bytes(name):
+    # The refactorings (registry, agent split, one trial loop, fast simulator) change no result: the
+    # committed job file is reproduced field for field, timing aside (issue 12's "behaviour must not change").
+    committed = json.loads((EXAMPLE / name).read_text(encoding="utf-8"))
+    job = Job(committed["method"], committed["gamma"], committed["seed"], JobConfig.from_dict(committed["config"]))
+    assert _bytes(run_job(job)) == _bytes(committed)
