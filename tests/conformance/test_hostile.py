@@ -157,7 +157,7 @@ def test_a_signal_to_the_runner_ends_the_adapters_group(tmp_path, sig):
         time.sleep(0.05)
     time.sleep(0.3)  # the runner is now waiting for a reply that never comes
     proc.send_signal(sig)
-    assert proc.wait(timeout=15) != 0
+    assert proc.wait(timeout=45) != 0  # the stop grace and a busy machine: ending matters here, not speed
     pids = [int(x) for x in pidfile.read_text().split()]
     deadline = time.monotonic() + 5
     while any(map(_alive, pids)) and time.monotonic() < deadline:

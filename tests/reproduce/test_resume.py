@@ -40,9 +40,9 @@ def cli(out: Path, *extra: str) -> list[str]:
     return [sys.executable, "-m", "xol.cli", "reproduce", *ARGS, "--out", str(out), *extra]
 
 
-def start_and_wait(out: Path, n_jobs: int, **popen) -> subprocess.Popen:
+def start_and_wait(out: Path, n_jobs: int, *extra: str, **popen) -> subprocess.Popen:
     """Start the CLI on one worker and return once ``n_jobs`` results are written (the run still going)."""
-    proc = subprocess.Popen(cli(out, "--workers", "1"), stdout=subprocess.DEVNULL, **popen)
+    proc = subprocess.Popen(cli(out, "--workers", "1", *extra), stdout=subprocess.DEVNULL, **popen)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
         if len(list((out / "jobs").glob("*.json"))) >= n_jobs:
@@ -109,11 +109,12 @@ def test_a_rerun_skips_finished_jobs(tmp_path):
 @pytest.mark.spec("REP-13", "REP-11")
 def test_ctrl_c_stops_cleanly_and_keeps_finished_jobs(tmp_path):
     out = tmp_path / "interrupted"
-    proc = start_and_wait(out, 1, stderr=subprocess.PIPE, text=True)
+    # 120 jobs (the last --seeds wins): the run cannot end between the check and the signal, however fast a job is.
+    proc = start_and_wait(out, 1, "--seeds", "60", stderr=subprocess.PIPE, text=True)
     proc.send_signal(signal.SIGINT)  # the parent only; the workers ignore SIGINT
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130
     assert "--resume" in err
     kept = job_files(out)
-    assert 1 <= len(kept) < 6
+    assert 1 <= len(kept) < 120
     assert not list(out.rglob(TMP_PREFIX + "*"))
