@@ -214,7 +214,8 @@ def _diagnosis_section(out: Path) -> list[str]:
         "took, and the cause read from the largest share (`xol reproduce --diagnose`, `spec/reproduce.md` "
         "REP-17b). Branches: " + "; ".join(f"*{b}*: {c}" for b, c in CAUSES.items()) + ".",
         "",
-        "| job | late success | learner | failed-trial decisions | branches | cause | busiest observation: policy |",
+        "| job | success, last block | learner | failed-trial decisions | branches | cause "
+        "| busiest observation: policy |",
         "|---|---|---|---|---|---|---|",
     ]
     for f in files:
