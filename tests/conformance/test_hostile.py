@@ -151,13 +151,15 @@ def test_a_signal_to_the_runner_ends_the_adapters_group(tmp_path, sig):
         cwd=ROOT,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
+        # SIGINT back to its default: a test run started in the background inherits it ignored.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     deadline = time.monotonic() + 30
     while not (pidfile.exists() and len(pidfile.read_text().split()) == 2) and time.monotonic() < deadline:
         time.sleep(0.05)
     time.sleep(0.3)  # the runner is now waiting for a reply that never comes
     proc.send_signal(sig)
-    assert proc.wait(timeout=45) != 0  # the stop grace and a busy machine: ending matters here, not speed
+    assert proc.wait(timeout=30) != 0  # the stop grace and a busy machine: ending matters here, not speed
     pids = [int(x) for x in pidfile.read_text().split()]
     deadline = time.monotonic() + 5
     while any(map(_alive, pids)) and time.monotonic() < deadline:

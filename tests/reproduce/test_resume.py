@@ -110,7 +110,16 @@ def test_a_rerun_skips_finished_jobs(tmp_path):
 def test_ctrl_c_stops_cleanly_and_keeps_finished_jobs(tmp_path):
     out = tmp_path / "interrupted"
     # 120 jobs (the last --seeds wins): the run cannot end between the check and the signal, however fast a job is.
-    proc = start_and_wait(out, 1, "--seeds", "60", stderr=subprocess.PIPE, text=True)
+    # SIGINT back to its default in the child: a test run started in the background inherits it ignored.
+    proc = start_and_wait(
+        out,
+        1,
+        "--seeds",
+        "60",
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     proc.send_signal(signal.SIGINT)  # the parent only; the workers ignore SIGINT
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130
