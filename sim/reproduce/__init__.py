@@ -9,7 +9,9 @@ a local process pool or on Ray (``--ray ADDRESS``).  Each job,
 its result is a file of its own, written atomically, so a killed run
 resumes where it stopped.  The summary CSV, the figures (Figs. 6-9, 16)
 and ``report.md``, with a verdict on each claim of the paper, are
-regenerated from those files.
+regenerated from those files.  ``xol reproduce --study NAME`` judges the
+same claims under variants of the simulator and of the readings
+(:mod:`~xol.sim.reproduce.study`).
 
 >>> from xol.sim.reproduce import preset
 >>> [job.name for job in preset("test").jobs()][:2]
@@ -21,6 +23,8 @@ from .experiment import METHODS, PRESETS, Experiment, Job, JobConfig, departures
 from .jobs import run_job, streams
 from .run import run_experiment, write_outputs
 from .store import job_path, load_result, write_json_atomic
+from .study import STUDIES, Study, Variant, study
+from .study_run import run_study
 
 __all__ = [
     "Job",
@@ -40,4 +44,9 @@ __all__ = [
     "job_path",
     "load_result",
     "write_json_atomic",
+    "STUDIES",
+    "Study",
+    "Variant",
+    "study",
+    "run_study",
 ]

@@ -10,6 +10,7 @@ Examples
     xol reproduce --quick --report-only         # regenerate summary, figures, report
     xol reproduce --quick --trials 800 --new    # another sweep in the same folder: the old one is set aside
     xol reproduce --camera                      # §5.4: perception through the simulated camera
+    xol reproduce --study sensitivity           # the claims under variants of the simulator (STU-7)
 
 A results folder belongs to one run at a time (a lock, REP-18) and to one
 sweep (REP-19): a second run into it is refused while the first is alive;
@@ -28,13 +29,16 @@ from pathlib import Path
 
 from xol.errors import ConfigError, SpecError
 
-from .analysis import evaluate_claims, final_table
+from .analysis import CLAIMS, evaluate_claims, final_table
 from .camera import require_camera
 from .diagnose import diagnose_folder
 from .experiment import METHODS, PRESETS, Experiment, camera_sweep, preset
 from .report import write_comparison
 from .run import load_experiment, run_experiment, write_outputs
 from .store import FolderLock, claim_folder, describe, finished_jobs, invalid_jobs
+from .study import STUDIES, read_study, study
+from .study_report import VERDICT_MARKS
+from .study_run import claim_study, run_study, write_study_outputs
 
 __all__ = ["main", "run_demo", "build_parser", "experiment_from_args"]
 
@@ -111,6 +115,18 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="N",
         help="on a finished folder: rerun up to N (default 2) stuck seeds per arm of Improved PARP and PAPS "
         "and report what holds them (REP-17b); implies --report-only",
+    )
+    p.add_argument(
+        "--study",
+        metavar="NAME",
+        help=f"run a study: the paper's claims under variants of the simulator and readings ({', '.join(STUDIES)}; "
+        "STU-7); finished jobs are kept, so the same command continues it",
+    )
+    p.add_argument(
+        "--variant",
+        nargs="+",
+        metavar="NAME",
+        help="with --study: only these rows (and the baseline, which every row is read beside)",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
@@ -193,9 +209,17 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
 
+#: The sweep flags a study fixes itself (STU-6): with --study they are refused.
+STUDY_FIXES = ("preset", "trials", "block", "gammas", "methods", "decision_period", "camera", "diagnose", "new")
+
+
 def _main(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise ConfigError("REP-13", "--workers must be at least 1", args.workers)
+    if args.variant is not None and args.study is None:
+        raise ConfigError("STU-6", "--variant needs --study", args.variant)
+    if args.study is not None:
+        return _study(args)
     if args.ray_address is not None:
         if args.ray not in (None, "", args.ray_address):
             raise ConfigError(
@@ -274,6 +298,59 @@ def _main(args: argparse.Namespace) -> int:
         return 0
     finally:
         lock.release()
+
+
+def _study(args: argparse.Namespace) -> int:
+    """``xol reproduce --study NAME``: run, continue or report a study (STU-6)."""
+    given = [f"--{f.replace('_', '-')}" for f in STUDY_FIXES if getattr(args, f) not in (None, False)]
+    if given:
+        raise ConfigError("STU-6", f"a study fixes its own sweep; drop {', '.join(given)}", None, has_value=False)
+    st = study(args.study)
+    if args.resume and args.seeds is None:
+        recorded = read_study(args.out or DEFAULT_ROOT / f"study-{st.name}")
+        if recorded is None:
+            raise ConfigError("REP-11", "--resume needs OUT/study.json from an earlier run", str(args.out))
+        st = st.with_seeds(len(recorded["base"]["seeds"]))
+    if args.seeds is not None:
+        st = st.with_seeds(args.seeds)
+    for name in args.variant or ():
+        st.variant(name)  # STU-6: an unknown row is refused before anything runs
+    out = args.out or DEFAULT_ROOT / f"study-{st.name}"
+    if args.report_only:
+        claim_study(out, st)
+        made = write_study_outputs(st, out)
+    else:
+        executor = "ray" if (args.ray is not None or args.ray_address is not None) else "pool"
+        if args.serial:
+            executor = "serial"
+        t0 = time.perf_counter()
+        try:
+            run_study(
+                st,
+                out,
+                variants=args.variant,
+                executor=executor,
+                workers=args.workers,
+                ray_address=args.ray_address or args.ray or None,
+                progress=not args.no_progress,
+                outputs=False,
+            )
+        except KeyboardInterrupt:
+            print(
+                f"\ninterrupted: finished jobs are kept in {out}; continue with the same command",
+                file=sys.stderr,
+            )
+            return 130
+        made = write_study_outputs(st, out)
+        print(f"wall time: {time.perf_counter() - t0:.1f} s")
+    print()
+    print(f"{'variant':<30} " + " ".join(f"{cid:>4}" for cid in CLAIMS))
+    for r in made["rows"]:
+        print(f"{r.variant.name:<30} " + " ".join(f"{VERDICT_MARKS[c.verdict]:>4}" for c in r.claims))
+    print()
+    print(f"report:  {made['report']}")
+    print(f"table:   {made['csv']}")
+    return 0
 
 
 def _report_invalid(exp: Experiment, out: Path) -> None:

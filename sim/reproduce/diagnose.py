@@ -5,17 +5,9 @@ such a job :func:`diagnose_job` reruns it (the job is a pure function of its
 configuration, REP-1, so the rerun is the job: its block counts are checked
 against the job file) and watches each learner's decisions in the last block
 of trials without changing them.  At every decision it notes which branch of
-the learner's selection decided:
-
-* Improved PARP: ``clean`` (PS[+] roulette among the rational rules of
-  ``PL <= γ``, SEL-3, and the rule chosen has ``PL = 0``), ``lax_cut``
-  (the same branch, but the rule chosen has ``0 < PL <= γ``: it has led to
-  penalties and the cut keeps it), ``strict_cut`` (rational rules exist but
-  every one has ``PL > γ``: the cut removed them, SEL-5 fallback) or
-  ``no_rational`` (no rule here ever led to a reward: SEL-5 fallback or
-  uniform);
-* PAPS: ``unmarked`` (PS[+] roulette over the unmarked rules, PAPS-3) or
-  ``all_marked`` (the least PS[-] rule, PAPS-4).
+the learner's selection decided (:mod:`xol.sim.reproduce.watch`: Improved
+PARP ``clean``, ``lax_cut``, ``strict_cut`` or ``no_rational``; PAPS
+``unmarked`` or ``all_marked``).
 
 The *cause* of the failures is the branch that decided most of the
 decisions made in the failed trials of that block (:data:`CAUSES`):
@@ -42,15 +34,15 @@ from typing import Any
 import numpy as np
 
 from xol.errors import ConfigError, SpecError
-from xol.tables import RATIONAL
 
 from .experiment import Experiment, Job
 from .jobs import OUTCOME_KINDS, job_parts, run_trials
+from .watch import WATCHED, Watched, branch
 
-__all__ = ["DIAGNOSED", "CAUSES", "diagnose_job", "stuck_jobs", "diagnose_folder", "STUCK"]
+__all__ = ["DIAGNOSED", "CAUSES", "branch", "diagnose_job", "stuck_jobs", "diagnose_folder", "STUCK"]
 
-#: The methods whose branches are read (the others have no penalty-avoiding branch to read).
-DIAGNOSED = ("improved_parp", "paps")
+#: The methods diagnosed: those whose selection branches are read (:data:`~xol.sim.reproduce.watch.WATCHED`).
+DIAGNOSED = WATCHED
 
 #: Branch that decided most failed-trial decisions -> the cause reported.
 CAUSES = {
@@ -67,52 +59,6 @@ STUCK = 10.0
 
 #: Observations listed per learner.
 TOP = 3
-
-
-class _Watched:
-    """A learner seen from outside: records the branch of each decision while ``on`` is set; changes nothing."""
-
-    def __init__(self, learner: Any, method: str) -> None:
-        self.learner, self.method, self.on = learner, method, False
-        self.trial: list[tuple[Hashable, str]] = []
-
-    def reset_episode(self) -> None:
-        self.learner.reset_episode()
-
-    def end_episode(self, outcome: str, kind: Hashable | None = None) -> None:
-        self.learner.end_episode(outcome, kind=kind)
-
-    def act(self, obs: Hashable) -> Hashable:
-        if not self.on:
-            return self.learner.act(obs)
-        b = branch(self.learner, self.method, obs)
-        a = self.learner.act(obs)
-        if b == "candidate":  # which candidate: one that has led to penalties, or a clean one
-            row, ai = self.learner.rule(obs, a)
-            b = "lax_cut" if self.learner.n_penalty[row, ai] > 0 else "clean"
-        self.trial.append((obs, b))
-        return a
-
-
-def branch(learner: Any, method: str, obs: Hashable) -> str:
-    """The branch of ``learner``'s selection that decides at ``obs`` now, before the draw.
-
-    Improved PARP: ``candidate``, ``strict_cut`` or ``no_rational``; PAPS:
-    ``unmarked`` or ``all_marked`` (see the module docstring).
-    """
-    row = learner.index.row(obs, create=False)
-    if method == "paps":
-        if row is None or row >= learner._capacity:
-            return "unmarked"
-        return "all_marked" if bool(learner.marked[row].all()) else "unmarked"
-    if row is None or row >= learner._capacity:
-        return "no_rational"
-    rational = learner.cls[row] == RATIONAL
-    if not rational.any():
-        return "no_rational"
-    n, npen = learner.n[row], learner.n_penalty[row]
-    levels = np.divide(npen, n, out=np.zeros(n.shape), where=n > 0)
-    return "candidate" if bool((rational & ~(levels > learner.gamma)).any()) else "strict_cut"
 
 
 def _row(learner: Any, method: str, obs: Hashable) -> dict:
@@ -161,7 +107,7 @@ def diagnose_job(job: Job, committed: dict | None = None) -> dict:
         raise ConfigError("REP-17b", f"only {DIAGNOSED} are diagnosed", job.method)
     cfg = job.config
     env, learners, trial_seeds = job_parts(job)
-    watched = [_Watched(le, job.method) for le in learners]
+    watched = [Watched(le, job.method) for le in learners]
     start = cfg.trials - cfg.block
     blocks: list[Counter] = [Counter() for _ in range(cfg.blocks)]
     failed_at: list[Counter] = [Counter() for _ in watched]

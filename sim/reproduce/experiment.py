@@ -43,6 +43,8 @@ __all__ = [
     "camera_sweep",
     "departures",
     "JOB_FORMAT",
+    "TIMEOUTS",
+    "learner_options",
 ]
 
 #: Version tag of a job's result file; part of every digest (REP-3).
@@ -84,13 +86,14 @@ def takes_gamma(method: str) -> bool:
     return LEARNERS[method].takes_gamma
 
 
-def learner_configs() -> dict:
-    """The default configuration of every method's learner, as plain data (part of the digest, REP-3).
+def learner_configs(overrides: tuple = ()) -> dict:
+    """The configuration of every method's learner, as plain data (part of the digest, REP-3).
 
     The sweep uses the learners' defaults and nothing else (REP-12): no
-    parameter is chosen per claim.
+    parameter is chosen per claim.  ``overrides`` are a study variant's
+    ``(method, key, value)`` triples (:attr:`JobConfig.learner`, STU-2).
     """
-    return {m: {k: repr(v) for k, v in digest_fields(LEARNERS[m].config()).items()} for m in METHODS}
+    return {m: {k: repr(v) for k, v in digest_fields(learner_config(m, None, overrides)).items()} for m in METHODS}
 
 
 def digest_fields(config: Any) -> dict:
@@ -102,10 +105,27 @@ def digest_fields(config: Any) -> dict:
     return {name: values[name] for name in stated_fields(config)}
 
 
-def learner_config(method: str, gamma: float | None):
-    """The frozen config of ``method``'s learner: its defaults, with ``gamma`` for a method that takes one."""
+def learner_config(method: str, gamma: float | None, overrides: tuple = ()):
+    """The frozen config of ``method``'s learner: its defaults, with ``gamma`` for a method that takes one.
+
+    ``overrides`` are ``(method, key, value)`` triples (:attr:`JobConfig.learner`); those of
+    ``method`` replace its defaults.
+    """
     Config = LEARNERS[method].config
-    return Config(gamma=gamma) if gamma is not None else Config()
+    changes = learner_options(method, overrides)
+    if gamma is not None:
+        changes["gamma"] = gamma
+    return Config(**changes)
+
+
+def learner_options(method: str, overrides: tuple) -> dict:
+    """The options of ``method`` among ``overrides`` (``(method, key, value)`` triples), as keyword arguments."""
+    return {key: value for m, key, value in overrides if m == method}
+
+
+#: What a job may do with a trial that ends in TimeOut (STU-3): tell the learners a penalty, the
+#: paper's setting (§4.1), or tell them nothing (the episode is discarded, AG-1).
+TIMEOUTS = ("penalty", "discard")
 
 
 #: The paper's gamma sweep: every 0.1 from 0.5 up to 1.0 (§4.2).
@@ -142,6 +162,21 @@ class JobConfig:
     parp_memory_limit : int
         Bytes a PARP learner may hold; beyond it the job stops and reports
         the memory measured (REP-9).
+    learner : tuple of (method, key, value)
+        Options of the learners that replace their defaults (STU-2), e.g.
+        ``(("improved_parp", "counting", "once"),)``; empty is the learners'
+        defaults (REP-12).  Never ``gamma``, which is the arm's.
+    timeouts : {"penalty", "discard"}
+        What the learners are told at a TimeOut (STU-3): a penalty (the
+        paper's setting) or nothing (the episode is discarded).
+    diagnostics : bool
+        Also record, in the last block of trials, which branch of Improved
+        PARP's and PAPS's selection decided (REP-17b's branches) and, at the
+        end, the share of known rules judged penalty rules (STU-5).  It does
+        not change the outcomes.
+
+    The last three were added after the job format was fixed: at their
+    defaults they are left out of the digest and of the job files (REP-3a).
 
     Raises
     ------
@@ -156,6 +191,9 @@ class JobConfig:
     soccer: tuple = ()
     camera: bool = False
     parp_memory_limit: int = DEFAULT_PARP_MEMORY_LIMIT
+    learner: tuple = field(default=(), metadata={"neutral": True})
+    timeouts: str = field(default="penalty", metadata={"neutral": True})
+    diagnostics: bool = field(default=False, metadata={"neutral": True})
 
     def __post_init__(self) -> None:
         _whole(self.trials, "trials")
@@ -172,6 +210,11 @@ class JobConfig:
             raise ConfigError("REP-2", "soccer must be (key, value) pairs", self.soccer) from None
         object.__setattr__(self, "soccer", pairs)
         self.soccer_config()  # the simulator validates its own keys (SOC-2)
+        object.__setattr__(self, "learner", _learner_overrides(self.learner))
+        if not isinstance(self.timeouts, str) or self.timeouts not in TIMEOUTS:
+            raise ConfigError("STU-3", f"timeouts must be one of {TIMEOUTS}", self.timeouts)
+        if not isinstance(self.diagnostics, bool):
+            raise ConfigError("STU-5", "diagnostics must be True or False", self.diagnostics)
 
     @property
     def blocks(self) -> int:
@@ -189,14 +232,21 @@ class JobConfig:
         return dataclasses.replace(self, **changes)
 
     def as_dict(self) -> dict:
-        """Plain-data form, as stored in every result file."""
-        return {
+        """Plain-data form, as stored in every result file; a neutral field at its default is left out (REP-3a)."""
+        out = {
             "trials": self.trials,
             "block": self.block,
             "soccer": {k: v for k, v in self.soccer},
             "camera": self.camera,
             "parp_memory_limit": self.parp_memory_limit,
         }
+        if self.learner:
+            out["learner"] = [[m, k, list(v) if isinstance(v, tuple) else v] for m, k, v in self.learner]
+        if self.timeouts != "penalty":
+            out["timeouts"] = self.timeouts
+        if self.diagnostics:
+            out["diagnostics"] = True
+        return out
 
     @classmethod
     def from_dict(cls, data: dict) -> JobConfig:
@@ -208,6 +258,9 @@ class JobConfig:
             soccer=soccer,
             camera=data.get("camera", False),
             parp_memory_limit=data.get("parp_memory_limit", DEFAULT_PARP_MEMORY_LIMIT),
+            learner=tuple(data.get("learner", ())),
+            timeouts=data.get("timeouts", "penalty"),
+            diagnostics=data.get("diagnostics", False),
         )
 
     def digest(self) -> str:
@@ -224,9 +277,47 @@ class JobConfig:
     def _payload(self) -> dict:
         return {
             "format": JOB_FORMAT,
-            "job": {**self.as_dict(), "soccer": _plain(digest_fields(self.soccer_config()))},
-            "learners": learner_configs(),
+            # the learner options enter through the learners' resolved configurations, not as given
+            "job": {
+                **{k: v for k, v in self.as_dict().items() if k != "learner"},
+                "soccer": _plain(digest_fields(self.soccer_config())),
+            },
+            "learners": learner_configs(self.learner),
         }
+
+
+def _learner_overrides(value: Any) -> tuple:
+    """``value`` as sorted ``(method, key, value)`` triples, each checked by building the learner's config (STU-2)."""
+    if isinstance(value, Mapping):
+        value = [(m, k, v) for m, options in value.items() for k, v in dict(options).items()]
+    try:
+        triples = [tuple(t) for t in value]
+    except TypeError:
+        raise ConfigError("STU-2", "learner options are (method, key, value) triples", value) from None
+    out = []
+    for t in triples:
+        if len(t) != 3 or not isinstance(t[0], str) or not isinstance(t[1], str):
+            raise ConfigError("STU-2", "a learner option is a (method, key, value) triple", t)
+        method, key, v = t
+        if method not in LEARNERS:
+            raise ConfigError("STU-2", f"unknown method; choose from {sorted(LEARNERS)}", method)
+        if key == "gamma":
+            raise ConfigError("STU-2", "gamma is the arm's, not a learner option", t)
+        names = {f.name for f in dataclasses.fields(LEARNERS[method].config)}
+        if key not in names:
+            raise ConfigError("STU-2", f"{method} has no option {key!r}; it has {sorted(names)}", key)
+        v = tuple(v) if isinstance(v, list) else v
+        try:
+            hash(v)
+        except TypeError:
+            raise ConfigError("STU-2", "a learner option's value is a number, a string, a bool or a tuple", t) from None
+        out.append((method, key, v))
+    out.sort(key=lambda t: (t[0], t[1]))
+    if len({(m, k) for m, k, _ in out}) != len(out):
+        raise ConfigError("STU-2", "a learner option is given twice", value)
+    for method in {m for m, _, _ in out}:
+        learner_config(method, None, tuple(out))  # the learner's config checks the values (AG-9)
+    return tuple(out)
 
 
 @functools.lru_cache(maxsize=256)

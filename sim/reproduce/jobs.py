@@ -18,7 +18,8 @@ from __future__ import annotations
 import os
 import socket
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections import Counter
+from collections.abc import Callable, Collection, Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -26,7 +27,8 @@ import numpy as np
 import xol
 
 from .camera import camera_env
-from .experiment import JOB_FORMAT, METHODS, Job, digest_fields, learner_config, learner_configs
+from .experiment import JOB_FORMAT, METHODS, Job, digest_fields, learner_config, learner_configs, learner_options
+from .watch import WATCHED, Watched, penalty_rules
 
 __all__ = [
     "run_job",
@@ -64,17 +66,33 @@ def streams(job: Job) -> tuple[np.random.SeedSequence, np.random.SeedSequence, n
     return env, learner_0, learner_1
 
 
-def make_learner(method: str, gamma: float | None, rng: np.random.Generator, n_actions: int, n_observations: int):
+def make_learner(
+    method: str,
+    gamma: float | None,
+    rng: np.random.Generator,
+    n_actions: int,
+    n_observations: int,
+    overrides: tuple = (),
+):
     """A learner of ``method`` (:func:`xol.make_learner`).
 
-    Over the soccer task's actions and its declared observation space.
+    Over the soccer task's actions and its declared observation space, with
+    the options of ``overrides`` (``JobConfig.learner``, STU-2) that are
+    ``method``'s.
     """
-    config = {} if gamma is None else {"gamma": gamma}
+    config = learner_options(method, overrides)
+    if gamma is not None:
+        config["gamma"] = gamma
     return xol.make_learner(method, n_actions, seed=rng, observations=n_observations, **config)
 
 
 def run_trials(
-    env, learners: Sequence, trial_seeds: Sequence[int], *, on_step: Callable[[Any, dict], None] | None = None
+    env,
+    learners: Sequence,
+    trial_seeds: Sequence[int],
+    *,
+    on_step: Callable[[Any, dict], None] | None = None,
+    discard: Collection[str] = (),
 ) -> Iterator[tuple[str, int]]:
     """The learning-trial loop of the soccer learners (REP-5): one trial per seed, yielding ``(kind, decisions)``.
 
@@ -82,8 +100,10 @@ def run_trials(
     episodes; at every decision each learner acts on its own observation;
     at the outcome both end their episode, with a reward at a success and
     with a penalty of that kind otherwise (paper §4.1: the three penalties
-    are "treated as the same penalty").  ``on_step(env, infos)``, if given,
-    is called after every step.  Stop iterating to stop the run.
+    are "treated as the same penalty").  A trial that ends in a kind of
+    ``discard`` is told to no learner: its episode is discarded (STU-3,
+    AG-1).  ``on_step(env, infos)``, if given, is called after every step.
+    Stop iterating to stop the run.
     """
     from xol.sim.soccer import LEARNERS
 
@@ -102,7 +122,10 @@ def run_trials(
         kind = infos[LEARNERS[0]]["outcome"]
         event = "reward" if kind == "success" else "penalty"
         for learner in learners:
-            learner.end_episode(event, kind=None if event == "reward" else kind)
+            if kind in discard:
+                learner.reset_episode()
+            else:
+                learner.end_episode(event, kind=None if event == "reward" else kind)
         yield kind, decisions
 
 
@@ -126,8 +149,10 @@ def job_parts(job: Job) -> tuple[Any, list, list[int]]:
     ss_env, ss_0, ss_1 = streams(job)
     env = job_env(job, ss_env)
     n_actions = env.action_space(LEARNERS[0]).n
+    overrides = job.config.learner
     learners = [
-        make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS) for ss in (ss_0, ss_1)
+        make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS, overrides)
+        for ss in (ss_0, ss_1)
     ]
     return env, learners, ss_env.generate_state(job.config.trials, dtype=np.uint32).tolist()
 
@@ -150,7 +175,11 @@ def run_job(
         kind, ``trials``, ``decisions`` and ``steps``; totals ``decisions``
         and ``steps``; ``memory``, each learner's :meth:`~xol.Agent.memory`
         at the end (without the per-table breakdown of the index); ``status``
-        ``"complete"`` or ``"memory_exceeded"`` (REP-9); and ``timing``
+        ``"complete"`` or ``"memory_exceeded"`` (REP-9); with
+        ``config.diagnostics``, for Improved PARP and PAPS, ``diagnostics``
+        (STU-5): per learner the count of each selection branch over the
+        decisions of the last block (:mod:`~xol.sim.reproduce.watch`) and the
+        rules known and judged penalty rules at the end; and ``timing``
         (wall and CPU seconds, host, pid), the only part that is not a
         function of the job.
 
@@ -167,10 +196,21 @@ def run_job(
     wall0, cpu0 = time.perf_counter(), time.process_time()
     cfg = job.config
     env, learners, trial_seeds = job_parts(job)
+    watched = [Watched(le, job.method) for le in learners] if cfg.diagnostics and job.method in WATCHED else []
+    branches: list[Counter] = [Counter() for _ in watched]
+    actors = watched or learners
+    discard = ("timeout",) if cfg.timeouts == "discard" else ()
     blocks: list[dict] = []
     status = "complete"
     block = _empty_block()
-    for t, (kind, decisions) in enumerate(run_trials(env, learners, trial_seeds, on_step=on_step)):
+    last = cfg.trials - cfg.block
+    for w in watched:
+        w.on = last == 0
+    for t, (kind, decisions) in enumerate(run_trials(env, actors, trial_seeds, on_step=on_step, discard=discard)):
+        for w, counts in zip(watched, branches):
+            counts.update(b for _, b in w.trial)
+            w.trial = []
+            w.on = t + 1 >= last
         if on_trial is not None:
             on_trial(kind)
         block[kind] += 1
@@ -198,6 +238,11 @@ def run_job(
         "steps": sum(b["steps"] for b in blocks),
         "memory": {name: _memory(learner) for name, learner in zip(LEARNERS, learners)},
     }
+    if watched:
+        result["diagnostics"] = {
+            name: {"branches": dict(sorted(counts.items())), "rules": penalty_rules(learner, job.method)}
+            for name, learner, counts in zip(LEARNERS, learners, branches)
+        }
     result["timing"] = {
         "wall_s": time.perf_counter() - wall0,
         "cpu_s": time.process_time() - cpu0,

@@ -12,12 +12,15 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from xol.errors import ConfigError
+
 from .analysis import blocks_csv, collect, summary_csv
 from .executors import default_workers, resolve_ray_address, run_pool, run_ray, run_serial
-from .experiment import Experiment
+from .experiment import Experiment, Job
 from .figures import write_figures
 from .report import build_report
 from .store import (
@@ -31,7 +34,7 @@ from .store import (
     write_text_atomic,
 )
 
-__all__ = ["run_experiment", "write_outputs", "load_experiment"]
+__all__ = ["run_experiment", "run_jobs", "write_outputs", "load_experiment", "progress_bar"]
 
 
 def load_experiment(out: Path | str) -> Experiment | None:
@@ -110,23 +113,45 @@ def run_experiment(
     write_json_atomic(out / "experiment.json", exp.as_dict())
     done = finished_jobs(out, exp)
     todo = [j for j in exp.jobs() if j not in done]
+    bar = progress_bar(len(exp.jobs()), len(done), progress, exp.name)
+    run = run_jobs(todo, lambda job: out, executor=executor, workers=workers, ray_address=ray_address, bar=bar)
+    run["skipped"] = len(done)
+    write_json_atomic(out / "run.json", run)
+    if outputs:
+        write_outputs(exp, out, run)
+    return run
+
+
+def run_jobs(
+    jobs: list[Job],
+    folder_of: Callable[[Job], Path],
+    *,
+    executor: str = "pool",
+    workers: int | None = None,
+    ray_address: str | None = None,
+    bar: Any = None,
+) -> dict:
+    """Run ``jobs`` on ``executor`` and write each result into ``folder_of(job)`` as it arrives (REP-10, REP-13).
+
+    Returns the ``run.json`` record (executor, workers, jobs ran, wall
+    seconds, finish time); the caller adds ``skipped``.  The executor is
+    closed however the loop ends, and ``bar`` (a progress bar or None) with it.
+    """
     workers = workers or default_workers()
     if executor == "ray":
-        stream = run_ray(todo, ray_address, workers)
+        stream = run_ray(jobs, ray_address, workers)
     elif executor == "pool":
-        stream = run_pool(todo, workers)
+        stream = run_pool(jobs, workers)
     elif executor == "serial":
-        stream = run_serial(todo)
+        stream = run_serial(jobs)
     else:
-        from xol.errors import ConfigError
-
         raise ConfigError("REP-13", "executor must be 'pool', 'ray' or 'serial'", executor)
-    bar = _bar(len(exp.jobs()), len(done), progress, exp.name)
     t0 = time.perf_counter()
     ran = 0
     try:
         for job, result in stream:
-            write_json_atomic(job_path(out, job), result)
+            folder = folder_of(job)
+            write_json_atomic(job_path(folder, job), result)
             ran += 1
             if bar is not None:
                 bar.set_postfix_str(job.name, refresh=False)
@@ -137,18 +162,14 @@ def run_experiment(
         close = getattr(stream, "close", None)
         if close is not None:
             close()
-    run = {
+    return {
         "executor": executor if executor != "ray" else f"ray ({resolve_ray_address(ray_address)})",
         "workers": workers,
         "ran": ran,
-        "skipped": len(done),
+        "skipped": 0,
         "wall_s": time.perf_counter() - t0,
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     }
-    write_json_atomic(out / "run.json", run)
-    if outputs:
-        write_outputs(exp, out, run)
-    return run
 
 
 def write_outputs(exp: Experiment, out: Path | str, run: dict | None = None) -> dict[str, Any]:
@@ -168,7 +189,8 @@ def write_outputs(exp: Experiment, out: Path | str, run: dict | None = None) -> 
     return {"rates": rates, "figures": figures, "report": out / "report.md", "summary": out / "summary.csv"}
 
 
-def _bar(total: int, initial: int, enabled: bool, name: str):
+def progress_bar(total: int, initial: int, enabled: bool, name: str):
+    """A tqdm bar of jobs with the time left, or None when ``enabled`` is false or tqdm is missing."""
     if not enabled:
         return None
     try:

@@ -1,0 +1,399 @@
+"""Studies: the paper's claims judged under variants of the simulator and of the readings (STU-1 … STU-7).
+
+A *variant* changes one setting from the study's baseline sweep, or a few
+together (a *combination*), and never the code: simulator settings
+(:class:`~xol.sim.soccer.SoccerConfig` fields), learner options
+(``JobConfig.learner``: the readings the spec records as interpretations,
+such as I-5's ``counting``), and what a TimeOut tells the learners
+(``JobConfig.timeouts``).  Each variant is an ordinary sweep
+(:class:`~xol.sim.reproduce.experiment.Experiment`) in its own folder
+``OUT/<variant>/``, so it resumes, reports and reruns like any other
+(REP-10, REP-11); ``OUT/study.json`` records the study.  The claims C1–C6
+are judged in every variant by REP-15's criteria, unchanged
+(:func:`~xol.sim.reproduce.analysis.evaluate_claims`).
+
+A variant that changes only learner options leaves the other methods' jobs
+as they are (a job is a pure function of its method, seed and
+configuration, REP-1), so it runs only the methods it changes and takes the
+others from the baseline's folder (STU-4); the report says which.
+
+Glossary: ``base`` the baseline sweep, ``arm`` a (method, gamma) pair.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from xol.errors import ConfigError
+
+from .experiment import TIMEOUTS, Experiment, Job, JobConfig, learner_config
+
+__all__ = [
+    "Variant",
+    "Study",
+    "STUDIES",
+    "study",
+    "variant_experiment",
+    "borrowed_methods",
+    "STUDY_FORMAT",
+]
+
+#: Version tag of ``study.json``.
+STUDY_FORMAT = "xol.reproduce.study/1"
+
+_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyz0123456789-+.")
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One row of a study: what it changes from the baseline (STU-1, STU-2).
+
+    Attributes
+    ----------
+    name : str
+        Folder name and row name: lower-case letters, digits, ``-``, ``+``
+        and ``.``.  ``default`` is the baseline and changes nothing.
+    label : str
+        The change in words, for the report.
+    soccer : tuple of (key, value)
+        Simulator settings (:func:`xol.sim.soccer.make_config` keys).
+    learner : tuple of (method, key, value)
+        Learner options (``JobConfig.learner``).
+    timeouts : {"penalty", "discard"}
+        What a TimeOut tells the learners (``JobConfig.timeouts``, STU-3).
+    parameter : str
+        The setting varied, for the plot of success against it (empty for a
+        combination or a reading without a scale).
+    value : float, optional
+        The varied setting's value in this variant (the baseline's is
+        :attr:`Study.defaults` ``[parameter]``).
+    """
+
+    name: str
+    label: str
+    soccer: tuple = ()
+    learner: tuple = ()
+    timeouts: str = "penalty"
+    parameter: str = ""
+    value: float | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name or not set(self.name) <= _NAME_CHARS:
+            raise ConfigError("STU-1", "a variant's name is lower-case letters, digits, '-', '+' and '.'", self.name)
+        if self.timeouts not in TIMEOUTS:
+            raise ConfigError("STU-3", f"timeouts must be one of {TIMEOUTS}", self.timeouts)
+        object.__setattr__(self, "soccer", tuple(sorted((str(k), v) for k, v in dict(self.soccer).items())))
+        object.__setattr__(self, "learner", tuple(tuple(t) for t in self.learner))
+
+    @property
+    def changes_nothing(self) -> bool:
+        """True for the baseline: no setting, option or TimeOut handling changed."""
+        return not self.soccer and not self.learner and self.timeouts == "penalty"
+
+    def job(self, base: JobConfig) -> JobConfig:
+        """The baseline's job configuration with this variant's changes (STU-2), validated."""
+        soccer = {**dict(base.soccer), **dict(self.soccer)}
+        learner = {(m, k): v for m, k, v in base.learner}
+        learner.update({(m, k): v for m, k, v in self.learner})
+        return base.replace(
+            soccer=tuple(soccer.items()),
+            learner=tuple((m, k, v) for (m, k), v in learner.items()),
+            timeouts=self.timeouts,
+        )
+
+    def as_dict(self) -> dict:
+        """Plain-data form, as written to ``study.json``."""
+        return {
+            "name": self.name,
+            "label": self.label,
+            "soccer": {k: list(v) if isinstance(v, tuple) else v for k, v in self.soccer},
+            "learner": [[m, k, list(v) if isinstance(v, tuple) else v] for m, k, v in self.learner],
+            "timeouts": self.timeouts,
+            "parameter": self.parameter,
+            "value": self.value,
+        }
+
+
+@dataclass(frozen=True)
+class Study:
+    """A baseline sweep and the variants judged against the paper's claims (STU-1).
+
+    Attributes
+    ----------
+    name : str
+    base : Experiment
+        The baseline sweep: its methods, gammas, seeds and job configuration
+        are every variant's, except what the variant changes.
+    variants : tuple of Variant
+        The rows; the first is the baseline (``default``, no change).
+    purpose : str
+        Why the study exists and how its seeds were chosen, for the report.
+    """
+
+    name: str
+    base: Experiment
+    variants: tuple
+    purpose: str = ""
+    #: The baseline's value of each varied setting, for the plots (``{parameter: value}``).
+    defaults: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        variants = tuple(self.variants)
+        if not variants or not variants[0].changes_nothing or variants[0].name != "default":
+            raise ConfigError("STU-1", "a study's first variant is the baseline 'default', which changes nothing", None)
+        names = [v.name for v in variants]
+        if len(set(names)) != len(names):
+            raise ConfigError("STU-1", "two variants have the same name", names)
+        for v in variants[1:]:
+            if v.changes_nothing:
+                raise ConfigError("STU-1", "only the baseline may change nothing", v.name)
+            variant_experiment(self, v)  # every variant is a valid sweep, checked before any job runs
+        object.__setattr__(self, "variants", variants)
+
+    def variant(self, name: str) -> Variant:
+        """The variant called ``name``.
+
+        Raises
+        ------
+        ConfigError
+            STU-6 for an unknown name.
+        """
+        for v in self.variants:
+            if v.name == name:
+                return v
+        raise ConfigError("STU-6", f"study {self.name!r} has no variant of that name; it has {self.names()}", name)
+
+    def names(self) -> list[str]:
+        """The variants' names, in row order."""
+        return [v.name for v in self.variants]
+
+    def replace(self, **changes: Any) -> Study:
+        """A copy with the given fields changed, validated as on construction."""
+        return dataclasses.replace(self, **changes)
+
+    def with_seeds(self, n: int) -> Study:
+        """The study with seeds ``0 .. n-1`` (STU-6); finished jobs of the other seeds stay valid."""
+        if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+            raise ConfigError("STU-6", "--seeds must be at least 1", n)
+        return self.replace(base=self.base.replace(seeds=tuple(range(n))))
+
+    def as_dict(self) -> dict:
+        """Plain-data form, as written to ``OUT/study.json``."""
+        return {
+            "format": STUDY_FORMAT,
+            "name": self.name,
+            "purpose": self.purpose,
+            "base": self.base.as_dict(),
+            "variants": [v.as_dict() for v in self.variants],
+            "defaults": self.defaults,
+        }
+
+
+def borrowed_methods(st: Study, v: Variant) -> tuple:
+    """The baseline's methods whose jobs ``v`` leaves as they are, taken from the baseline's folder (STU-4).
+
+    Only a variant that changes learner options and nothing else borrows:
+    a method whose configuration those options leave equal to the
+    baseline's.  Every other variant runs every method.
+    """
+    if v.changes_nothing or v.soccer or v.timeouts != st.base.job.timeouts:
+        return ()
+    job = v.job(st.base.job)
+    return tuple(
+        m
+        for m in st.base.methods
+        if learner_config(m, None, job.learner) == learner_config(m, None, st.base.job.learner)
+    )
+
+
+def variant_experiment(st: Study, v: Variant, *, borrowed: bool = True) -> Experiment:
+    """The sweep of variant ``v``: the baseline with ``v``'s changes (STU-2).
+
+    With ``borrowed`` (the default) the methods ``v`` borrows from the
+    baseline are left out (:func:`borrowed_methods`): it is what runs in
+    ``OUT/<variant>/``.  Without, every method of the baseline: what its
+    claims are judged on.
+    """
+    job = v.job(st.base.job)
+    methods = st.base.methods
+    if borrowed:
+        methods = tuple(m for m in methods if m not in borrowed_methods(st, v))
+    return st.base.replace(name=f"{st.name}/{v.name}", methods=methods, job=job)
+
+
+def study_jobs(st: Study, variants: list[Variant] | None = None) -> list[tuple[Variant, Job]]:
+    """Every job of the study's variants, seed-major, so a partial study covers every row (STU-6)."""
+    chosen = list(st.variants) if variants is None else variants
+    per = [(v, variant_experiment(st, v)) for v in chosen]
+    out = []
+    for seed in st.base.seeds:
+        for v, exp in per:
+            out += [(v, Job(m, g, seed, exp.job)) for m, g in exp.arms()]
+    return out
+
+
+# --- the studies ------------------------------------------------------------------------
+
+_PAPER_SIDE = ("improved_parp", "paps", "q_learning", "random")
+
+
+def _sim(name: str, label: str, parameter: str = "", value: float | None = None, **soccer: Any) -> Variant:
+    """A variant of simulator settings; one setting alone is also the parameter plotted, at its value."""
+    if not soccer:
+        soccer = {parameter: value}
+    return Variant(name, label, soccer=tuple(soccer.items()), parameter=parameter, value=value)
+
+
+def _sensitivity() -> Study:
+    """The sensitivity study of the paper's claims (spec/reproduce.md STU-7, RI-13)."""
+    base = Experiment(
+        "sensitivity",
+        _PAPER_SIDE,
+        (0.5, 0.8, 1.0),
+        tuple(range(20)),
+        JobConfig(trials=500, block=50, diagnostics=True),
+    )
+    deg = math.pi / 180.0
+    variants = (
+        Variant("default", "the simulator and readings at their defaults"),
+        _sim("opponent-slow", "opponent top speed 0.15 m/s (default 0.3)", "opponent_speed", 0.15),
+        _sim("opponent-fast", "opponent top speed 0.5 m/s, the learners' (default 0.3)", "opponent_speed", 0.5),
+        _sim("reaction-slow", "opponent gain 1 /s: it closes in slowly (default 5)", "opponent_gain", 1.0),
+        _sim("reaction-fast", "opponent gain 20 /s: it reacts at once (default 5)", "opponent_gain", 20.0),
+        _sim("timeout-6s", "TimeOut after 6 s (the paper's 12 s)", "timeout", 6.0),
+        _sim("timeout-24s", "TimeOut after 24 s (the paper's 12 s)", "timeout", 24.0),
+        _sim(
+            "noise-none",
+            "no movement, turn or kick noise (the paper's 0.1 mm/s and 0.01°)",
+            "noise_x",
+            0.0,
+            move_noise=0.0,
+            angle_noise=0.0,
+        ),
+        _sim(
+            "noise-x100",
+            "noise 100 times the paper's: 10 mm/s and 1°",
+            "noise_x",
+            100.0,
+            move_noise=1e-2,
+            angle_noise=1.0 * deg,
+        ),
+        _sim(
+            "layout-far",
+            "learners 1.8 m apart instead of 1.2 m, the ball in front of learner_0",
+            learner_0_start=(-0.9, -0.3, 0.0),
+            ball_start=(-0.7855, -0.3),
+            learner_1_start=(0.9, 0.0, math.pi),
+        ),
+        _sim(
+            "layout-blocking",
+            "the opponent starts on the passing line, at (0, -0.15)",
+            opponent_start=(0.0, -0.15, -math.pi / 2),
+        ),
+        _sim(
+            "decision-30ms",
+            "a decision every 10 physics steps, 30 ms (the paper's 3 ms)",
+            "decision_ms",
+            30.0,
+            decision_period=10,
+        ),
+        Variant("timeouts-discarded", "a TimeOut is told to no learner (the paper: a penalty)", timeouts="discard"),
+        Variant(
+            "counting-once",
+            "Improved PARP grows Np once per judging episode (PL-7; the default, per selection, is I-5's)",
+            learner=(("improved_parp", "counting", "once"),),
+        ),
+        _sim(
+            "opponent-fast+reaction-fast",
+            "opponent top speed 0.5 m/s and gain 20 /s",
+            opponent_speed=0.5,
+            opponent_gain=20.0,
+        ),
+        _sim(
+            "opponent-fast+timeout-6s",
+            "opponent top speed 0.5 m/s and TimeOut after 6 s",
+            opponent_speed=0.5,
+            timeout=6.0,
+        ),
+    )
+    return Study(
+        "sensitivity",
+        base,
+        variants,
+        purpose=(
+            "Which conditions make the paper's claims hold (issue: the sensitivity study). One setting changed at a "
+            "time from the baseline, plus two combinations that make the opponent harder. 20 seeds per arm, 500 "
+            "trials in blocks of 50 (RI-13 says why)."
+        ),
+        defaults={
+            "opponent_speed": 0.3,
+            "opponent_gain": 5.0,
+            "timeout": 12.0,
+            "noise_x": 1.0,
+            "decision_ms": 3.0,
+        },
+    )
+
+
+def _tiny() -> Study:
+    """Two variants, two seeds, a few trials: what the tests run end to end (STU-7)."""
+    base = Experiment(
+        "tiny",
+        _PAPER_SIDE,
+        (0.8,),
+        (0, 1),
+        JobConfig(trials=20, block=10, soccer=(("decision_period", 25),), diagnostics=True),
+    )
+    return Study(
+        "tiny",
+        base,
+        (
+            Variant("default", "the test preset's settings"),
+            _sim("opponent-fast", "opponent top speed 0.5 m/s", "opponent_speed", 0.5),
+            Variant(
+                "counting-once",
+                "Improved PARP counts Np once per episode",
+                learner=(("improved_parp", "counting", "once"),),
+            ),
+        ),
+        purpose="a tiny study for the tests",
+        defaults={"opponent_speed": 0.3},
+    )
+
+
+#: The studies by name (STU-7): ``sensitivity`` (the paper's claims under the simulator's and the
+#: readings' variants) and ``tiny`` (for the tests).
+STUDIES: dict[str, Any] = {"sensitivity": _sensitivity, "tiny": _tiny}
+
+
+def study(name: str) -> Study:
+    """The study called ``name`` (STU-7).
+
+    Raises
+    ------
+    ConfigError
+        STU-7 for an unknown name.
+    """
+    try:
+        return STUDIES[name]()
+    except KeyError:
+        raise ConfigError("STU-7", f"unknown study; choose from {sorted(STUDIES)}", name) from None
+
+
+def read_study(out: Path | str) -> dict | None:
+    """``OUT/study.json`` as plain data, or None; a corrupt file raises ConfigError (STU-6)."""
+    path = Path(out) / "study.json"
+    if not path.exists():
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise ConfigError("STU-6", f"{path} is not a study record ({type(exc).__name__})", str(path)) from None
+    if not isinstance(data, dict) or data.get("format") != STUDY_FORMAT or not isinstance(data.get("name"), str):
+        raise ConfigError("STU-6", f"{path} is not a study record", str(path))
+    return data

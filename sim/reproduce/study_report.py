@@ -1,0 +1,477 @@
+"""The study's report: the paper's claims x the variants, with the diagnostics that explain each row (STU-5).
+
+Everything is computed from the variants' job files, like a sweep's report
+(REP-11): :func:`variant_rates` collects a variant's block rates (its own
+jobs, and the baseline's for the methods it borrows, STU-4),
+:func:`~xol.sim.reproduce.analysis.evaluate_claims` judges C1–C6 on them by
+REP-15's criteria, unchanged, and :func:`diagnostics` reads the branch
+counts and rule counts the jobs recorded (``JobConfig.diagnostics``).
+
+Outputs, in the study's folder: ``study.md`` (the table of verdicts with
+each claim's key difference and its 95 % interval, the rows that reproduce
+every claim, the claims that hold in every row, the diagnostics, the cost),
+``study.csv`` (one line per variant and claim) and ``figures/``:
+``study_verdicts.png`` (a heat map of the verdicts), ``study_parameters.png``
+(late success against each varied setting) and ``study_seeds.png`` (each
+seed's late success per row, Improved PARP γ = 0.8 and PAPS).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import textwrap
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .analysis import CLAIMS, Claim, Comparison, Rates, collect, evaluate_claims, late, seed_spread
+from .experiment import PAPER_GAMMA, gamma_text, method_label
+from .store import finished_jobs, write_text_atomic
+from .study import Study, Variant, borrowed_methods, variant_experiment
+
+__all__ = [
+    "VERDICT_MARKS",
+    "Row",
+    "variant_rates",
+    "key_comparison",
+    "diagnostics",
+    "study_rows",
+    "study_csv",
+    "build_study_report",
+    "write_study_report",
+    "STUDY_FIGURES",
+]
+
+#: Short marks of the verdicts, for the table.
+VERDICT_MARKS = {"confirmed": "✔", "not supported": "✘", "inconclusive": "?", "not tested": "–"}
+
+#: The study's figures: file name -> what it shows.
+STUDY_FIGURES = {
+    "study_verdicts.png": "verdict of each claim in each variant, with the key difference",
+    "study_parameters.png": "late success against each varied setting",
+    "study_seeds.png": "each seed's late success in each variant (Improved PARP γ = 0.8 and PAPS)",
+}
+
+
+@dataclass
+class Row:
+    """One variant of the study, judged (STU-5)."""
+
+    #: The variant.
+    variant: Variant
+    #: Its block rates, every method of the baseline (borrowed ones included).
+    rates: Rates
+    #: The verdicts on C1–C6, in order.
+    claims: list
+    #: The methods taken from the baseline's folder (STU-4).
+    borrowed: tuple
+    #: :func:`diagnostics` of the row.
+    diagnostics: dict
+    #: Jobs finished / jobs of the row (borrowed ones counted where they are).
+    finished: int
+    #: Jobs of the row.
+    total: int
+    #: CPU seconds of the row's own jobs.
+    cpu_s: float
+
+
+def variant_rates(st: Study, out: Path | str, v: Variant) -> tuple[Rates, int, float]:
+    """The block rates of variant ``v`` from the job files, its finished jobs and their CPU seconds (STU-4).
+
+    The variant's own jobs are read from ``OUT/<variant>/``; the methods it
+    borrows, from ``OUT/default/``.
+    """
+    out = Path(out)
+    own = variant_experiment(st, v)
+    results = finished_jobs(out / v.name, own)
+    cpu = sum(r["timing"]["cpu_s"] for r in results.values())
+    borrowed = borrowed_methods(st, v)
+    if borrowed:
+        base = variant_experiment(st, st.variants[0]).replace(methods=borrowed)
+        results.update(finished_jobs(out / st.variants[0].name, base))
+    return collect(variant_experiment(st, v, borrowed=False), results), len(results), cpu
+
+
+def key_comparison(claim: Claim) -> tuple[str, Comparison] | None:
+    """The comparison that decides ``claim``'s verdict: the paper's γ's for C2, the deciding part for C3."""
+    if not claim.rows:
+        return None
+    if claim.id == "C2":
+        mark = f"γ={gamma_text(PAPER_GAMMA)} "
+        for desc, c, _ in claim.rows:
+            if mark in desc:
+                return desc, c
+        return None
+    if claim.id == "C3":
+        for wanted in ("not supported", "inconclusive"):
+            for desc, c, verdict in claim.rows:
+                if verdict == wanted:
+                    return desc, c
+        desc, c, _ = min(claim.rows, key=lambda r: r[1].low)
+        return desc, c
+    desc, c, _ = claim.rows[0]
+    return desc, c
+
+
+def diagnostics(rates: Rates) -> dict:
+    """What explains a row (STU-5), from its job files.
+
+    Returns
+    -------
+    dict
+        ``paps_all_marked``: share of PAPS's decisions in the last block made
+        in its all-marked branch (PAPS-4); ``paps_marked``: share of the rules
+        PAPS has selected that are marked at the end; ``iparp_penalty``: share
+        of the rules Improved PARP γ = 0.8 has selected that it judges penalty
+        rules at the end (``PL > γ``); ``iparp_branches``: shares of its
+        last-block decisions per branch (:mod:`~xol.sim.reproduce.watch`);
+        ``mix``: Improved PARP γ = 0.8's late success, TimeOut, miss and
+        short-pass rates (%); ``spread``: learned / stuck / seeds for
+        Improved PARP γ = 0.8 and PAPS (REP-17a).  A value is NaN where the
+        jobs recorded no diagnostics.
+    """
+    out: dict = {}
+    branch_counts: dict = {"paps": {}, "improved_parp": {}}
+    rules: dict = {"paps": [0, 0], "improved_parp": [0, 0]}
+    for job, res in rates.results.items():
+        if job.method == "improved_parp" and job.gamma != PAPER_GAMMA:
+            continue
+        for learner in res.get("diagnostics", {}).values():
+            counts = branch_counts.get(job.method)
+            if counts is None:
+                continue
+            for b, c in learner["branches"].items():
+                counts[b] = counts.get(b, 0) + c
+            rules[job.method][0] += learner["rules"]["penalty"]
+            rules[job.method][1] += learner["rules"]["known"]
+
+    def share(counts: dict, key: str) -> float:
+        total = sum(counts.values())
+        return counts.get(key, 0) / total if total else math.nan
+
+    out["paps_all_marked"] = share(branch_counts["paps"], "all_marked")
+    out["paps_marked"] = rules["paps"][0] / rules["paps"][1] if rules["paps"][1] else math.nan
+    out["iparp_penalty"] = (
+        rules["improved_parp"][0] / rules["improved_parp"][1] if rules["improved_parp"][1] else math.nan
+    )
+    ip = branch_counts["improved_parp"]
+    out["iparp_branches"] = {b: share(ip, b) for b in ("clean", "lax_cut", "strict_cut", "no_rational")}
+    arm = rates.arm("improved_parp", PAPER_GAMMA)
+    mix = {}
+    for name in ("success", "timeout", "miss", "short_pass"):
+        v = late(arm[name]) if arm is not None else np.array([])
+        v = v[~np.isnan(v)]
+        mix[name] = float(v.mean()) if len(v) else math.nan
+    out["mix"] = mix
+    out["spread"] = {}
+    for key, a in (("improved_parp", ("improved_parp", PAPER_GAMMA)), ("paps", ("paps", None))):
+        if a in rates.values:
+            sp = seed_spread(rates, a)
+            out["spread"][key] = (sp.learned, sp.stuck, sp.n)
+    return out
+
+
+def study_rows(st: Study, out: Path | str) -> list[Row]:
+    """Every variant with a folder, judged from its job files (STU-5)."""
+    out = Path(out)
+    rows = []
+    for v in st.variants:
+        if not (out / v.name / "experiment.json").exists():
+            continue
+        rates, finished, cpu = variant_rates(st, out, v)
+        total = len(variant_experiment(st, v, borrowed=False).jobs())
+        rows.append(
+            Row(v, rates, evaluate_claims(rates), borrowed_methods(st, v), diagnostics(rates), finished, total, cpu)
+        )
+    return rows
+
+
+def _num(x: float) -> str:
+    return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.4f}"
+
+
+def study_csv(rows: list[Row]) -> str:
+    """One line per variant and claim: verdict, the key difference, its interval and seeds (STU-5)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["variant", "claim", "verdict", "comparison", "difference", "low", "high", "n_seeds"])
+    for r in rows:
+        for c in r.claims:
+            k = key_comparison(c)
+            if k is None:
+                w.writerow([r.variant.name, c.id, c.verdict, "", "", "", "", 0])
+            else:
+                desc, cmp = k
+                w.writerow(
+                    [r.variant.name, c.id, c.verdict, desc, _num(cmp.mean), _num(cmp.low), _num(cmp.high), cmp.n]
+                )
+    return buf.getvalue()
+
+
+def _pct(x: float) -> str:
+    return "–" if not math.isfinite(x) else f"{100 * x:.1f} %"
+
+
+def _rate(x: float) -> str:
+    return "–" if not math.isfinite(x) else f"{x:.1f}"
+
+
+def _seeds(spread: dict, key: str) -> str:
+    return "–" if key not in spread else " / ".join(str(x) for x in spread[key])
+
+
+def _cell(c: Claim) -> str:
+    k = key_comparison(c)
+    mark = VERDICT_MARKS[c.verdict]
+    if k is None or not math.isfinite(k[1].mean):
+        return f"{mark} {c.verdict}"
+    cmp = k[1]
+    return f"{mark} {cmp.mean:+.1f} [{cmp.low:+.1f}, {cmp.high:+.1f}]"
+
+
+def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: list[Path]) -> str:
+    """``study.md``: the verdicts, what reproduces the paper, what holds everywhere, the diagnostics, the cost."""
+    out = Path(out)
+    base = st.base
+    lines = [f"# Study `{st.name}`: the paper's claims under variants", ""]
+    if st.purpose:
+        lines += [st.purpose, ""]
+    lines += [
+        f"Baseline: {', '.join(base.methods)}; Improved PARP at γ = {', '.join(map(gamma_text, base.gammas))}; "
+        f"{len(base.seeds)} seeds; {base.job.trials} trials per job in blocks of {base.job.block} "
+        f"(late = the last {max(1, math.ceil(base.job.blocks / 4))} blocks, early = the first "
+        f"{max(1, math.ceil(base.job.blocks / 2))}). Each variant changes what its row says and nothing else. "
+        "The verdicts follow REP-15's criteria, fixed before the run: paired by seed, 95 % Student-t interval, "
+        "δ = 5 percentage points.",
+        "",
+    ]
+    incomplete = [r for r in rows if r.finished < r.total]
+    if incomplete:
+        lines += [
+            f"**In progress:** {len(incomplete)} of {len(rows)} rows are not finished "
+            f"({sum(r.finished for r in rows)} of {sum(r.total for r in rows)} jobs, borrowed ones counted in "
+            "each row that reads them); their verdicts are on the seeds finished so far.",
+            "",
+        ]
+    lines += ["## Verdicts", ""]
+    lines += [
+        "Each cell: the verdict (✔ confirmed, ✘ not supported, ? inconclusive, – not tested) and the key "
+        "difference in percentage points with its 95 % interval (C2: Improved PARP γ = 0.8 − PAPS; C3: the "
+        "part of γ = 0.8 − other γ that decides). The claims:",
+        "",
+    ]
+    for cid, (text, source, _) in CLAIMS.items():
+        lines.append(f"- **{cid}** {text} ({source})")
+    lines += ["", "| variant | seeds | " + " | ".join(CLAIMS) + " |", "|---|---|" + "---|" * len(CLAIMS)]
+    for r in rows:
+        seeds = len({j.seed for j in r.rates.results})
+        lines.append(f"| {r.variant.name} | {seeds} | " + " | ".join(_cell(c) for c in r.claims) + " |")
+    lines.append("")
+    full = [r.variant.name for r in rows if all(c.verdict == "confirmed" for c in r.claims)]
+    lines.append("**Variants that reproduce every claim of the paper:** " + (", ".join(full) if full else "none") + ".")
+    for cid in CLAIMS:
+        verdicts = {r.variant.name: next(c.verdict for c in r.claims if c.id == cid) for r in rows}
+        kinds = sorted(set(verdicts.values()))
+        if kinds == ["confirmed"]:
+            lines.append(f"- {cid} is confirmed in every variant.")
+        elif kinds == ["not supported"]:
+            lines.append(f"- {cid} is not supported in any variant.")
+        else:
+            parts = []
+            for k in ("confirmed", "not supported", "inconclusive", "not tested"):
+                names = [n for n, vv in verdicts.items() if vv == k]
+                if names:
+                    parts.append(f"{k} in {', '.join(names)}")
+            lines.append(f"- {cid}: " + "; ".join(parts) + ".")
+    lines += [
+        "",
+        "## The variants",
+        "",
+        "| variant | what it changes | runs | borrowed from default |",
+        "|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r.variant.name} | {r.variant.label} | {r.finished}/{r.total} jobs | {', '.join(r.borrowed) or '–'} |"
+        )
+    lines += [
+        "",
+        "## What explains each row",
+        "",
+        "PAPS all-marked: share of PAPS's decisions in the last block taken in its all-marked branch (the least "
+        "PS[-] rule, PAPS-4), the branch the paper's argument against PAPS is about. Marked / penalty rules: "
+        "share of the rules each learner has selected that it judges penalty rules at the end (PAPS: marked; "
+        "Improved PARP γ = 0.8: PL > γ). Branches: Improved PARP γ = 0.8's last-block decisions by branch "
+        "(clean, lax cut, strict cut, no rational rule; REP-17b). Mix: its late success, TimeOut, miss and "
+        "short-pass rates (%). Seeds: learned (late success ≥ 90 %) / stuck (≤ 10 %) / finished.",
+        "",
+        "| variant | PAPS all-marked | PAPS marked | IPARP penalty rules | IPARP clean / lax / strict / none "
+        "| IPARP success / TimeOut / miss / short | IPARP seeds | PAPS seeds |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        d = r.diagnostics
+        br = d["iparp_branches"]
+        mix = d["mix"]
+        spread = d["spread"]
+        lines.append(
+            f"| {r.variant.name} | {_pct(d['paps_all_marked'])} | {_pct(d['paps_marked'])} | "
+            f"{_pct(d['iparp_penalty'])} | "
+            + " / ".join(_pct(br[b]) for b in ("clean", "lax_cut", "strict_cut", "no_rational"))
+            + " | "
+            + " / ".join(_rate(mix[k]) for k in ("success", "timeout", "miss", "short_pass"))
+            + f" | {_seeds(spread, 'improved_parp')} | {_seeds(spread, 'paps')} |"
+        )
+    if figures:
+        lines += ["", "## Figures", ""]
+        for f in figures:
+            lines.append(f"- [`{f.name}`](figures/{f.name}): {STUDY_FIGURES.get(f.name, '')}")
+    cpu = sum(r.cpu_s for r in rows)
+    lines += ["", "## Cost and how to rerun", ""]
+    try:
+        run = json.loads((out / "run.json").read_text(encoding="utf-8"))
+        wall = f"; the last run took {run['wall_s'] / 3600:.2f} h of wall time with {run['workers']} workers"
+    except (OSError, ValueError, KeyError):
+        wall = ""
+    lines += [
+        f"The jobs finished so far took {cpu / 3600:.2f} CPU-hours{wall}. Each row is an ordinary sweep in "
+        f"its own folder (`{st.name}/<variant>/`, with its own `report.md`).",
+        "",
+        "Rerun or continue the study, or one row of it (the baseline always runs with it; finished jobs are kept):",
+        "",
+        "```",
+        f"xol reproduce --study {st.name} --out DIR",
+        f"xol reproduce --study {st.name} --variant {rows[-1].variant.name if rows else 'NAME'} --out DIR",
+        "```",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_study_report(st: Study, out: Path | str) -> dict:
+    """Write ``study.md``, ``study.csv`` and the figures from the job files; return the rows and paths."""
+    out = Path(out)
+    rows = study_rows(st, out)
+    write_text_atomic(out / "study.csv", study_csv(rows))
+    figures = write_study_figures(st, rows, out / "figures") if rows else []
+    write_text_atomic(out / "study.md", build_study_report(st, out, rows, figures))
+    return {"rows": rows, "figures": figures, "report": out / "study.md", "csv": out / "study.csv"}
+
+
+_VERDICT_COLOURS = {
+    "confirmed": "#4c9a4c",
+    "not supported": "#c8553d",
+    "inconclusive": "#e0c060",
+    "not tested": "#cccccc",
+}
+
+
+def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
+    """The verdict heat map, late success against each varied setting, and the seeds of each row."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+
+    from .figures import _save
+
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    # 1. heat map
+    order = list(_VERDICT_COLOURS)
+    grid = np.array([[order.index(c.verdict) for c in r.claims] for r in rows])
+    cap_lines = textwrap.wrap(
+        "Green: confirmed, red: not supported, yellow: inconclusive, grey: not tested (REP-15). Each cell: the "
+        "key difference in percentage points and its 95 % interval (see study.md).",
+        110,
+    )
+    cap = "\n".join(cap_lines)
+    h = 0.42 * len(rows) + 1.6
+    fig, ax = plt.subplots(figsize=(11, h))
+    ax.imshow(grid, cmap=ListedColormap(list(_VERDICT_COLOURS.values())), vmin=0, vmax=3, aspect="auto")
+    for i, r in enumerate(rows):
+        for j, c in enumerate(r.claims):
+            k = key_comparison(c)
+            text = (
+                ""
+                if k is None or not math.isfinite(k[1].mean)
+                else f"{k[1].mean:+.0f} [{k[1].low:+.0f}, {k[1].high:+.0f}]"
+            )
+            ax.text(j, i, text, ha="center", va="center", fontsize=7)
+    ax.set_xticks(range(len(CLAIMS)), list(CLAIMS))
+    ax.set_yticks(range(len(rows)), [r.variant.name for r in rows], fontsize=8)
+    ax.set_title(f"Study {st.name}: verdict of each claim per variant", pad=4)
+    paths.append(_save(fig, plt, folder, "study_verdicts.png", cap, 0.55 / h + 0.03, 1 - 0.35 / h))
+    # 2. success against each varied parameter
+    params: dict = {}
+    for r in rows:
+        if r.variant.parameter and r.variant.value is not None:
+            params.setdefault(r.variant.parameter, []).append(r)
+    if params:
+        base_row = rows[0] if rows[0].variant.changes_nothing else None
+        n = len(params)
+        fig, axes = plt.subplots(1, n, figsize=(3.2 * n + 0.6, 3.9), squeeze=False)
+        arms = [("improved_parp", PAPER_GAMMA), ("paps", None), ("q_learning", None), ("random", None)]
+        for ax, (param, prow) in zip(axes[0], params.items()):
+            pts = [(r.variant.value, r) for r in prow]
+            if base_row is not None and param in st.defaults:
+                pts.append((st.defaults[param], base_row))
+            pts.sort(key=lambda t: t[0])
+            for i, arm in enumerate(arms):
+                ys, es, xs = [], [], []
+                for x, r in pts:
+                    a = r.rates.arm(*arm)
+                    if a is None:
+                        continue
+                    v = late(a["success"])
+                    v = v[~np.isnan(v)]
+                    if not len(v):
+                        continue
+                    xs.append(x)
+                    ys.append(v.mean())
+                    es.append(v.std(ddof=1) / math.sqrt(len(v)) if len(v) > 1 else 0.0)
+                if xs:
+                    ax.errorbar(xs, ys, yerr=es, marker="o", ms=4, capsize=2, label=method_label(*arm), color=f"C{i}")
+            ax.set_xlabel(param)
+            ax.set_ylim(-2, 102)
+            ax.grid(alpha=0.3)
+        axes[0][0].set_ylabel("late success rate (%)")
+        axes[0][0].legend(fontsize=7)
+        cap = (
+            "Late success (mean ± 1 standard error across seeds) against the setting each variant changes; "
+            "the baseline's value included."
+        )
+        paths.append(_save(fig, plt, folder, "study_parameters.png", "\n".join(textwrap.wrap(cap, 120)), 0.3, 0.95))
+    # 3. seeds per row
+    fig_h = 0.3 * len(rows) + 2.2
+    fig, axes = plt.subplots(1, 2, figsize=(10, fig_h), sharey=True, squeeze=False)
+    golden = (math.sqrt(5) - 1) / 2
+    for ax, arm, title in (
+        (axes[0][0], ("improved_parp", PAPER_GAMMA), "Improved PARP γ=0.8"),
+        (axes[0][1], ("paps", None), "PAPS"),
+    ):
+        for i, r in enumerate(rows):
+            if arm not in r.rates.values:
+                continue
+            sp = seed_spread(r.rates, arm)
+            late_values = np.array([v for _, v in sp.values])
+            offsets = np.array([((j * golden) % 1.0 - 0.5) * 0.5 for j in range(sp.n)])
+            ax.scatter(
+                late_values, i + offsets, s=10, alpha=0.7, linewidths=0, color="C0" if arm[0] == "paps" else "C3"
+            )
+            if sp.n:
+                ax.plot([sp.mean], [i], marker="|", ms=12, color="black")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlim(-2, 102)
+        ax.grid(alpha=0.3, axis="x")
+        ax.set_xlabel("late success rate (%)")
+    axes[0][0].set_yticks(range(len(rows)), [r.variant.name for r in rows], fontsize=8)
+    axes[0][0].invert_yaxis()
+    cap = "Each dot is one seed's late success in that variant; the bar is the mean."
+    paths.append(_save(fig, plt, folder, "study_seeds.png", cap, 0.75 / fig_h + 0.05, 1 - 0.35 / fig_h))
+    return paths
