@@ -134,6 +134,7 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
             "xol.sim.reproduce.study",
             "xol.sim.reproduce.study_run",
             "xol.sim.reproduce.study_report",
+            "xol.sim.reproduce.beyond_claims",
             "xol.sim.reproduce.camera",
             "xol.sim.reproduce.cli",
             "xol.sim.reproduce.*",

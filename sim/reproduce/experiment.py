@@ -45,6 +45,7 @@ __all__ = [
     "JOB_FORMAT",
     "TIMEOUTS",
     "learner_options",
+    "schedule_from_spec",
 ]
 
 #: Version tag of a job's result file; part of every digest (REP-3).
@@ -169,13 +170,19 @@ class JobConfig:
     timeouts : {"penalty", "discard"}
         What the learners are told at a TimeOut (STU-3): a penalty (the
         paper's setting) or nothing (the episode is discarded).
+    gamma_schedule : tuple
+        A γ that changes while learning (beyond the paper, spec/beyond.md
+        GAM-4, BEX-2): ``("linear", start, end, trials)`` or ``("steps",
+        (t0, g0), (t1, g1), ...)`` with ``t0 = 0``; before each trial the
+        learners of a method that takes γ are given the schedule's value
+        (:meth:`xol.ImprovedPARP.set_gamma`).  Empty: the arm's γ throughout.
     diagnostics : bool
         Also record, in the last block of trials, which branch of Improved
         PARP's and PAPS's selection decided (REP-17b's branches) and, at the
         end, the share of known rules judged penalty rules (STU-5).  It does
         not change the outcomes.
 
-    The last three were added after the job format was fixed: at their
+    The last four were added after the job format was fixed: at their
     defaults they are left out of the digest and of the job files (REP-3a).
 
     Raises
@@ -194,6 +201,7 @@ class JobConfig:
     learner: tuple = field(default=(), metadata={"neutral": True})
     timeouts: str = field(default="penalty", metadata={"neutral": True})
     diagnostics: bool = field(default=False, metadata={"neutral": True})
+    gamma_schedule: tuple = field(default=(), metadata={"neutral": True})
 
     def __post_init__(self) -> None:
         _whole(self.trials, "trials")
@@ -215,6 +223,7 @@ class JobConfig:
             raise ConfigError("STU-3", f"timeouts must be one of {TIMEOUTS}", self.timeouts)
         if not isinstance(self.diagnostics, bool):
             raise ConfigError("STU-5", "diagnostics must be True or False", self.diagnostics)
+        object.__setattr__(self, "gamma_schedule", _schedule_spec(self.gamma_schedule))
 
     @property
     def blocks(self) -> int:
@@ -246,7 +255,13 @@ class JobConfig:
             out["timeouts"] = self.timeouts
         if self.diagnostics:
             out["diagnostics"] = True
+        if self.gamma_schedule:
+            out["gamma_schedule"] = [list(x) if isinstance(x, tuple) else x for x in self.gamma_schedule]
         return out
+
+    def schedule(self):
+        """The γ schedule of :attr:`gamma_schedule` (:mod:`xol.gamma_schedule`), or None without one."""
+        return schedule_from_spec(self.gamma_schedule) if self.gamma_schedule else None
 
     @classmethod
     def from_dict(cls, data: dict) -> JobConfig:
@@ -261,6 +276,7 @@ class JobConfig:
             learner=tuple(data.get("learner", ())),
             timeouts=data.get("timeouts", "penalty"),
             diagnostics=data.get("diagnostics", False),
+            gamma_schedule=tuple(tuple(x) if isinstance(x, list) else x for x in data.get("gamma_schedule", ())),
         )
 
     def digest(self) -> str:
@@ -284,6 +300,42 @@ class JobConfig:
             },
             "learners": learner_configs(self.learner),
         }
+
+
+def schedule_from_spec(spec: tuple):
+    """The schedule a ``JobConfig.gamma_schedule`` names (BEX-2): :func:`xol.gamma_schedule.linear` or ``steps``.
+
+    >>> schedule_from_spec(("linear", 1.0, 0.5, 3))(1)
+    0.75
+    >>> schedule_from_spec(("steps", (0, 1.0), (500, 0.5)))(600)
+    0.5
+    """
+    from xol.gamma_schedule import linear, steps
+
+    kind, *args = spec
+    if kind == "linear" and len(args) == 3:
+        return linear(*args)
+    if kind == "steps" and args and all(isinstance(a, tuple) and len(a) == 2 for a in args):
+        return steps(dict(args))
+    raise ConfigError("BEX-2", "a gamma schedule is ('linear', start, end, trials) or ('steps', (t, gamma), ...)", spec)
+
+
+def _schedule_spec(value: Any) -> tuple:
+    """``value`` as a checked schedule spec (a tuple; lists become tuples), or () for none."""
+    if value in ((), None, []):
+        return ()
+    if not isinstance(value, (tuple, list)) or not value:
+        raise ConfigError("BEX-2", "a gamma schedule is a tuple", value)
+    spec = tuple(tuple(x) if isinstance(x, list) else x for x in value)
+    try:
+        schedule_from_spec(spec)
+    except SpecError as exc:  # before ValueError: the errors of xol are ValueErrors too
+        if exc.clause == "BEX-2":
+            raise
+        raise ConfigError("BEX-2", f"the schedule is refused ({exc.clause})", value) from exc
+    except (TypeError, ValueError):
+        raise ConfigError("BEX-2", "a gamma schedule's values are numbers", value) from None
+    return spec
 
 
 def _learner_overrides(value: Any) -> tuple:

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 import xol
+from xol.gamma_schedule import gamma_for_trial
 
 from .camera import camera_env
 from .experiment import JOB_FORMAT, METHODS, Job, digest_fields, learner_config, learner_configs, learner_options
@@ -93,6 +94,7 @@ def run_trials(
     *,
     on_step: Callable[[Any, dict], None] | None = None,
     discard: Collection[str] = (),
+    gamma: Callable[..., Any] | None = None,
 ) -> Iterator[tuple[str, int]]:
     """The learning-trial loop of the soccer learners (REP-5): one trial per seed, yielding ``(kind, decisions)``.
 
@@ -102,12 +104,20 @@ def run_trials(
     with a penalty of that kind otherwise (paper §4.1: the three penalties
     are "treated as the same penalty").  A trial that ends in a kind of
     ``discard`` is told to no learner: its episode is discarded (STU-3,
-    AG-1).  ``on_step(env, infos)``, if given, is called after every step.
-    Stop iterating to stop the run.
+    AG-1).  With ``gamma``, a schedule ``f(t, outcomes)`` (:mod:`xol.gamma_schedule`),
+    each learner is given its value for trial ``t`` before the trial starts
+    (``set_gamma``, GAM-4; ``outcomes`` are the earlier trials' kinds).
+    ``on_step(env, infos)``, if given, is called after every step.  Stop
+    iterating to stop the run.
     """
     from xol.sim.soccer import LEARNERS
 
-    for trial_seed in trial_seeds:
+    outcomes: list[str] = []
+    for t, trial_seed in enumerate(trial_seeds):
+        if gamma is not None:
+            value = gamma_for_trial(gamma, t, outcomes)
+            for learner in learners:
+                learner.set_gamma(value)
         obs, _ = env.reset(seed=trial_seed)
         for learner in learners:
             learner.reset_episode()
@@ -126,6 +136,7 @@ def run_trials(
                 learner.reset_episode()
             else:
                 learner.end_episode(event, kind=None if event == "reward" else kind)
+        outcomes.append(kind)
         yield kind, decisions
 
 
@@ -196,7 +207,9 @@ def run_job(
     wall0, cpu0 = time.perf_counter(), time.process_time()
     cfg = job.config
     env, learners, trial_seeds = job_parts(job)
-    watched = [Watched(le, job.method) for le in learners] if cfg.diagnostics and job.method in WATCHED else []
+    # the branches are read for one kind of penalty only (with kinds there is no single PL to cut)
+    watching = cfg.diagnostics and job.method in WATCHED and getattr(learners[0], "kinds", None) is None
+    watched = [Watched(le, job.method) for le in learners] if watching else []
     branches: list[Counter] = [Counter() for _ in watched]
     actors = watched or learners
     discard = ("timeout",) if cfg.timeouts == "discard" else ()
@@ -206,7 +219,9 @@ def run_job(
     last = cfg.trials - cfg.block
     for w in watched:
         w.on = last == 0
-    for t, (kind, decisions) in enumerate(run_trials(env, actors, trial_seeds, on_step=on_step, discard=discard)):
+    schedule = cfg.schedule() if job.gamma is not None else None
+    trials = run_trials(env, actors, trial_seeds, on_step=on_step, discard=discard, gamma=schedule)
+    for t, (kind, decisions) in enumerate(trials):
         for w, counts in zip(watched, branches):
             counts.update(b for _, b in w.trial)
             w.trial = []

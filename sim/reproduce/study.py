@@ -43,6 +43,9 @@ __all__ = [
     "STUDY_FORMAT",
 ]
 
+#: What a study's rows are judged on (:attr:`Study.claims`).
+CLAIM_SETS = ("paper", "kinds", "schedules")
+
 #: Version tag of ``study.json``.
 STUDY_FORMAT = "xol.reproduce.study/1"
 
@@ -66,6 +69,11 @@ class Variant:
         Learner options (``JobConfig.learner``).
     timeouts : {"penalty", "discard"}
         What a TimeOut tells the learners (``JobConfig.timeouts``, STU-3).
+    gamma_schedule : tuple
+        A γ that changes while learning (``JobConfig.gamma_schedule``, BEX-2).
+    gammas : tuple, optional
+        The γ arms this variant runs instead of the baseline's (a schedule's
+        start, say); None: the baseline's.
     parameter : str
         The setting varied, for the plot of success against it (empty for a
         combination or a reading without a scale).
@@ -79,6 +87,8 @@ class Variant:
     soccer: tuple = ()
     learner: tuple = ()
     timeouts: str = "penalty"
+    gamma_schedule: tuple = ()
+    gammas: tuple | None = None
     parameter: str = ""
     value: float | None = None
 
@@ -93,7 +103,13 @@ class Variant:
     @property
     def changes_nothing(self) -> bool:
         """True for the baseline: no setting, option or TimeOut handling changed."""
-        return not self.soccer and not self.learner and self.timeouts == "penalty"
+        return (
+            not self.soccer
+            and not self.learner
+            and self.timeouts == "penalty"
+            and not self.gamma_schedule
+            and self.gammas is None
+        )
 
     def job(self, base: JobConfig) -> JobConfig:
         """The baseline's job configuration with this variant's changes (STU-2), validated."""
@@ -104,6 +120,7 @@ class Variant:
             soccer=tuple(soccer.items()),
             learner=tuple((m, k, v) for (m, k), v in learner.items()),
             timeouts=self.timeouts,
+            gamma_schedule=self.gamma_schedule or base.gamma_schedule,
         )
 
     def as_dict(self) -> dict:
@@ -114,6 +131,8 @@ class Variant:
             "soccer": {k: list(v) if isinstance(v, tuple) else v for k, v in self.soccer},
             "learner": [[m, k, list(v) if isinstance(v, tuple) else v] for m, k, v in self.learner],
             "timeouts": self.timeouts,
+            "gamma_schedule": [list(x) if isinstance(x, tuple) else x for x in self.gamma_schedule],
+            "gammas": None if self.gammas is None else list(self.gammas),
             "parameter": self.parameter,
             "value": self.value,
         }
@@ -133,12 +152,17 @@ class Study:
         The rows; the first is the baseline (``default``, no change).
     purpose : str
         Why the study exists and how its seeds were chosen, for the report.
+    claims : {"paper", "kinds", "schedules"}
+        What each row is judged on: the paper's C1–C6 in the row itself
+        (REP-15, the default), or the beyond-the-paper questions of
+        spec/beyond.md, each row against the baseline (BEX-3, BEX-4).
     """
 
     name: str
     base: Experiment
     variants: tuple
     purpose: str = ""
+    claims: str = "paper"
     #: The baseline's value of each varied setting, for the plots (``{parameter: value}``).
     defaults: dict = field(default_factory=dict, compare=False)
 
@@ -153,6 +177,8 @@ class Study:
             if v.changes_nothing:
                 raise ConfigError("STU-1", "only the baseline may change nothing", v.name)
             variant_experiment(self, v)  # every variant is a valid sweep, checked before any job runs
+        if self.claims not in CLAIM_SETS:
+            raise ConfigError("STU-1", f"claims must be one of {CLAIM_SETS}", self.claims)
         object.__setattr__(self, "variants", variants)
 
     def variant(self, name: str) -> Variant:
@@ -188,6 +214,7 @@ class Study:
             "format": STUDY_FORMAT,
             "name": self.name,
             "purpose": self.purpose,
+            "claims": self.claims,
             "base": self.base.as_dict(),
             "variants": [v.as_dict() for v in self.variants],
             "defaults": self.defaults,
@@ -201,7 +228,7 @@ def borrowed_methods(st: Study, v: Variant) -> tuple:
     a method whose configuration those options leave equal to the
     baseline's.  Every other variant runs every method.
     """
-    if v.changes_nothing or v.soccer or v.timeouts != st.base.job.timeouts:
+    if v.changes_nothing or v.soccer or v.timeouts != st.base.job.timeouts or v.gamma_schedule or v.gammas:
         return ()
     job = v.job(st.base.job)
     return tuple(
@@ -223,7 +250,8 @@ def variant_experiment(st: Study, v: Variant, *, borrowed: bool = True) -> Exper
     methods = st.base.methods
     if borrowed:
         methods = tuple(m for m in methods if m not in borrowed_methods(st, v))
-    return st.base.replace(name=f"{st.name}/{v.name}", methods=methods, job=job)
+    gammas = st.base.gammas if v.gammas is None else v.gammas
+    return st.base.replace(name=f"{st.name}/{v.name}", methods=methods, gammas=gammas, job=job)
 
 
 def study_jobs(st: Study, variants: list[Variant] | None = None) -> list[tuple[Variant, Job]]:
@@ -366,9 +394,75 @@ def _tiny() -> Study:
     )
 
 
-#: The studies by name (STU-7): ``sensitivity`` (the paper's claims under the simulator's and the
-#: readings' variants) and ``tiny`` (for the tests).
-STUDIES: dict[str, Any] = {"sensitivity": _sensitivity, "tiny": _tiny}
+#: The orders of importance the ``kinds`` study tries (BEX-3): the miss first (the paper's complaint: the
+#: miss rate does not improve because TimeOut, more frequent, dominates), and the short pass first.
+KIND_ORDERS = {
+    "kinds-miss-first": ("intercept", "short_pass", "timeout"),
+    "kinds-short-first": ("short_pass", "intercept", "timeout"),
+}
+
+
+def _beyond_base(name: str, gammas: tuple) -> Experiment:
+    """The baseline of a beyond-the-paper study: the full protocol's Improved PARP jobs, seeds 0–19 (BEX-1)."""
+    return Experiment(name, ("improved_parp",), gammas, tuple(range(20)), JobConfig(trials=1000))
+
+
+def _kinds() -> Study:
+    """Penalty kinds kept apart against merged, at the paper's γ and the full run's best (BEX-3)."""
+    rows = [Variant("default", "one kind: the three penalties merged, the paper's learner (§4.1)")]
+    for name, order in KIND_ORDERS.items():
+        rows.append(
+            Variant(
+                name,
+                "kinds apart, in order of importance " + " > ".join(order),
+                learner=(("improved_parp", "kinds", order),),
+            )
+        )
+    return Study(
+        "kinds",
+        _beyond_base("kinds", (0.5, 0.8)),
+        tuple(rows),
+        purpose=(
+            "Beyond the paper (spec/beyond.md §4): do the three penalties kept apart as kinds, with an order of "
+            "importance, lower the miss and short-pass rates while the success rate holds? γ = 0.8 is the "
+            "paper's; 0.5 is the best of the full run's sweep. The baseline's jobs are the full run's."
+        ),
+        claims="kinds",
+    )
+
+
+#: The γ schedules the ``schedules`` study tries (BEX-4): γ large while learning to reach the goal, then
+#: small to avoid penalties (§4.2), over the first half of the 1000 trials.
+SCHEDULES = {
+    "linear-1.0-0.5": ("linear", 1.0, 0.5, 500),
+    "step-1.0-0.5": ("steps", (0, 1.0), (500, 0.5)),
+}
+
+
+def _schedules() -> Study:
+    """γ schedules against the constant γ of the sweep (BEX-4)."""
+    rows = [Variant("default", "γ constant: 0.5, 0.8 and 1.0, the full run's arms")]
+    labels = {
+        "linear-1.0-0.5": "γ falls linearly from 1.0 to 0.5 over trials 1–500, then stays at 0.5",
+        "step-1.0-0.5": "γ is 1.0 for trials 1–500, then 0.5",
+    }
+    for name, spec in SCHEDULES.items():
+        rows.append(Variant(name, labels[name], gamma_schedule=spec, gammas=(spec[1] if spec[0] == "linear" else 1.0,)))
+    return Study(
+        "schedules",
+        _beyond_base("schedules", (0.5, 0.8, 1.0)),
+        tuple(rows),
+        purpose=(
+            "Beyond the paper (spec/beyond.md §4): does a γ that starts large and falls learn faster than a "
+            "constant γ, and end as well? The baseline's jobs are the full run's."
+        ),
+        claims="schedules",
+    )
+
+
+#: The studies by name (STU-7, BEX-1): ``sensitivity`` (the paper's claims under the simulator's and the
+#: readings' variants), ``kinds`` and ``schedules`` (beyond the paper), and ``tiny`` (for the tests).
+STUDIES: dict[str, Any] = {"sensitivity": _sensitivity, "kinds": _kinds, "schedules": _schedules, "tiny": _tiny}
 
 
 def study(name: str) -> Study:

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from .analysis import CLAIMS, Claim, Comparison, Rates, collect, evaluate_claims, late, seed_spread
+from .beyond_claims import BEYOND_CLAIMS, evaluate_kinds, evaluate_schedules, not_tested
 from .experiment import PAPER_GAMMA, gamma_text, method_label
 from .store import finished_jobs, write_text_atomic
 from .study import Study, Variant, borrowed_methods, variant_experiment
@@ -184,10 +185,34 @@ def study_rows(st: Study, out: Path | str) -> list[Row]:
             continue
         rates, finished, cpu = variant_rates(st, out, v)
         total = len(variant_experiment(st, v, borrowed=False).jobs())
-        rows.append(
-            Row(v, rates, evaluate_claims(rates), borrowed_methods(st, v), diagnostics(rates), finished, total, cpu)
-        )
+        claims = evaluate_claims(rates) if st.claims == "paper" else []
+        rows.append(Row(v, rates, claims, borrowed_methods(st, v), diagnostics(rates), finished, total, cpu))
+    if st.claims != "paper" and rows and rows[0].variant.changes_nothing:
+        base = rows[0].rates
+        for r in rows[1:]:
+            if st.claims == "kinds":
+                r.claims = evaluate_kinds(base, r.rates, st.base.gammas)
+            else:
+                arm = ("improved_parp", (r.variant.gammas or st.base.gammas)[0])
+                r.claims = evaluate_schedules(base, r.rates, arm, st.base.gammas)
+        ids = [c.id for c in rows[1].claims] if len(rows) > 1 else []
+        rows[0].claims = not_tested(ids, NOTE_BASELINE)
     return rows
+
+
+#: The note of the baseline row's claims in a study that sets every row against the baseline.
+NOTE_BASELINE = "the baseline: every other row is set against it"
+
+
+def claim_texts(st: Study, rows: list[Row]) -> dict[str, tuple[str, str]]:
+    """``{claim id: (text, source)}`` of the study's claims, in column order."""
+    if st.claims == "paper":
+        return {cid: (text, source) for cid, (text, source, _) in CLAIMS.items()}
+    out: dict[str, tuple[str, str]] = {}
+    for r in rows:
+        for c in r.claims:
+            out.setdefault(c.id, (c.text, c.source))
+    return out
 
 
 def _num(x: float) -> str:
@@ -258,23 +283,40 @@ def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: lis
             "",
         ]
     lines += ["## Verdicts", ""]
+    if st.claims == "paper":
+        how = "(C2: Improved PARP γ = 0.8 − PAPS; C3: the part of γ = 0.8 − other γ that decides)"
+    else:
+        how = "(each row against the baseline; `K1@0.8` is K1 at γ = 0.8)"
     lines += [
         "Each cell: the verdict (✔ confirmed, ✘ not supported, ? inconclusive, – not tested) and the key "
-        "difference in percentage points with its 95 % interval (C2: Improved PARP γ = 0.8 − PAPS; C3: the "
-        "part of γ = 0.8 − other γ that decides). The claims:",
+        f"difference in percentage points with its 95 % interval {how}. The claims:",
         "",
     ]
-    for cid, (text, source, _) in CLAIMS.items():
+    texts = claim_texts(st, rows)
+    for cid, (text, source) in texts.items():
         lines.append(f"- **{cid}** {text} ({source})")
-    lines += ["", "| variant | seeds | " + " | ".join(CLAIMS) + " |", "|---|---|" + "---|" * len(CLAIMS)]
+    if st.claims != "paper":
+        lines += [
+            "",
+            "Criteria, fixed before the run (spec/beyond.md BEX-3, BEX-4), each row against the baseline:",
+            "",
+        ]
+        for cid, (_, _, criterion) in BEYOND_CLAIMS.items():
+            if any(k.startswith(cid + "@") for k in texts):
+                lines.append(f"- {cid}: {criterion}")
+    lines += ["", "| variant | seeds | " + " | ".join(texts) + " |", "|---|---|" + "---|" * len(texts)]
     for r in rows:
         seeds = len({j.seed for j in r.rates.results})
         lines.append(f"| {r.variant.name} | {seeds} | " + " | ".join(_cell(c) for c in r.claims) + " |")
     lines.append("")
-    full = [r.variant.name for r in rows if all(c.verdict == "confirmed" for c in r.claims)]
-    lines.append("**Variants that reproduce every claim of the paper:** " + (", ".join(full) if full else "none") + ".")
-    for cid in CLAIMS:
-        verdicts = {r.variant.name: next(c.verdict for c in r.claims if c.id == cid) for r in rows}
+    judged = [r for r in rows if not all(c.note == NOTE_BASELINE for c in r.claims)]
+    full = [r.variant.name for r in judged if r.claims and all(c.verdict == "confirmed" for c in r.claims)]
+    lead = (
+        "Variants that reproduce every claim of the paper" if st.claims == "paper" else "Rows that confirm every claim"
+    )
+    lines.append(f"**{lead}:** " + (", ".join(full) if full else "none") + ".")
+    for cid in texts:
+        verdicts = {r.variant.name: next(c.verdict for c in r.claims if c.id == cid) for r in judged}
         kinds = sorted(set(verdicts.values()))
         if kinds == ["confirmed"]:
             lines.append(f"- {cid} is confirmed in every variant.")
@@ -381,9 +423,11 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
     from .figures import _save
 
     folder.mkdir(parents=True, exist_ok=True)
-    paths = []
+    paths: list[Path] = []
     # 1. heat map
     order = list(_VERDICT_COLOURS)
+    if not all(r.claims for r in rows):
+        return paths
     grid = np.array([[order.index(c.verdict) for c in r.claims] for r in rows])
     cap_lines = textwrap.wrap(
         "Green: confirmed, red: not supported, yellow: inconclusive, grey: not tested (REP-15). Each cell: the "
@@ -403,7 +447,8 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
                 else f"{k[1].mean:+.0f} [{k[1].low:+.0f}, {k[1].high:+.0f}]"
             )
             ax.text(j, i, text, ha="center", va="center", fontsize=7)
-    ax.set_xticks(range(len(CLAIMS)), list(CLAIMS))
+    ids = [c.id for c in rows[-1].claims]
+    ax.set_xticks(range(len(ids)), ids, fontsize=8 if len(ids) > 6 else 10)
     ax.set_yticks(range(len(rows)), [r.variant.name for r in rows], fontsize=8)
     ax.set_title(f"Study {st.name}: verdict of each claim per variant", pad=4)
     paths.append(_save(fig, plt, folder, "study_verdicts.png", cap, 0.55 / h + 0.03, 1 - 0.35 / h))

@@ -63,6 +63,10 @@ class Watched:
         """The learner's :meth:`~xol.Agent.end_episode`, unchanged."""
         self.learner.end_episode(outcome, kind=kind)
 
+    def set_gamma(self, gamma: Any) -> None:
+        """The learner's :meth:`~xol.ImprovedPARP.set_gamma`, unchanged."""
+        self.learner.set_gamma(gamma)
+
     def act(self, obs: Hashable) -> Hashable:
         """The learner's :meth:`~xol.Agent.act`; while ``on``, the branch that decided is noted in ``trial``."""
         if not self.on:

@@ -1,0 +1,112 @@
+"""The questions of the beyond-the-paper experiments, judged row against baseline (spec/beyond.md BEX-3, BEX-4).
+
+Two studies ask what the paper's §4.2 could not try:
+
+* ``kinds``: do penalty kinds kept apart (KIND-1 … KIND-7) lower the miss
+  and short-pass rates while the success rate holds?  Each row (an order of
+  importance) is set against the baseline, the paper's learner with the
+  three penalties merged, at every γ of the sweep (the paper's 0.8 and the
+  full run's best, 0.5): K1 (miss), K2 (short pass), K3 (success holds).
+* ``schedules``: does a γ that falls while learning (GAM-1 … GAM-4) learn
+  faster than a constant γ, and end as well?  Each row (a schedule) is set
+  against every constant γ of the baseline: S1 (early success), S2 (late
+  success holds).
+
+The criteria are REP-15's, fixed before any run: paired by seed, 95 %
+Student-t interval, δ = 5 percentage points; "better" is confirmed when the
+interval's low end is above 0 and not supported when its high end is below
+δ; "no better" is confirmed when the high end is below δ and not supported
+when the low end is above 0.
+"""
+
+from __future__ import annotations
+
+from .analysis import Claim, Rates, better, early, late, no_gain, paired
+from .experiment import gamma_text
+
+__all__ = ["BEYOND_CLAIMS", "evaluate_kinds", "evaluate_schedules", "not_tested"]
+
+_KINDS_SOURCE = "§4.2: “we should not give the same penalty to the different types of behaviors”"
+_GAMMA_SOURCE = "§4.2: “we should change γ dynamically … set γ large to get a goal in the initial phase”"
+
+#: The questions, each ``(text, source, criterion)``, fixed before any run (BEX-3, BEX-4).
+BEYOND_CLAIMS = {
+    "K1": (
+        "Penalty kinds kept apart lower the miss rate.",
+        _KINDS_SOURCE,
+        "late miss rate, one kind (the baseline) − kinds apart, paired by seed: confirmed if the 95 % "
+        "interval's low end is above 0; not supported if its high end is below δ = 5 pp.",
+    ),
+    "K2": (
+        "Penalty kinds kept apart lower the short-pass rate.",
+        _KINDS_SOURCE,
+        "late short-pass rate, one kind − kinds apart, judged as K1.",
+    ),
+    "K3": (
+        "With kinds kept apart the success rate holds.",
+        _KINDS_SOURCE,
+        "late success rate, one kind − kinds apart: confirmed if the interval's high end is below δ (success "
+        "does not fall by δ or more); not supported if its low end is above 0.",
+    ),
+    "S1": (
+        "A γ schedule learns faster than a constant γ.",
+        _GAMMA_SOURCE,
+        "early success rate (mean of the first half of the blocks), schedule − constant γ: confirmed if the "
+        "interval's low end is above 0; not supported if its high end is below δ.",
+    ),
+    "S2": (
+        "With a γ schedule the final success rate holds.",
+        _GAMMA_SOURCE,
+        "late success rate, constant γ − schedule: confirmed if the interval's high end is below δ; not "
+        "supported if its low end is above 0.",
+    ),
+}
+
+
+def _claim(cid: str, suffix: str, rows: list, verdict: str, note: str = "") -> Claim:
+    text, source, criterion = BEYOND_CLAIMS[cid]
+    return Claim(f"{cid}@{suffix}", text, source, criterion, rows, verdict, note)
+
+
+def not_tested(ids: list[str], note: str) -> list[Claim]:
+    """Every claim of ``ids`` (``"K1@0.8"`` …) as not tested, with ``note``: the baseline row, set against itself."""
+    out = []
+    for cid in ids:
+        base, _, suffix = cid.partition("@")
+        out.append(_claim(base, suffix, [], "not tested", note))
+    return out
+
+
+def evaluate_kinds(base: Rates, row: Rates, gammas: tuple) -> list[Claim]:
+    """K1–K3 at each γ of ``gammas``: the baseline's Improved PARP (one kind) against the row's (kinds apart)."""
+    out = []
+    for g in gammas:
+        one, apart = base.arm("improved_parp", g), row.arm("improved_parp", g)
+        suffix = gamma_text(g)
+        if one is None or apart is None:
+            for cid in ("K1", "K2", "K3"):
+                out.append(_claim(cid, suffix, [], "not tested", f"needs Improved PARP γ = {suffix} in both rows"))
+            continue
+        for cid, rate, judge in (("K1", "miss", better), ("K2", "short_pass", better), ("K3", "success", no_gain)):
+            c = paired(late(one[rate]), late(apart[rate]))
+            what = f"one kind − kinds apart, γ={suffix}, late {rate.replace('_', '-')} rate (pp)"
+            out.append(_claim(cid, suffix, [(what, c, judge(c))], judge(c)))
+    return out
+
+
+def evaluate_schedules(base: Rates, row: Rates, arm: tuple, gammas: tuple) -> list[Claim]:
+    """S1 and S2 against each constant γ of ``gammas``: the row's scheduled ``arm`` against the baseline's arms."""
+    out = []
+    scheduled = row.arm(*arm)
+    for g in gammas:
+        constant = base.arm("improved_parp", g)
+        suffix = gamma_text(g)
+        if constant is None or scheduled is None:
+            for cid in ("S1", "S2"):
+                out.append(_claim(cid, suffix, [], "not tested", "needs the scheduled arm and the constant γ"))
+            continue
+        c = paired(early(scheduled["success"]), early(constant["success"]))
+        out.append(_claim("S1", suffix, [(f"schedule − γ={suffix}, early success (pp)", c, better(c))], better(c)))
+        c = paired(late(constant["success"]), late(scheduled["success"]))
+        out.append(_claim("S2", suffix, [(f"γ={suffix} − schedule, late success (pp)", c, no_gain(c))], no_gain(c)))
+    return out
