@@ -1,7 +1,8 @@
 """xol: the reference implementation of Exploitation-oriented Learning.
 
 The reference core: rules and episodes, detours and rationality, penalty
-judgment (PRJ and PRJ[episode]), the penalty level and its gamma cut,
+judgment (PRJ and PRJ[episode], with §2.1's state mark or, as a documented
+variant, the literal Fig. 2's), the penalty level and its gamma cut,
 action selection and Profit Sharing credit, each in its own module and each
 written against a clause of ``spec/core.md``.  Every efficient function has
 a literal *spec form* beside it (``*_spec``), collected in
@@ -23,6 +24,7 @@ from .errors import ConfigError, ObservationError, ProtocolError, SpecError
 
 # The learners (spec/learners.md), all behind the interface of xol.agent.
 from .improved_parp import PAPER_GAMMA, ImprovedPARP, ImprovedPARPConfig
+from .marks import prj_episode_fig2, prj_fig2
 from .paps import PAPS, PAPSConfig
 from .parp import PARP, PARPConfig
 from .penalty_level import check_gamma, is_penalty_rule, np_increments, penalty_level
@@ -62,6 +64,8 @@ __all__ = [
     "Judgment",
     "prj_episode",
     "episode_transitions",
+    "prj_fig2",
+    "prj_episode_fig2",
     "penalty_level",
     "is_penalty_rule",
     "check_gamma",

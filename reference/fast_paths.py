@@ -13,7 +13,8 @@ hot path, each function the fast twin of a core function that works on
 * :func:`rational_positions`: the detour-free path of a trace of
   ``(row, ai)`` rules (:func:`xol.detour_free_path`).
 * :func:`prj_episode_rows`: PRJ[episode] on a trace of ``(row, ai)`` rules
-  (:func:`xol.prj_episode`).
+  (:func:`xol.prj_episode`), and :func:`prj_episode_rows_fig2` under the
+  Fig. 2 mark (:func:`xol.marks.prj_episode_fig2`).
 * :class:`FastTables`: what a learner keeps beside its tables for the hot
   path (flat views, a flag per row, each row's sampling walk until the row
   changes) and the PS[+] and classification updates over the views.
@@ -37,11 +38,21 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from .marks import marked_states
 from .profit_sharing import ps_credits
 from .state_index import StateIndex
 from .tables import IRRATIONAL, RATIONAL, UNCLASSIFIED
 
-__all__ = ["flat", "walk_of", "rational_positions", "prj_episode_rows", "spec_paths", "FastTables", "COUNT_LIMIT"]
+__all__ = [
+    "flat",
+    "walk_of",
+    "rational_positions",
+    "prj_episode_rows",
+    "prj_episode_rows_fig2",
+    "spec_paths",
+    "FastTables",
+    "COUNT_LIMIT",
+]
 
 #: Counts (``N``, ``Np``) are held as int32: every count stays below this (IPARP-8).
 COUNT_LIMIT = 2**31 - 1
@@ -160,6 +171,48 @@ def prj_episode_rows(
                     if live[r[0]] == 0:
                         marked.add(r[0])
                         again = again or latest[r[0]] > i + 1
+    return judged
+
+
+def prj_episode_rows_fig2(
+    trace: Sequence[tuple[int, int]],
+    live: dict[int, int],
+    prior: set[tuple[int, int]],
+    irrational: set[tuple[int, int]],
+) -> set[tuple[int, int]]:
+    """PRJ[episode] under the Fig. 2 mark on a trace of ``(row, ai)`` rules (PRJE-7, PRJ-6).
+
+    The same fixpoint as :func:`xol.marks.prj_episode_fig2`, from the same
+    inputs as :func:`prj_episode_rows`: ``live`` counts, for each row of
+    the episode, the rules known there that are neither irrational nor in
+    ``prior``.  Such a rule is *open*: a rule of the episode closes when
+    every one of its successors in the episode is marked (the last rule's
+    penalty counts as marked), any other rule never does.  A row is marked
+    when its open rules are all closed.  Worklist over per-row counters of
+    open rules and per-rule counters of unmarked successors
+    (:func:`xol.marks.marked_states`).
+
+    Returns
+    -------
+    set of (row, ai)
+        The episode's rules judged penalty rules: the last one, and every
+        rule whose following row, somewhere in the episode, is marked.
+    """
+    open_ = dict(live)
+    pending: dict[tuple[int, int], int] = {}
+    leads_to: dict[int, list[tuple[int, int]]] = {}
+    for r, s2 in {(trace[i], trace[i + 1][0]) for i in range(len(trace) - 1)}:
+        if r not in prior and r not in irrational:
+            pending[r] = pending.get(r, 0) + 1
+            leads_to.setdefault(s2, []).append(r)
+    last = trace[-1]
+    if last not in pending and last not in prior and last not in irrational:
+        open_[last[0]] -= 1  # no successor in the episode but its penalty: closed
+    marked = marked_states(open_, pending, leads_to)
+    judged = {last}
+    for i in range(len(trace) - 1):
+        if trace[i + 1][0] in marked:
+            judged.add(trace[i])
     return judged
 
 

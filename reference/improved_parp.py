@@ -27,10 +27,10 @@ import numpy as np
 from .agent import Agent, CreditConfig, Outcome
 from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, SpecError
-from .fast_paths import COUNT_LIMIT, FastTables, prj_episode_rows, walk_of
+from .fast_paths import COUNT_LIMIT, FastTables, prj_episode_rows, prj_episode_rows_fig2, walk_of
 from .kinds import check_kinds, kind_gammas, kinds_policy
+from .marks import check_mark, prj_episode_for
 from .penalty_level import NP_COUNTING, check_gamma, is_penalty_rule, np_increments, penalty_level
-from .prj_episode import prj_episode
 from .selection import penalty_avoiding_policy
 from .tables import IRRATIONAL, RATIONAL, rules_where
 
@@ -63,6 +63,11 @@ class ImprovedPARPConfig(CreditConfig):
         importance, most important first, each with its own ``Np_k`` and cut
         ``gamma_k`` (KIND-1..KIND-7); ``gamma`` may then be a mapping kind ->
         cut.  Default None: the paper's one kind of penalty, exactly.
+    mark : {"s2.1", "fig2"}
+        The state mark of PRJ[episode] (PRJ-6): ``"s2.1"`` (default,
+        PRJE-3) or the literal Fig. 2 mark, ``"fig2"`` (PRJE-7,
+        interpretation I-3).
+        Both run on the fast path.
     """
 
     gamma: Any = PAPER_GAMMA
@@ -70,6 +75,8 @@ class ImprovedPARPConfig(CreditConfig):
     counting: str = "selections"
     #: Added after the reproduction's job format was fixed: left out of its digest while None (REP-3a).
     kinds: tuple | None = field(default=None, metadata={"neutral": True})
+    #: The state mark of PRJ[episode], ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
+    mark: str = field(default="s2.1", metadata={"neutral": True})
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -89,6 +96,7 @@ class ImprovedPARPConfig(CreditConfig):
             raise ConfigError("IPARP-4", "selection must be 'ps' or 'rpm'", self.selection)
         if not isinstance(self.counting, str) or self.counting not in NP_COUNTING:
             raise ConfigError("PL-7", f"counting must be one of {NP_COUNTING}", self.counting)
+        check_mark(self.mark, error=ConfigError)
 
 
 class ImprovedPARP(FastTables, Agent):
@@ -427,7 +435,8 @@ class ImprovedPARP(FastTables, Agent):
                 prior.add(rule)
             elif not k:  # an episode's rule is known even if its N were 0
                 live[rule[0]] += 1
-        judged = prj_episode_rows(trace, live, prior, irrational)
+        judge = prj_episode_rows_fig2 if self.config.mark == "fig2" else prj_episode_rows  # PRJ-6
+        judged = judge(trace, live, prior, irrational)
         penalised = self._penalised
         if self.config.counting == "once":  # PL-6, PL-7
             for row, ai in judged:
@@ -452,7 +461,7 @@ class ImprovedPARP(FastTables, Agent):
         rows = self._states_rows()
         n = self.n[rows]
         levels = np.divide(self.n_penalty[rows], n, out=np.zeros(n.shape), where=n > 0)
-        judged = prj_episode(
+        judged = prj_episode_for(self.config.mark)(  # PRJ-6: PRJE-3 or PRJE-7
             trace,
             known_rules=rules_where(rows, n > 0),
             penalty_rules=rules_where(rows, levels > self.gamma),
@@ -503,7 +512,7 @@ class ImprovedPARP(FastTables, Agent):
         rows = self._states_rows()
         n = self.n[rows]
         levels = np.divide(table[rows], n, out=np.zeros(n.shape), where=n > 0)
-        judged = prj_episode(
+        judged = prj_episode_for(self.config.mark)(  # PRJ-6: PRJE-3 or PRJE-7
             trace,
             known_rules=rules_where(rows, n > 0),
             penalty_rules=rules_where(rows, levels > gamma),

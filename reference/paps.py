@@ -15,15 +15,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Hashable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .agent import Agent, CreditConfig, Outcome
 from .credit import add_credits, classify_reward_episode
-from .errors import finite_positive
-from .fast_paths import FastTables, prj_episode_rows, walk_of
-from .prj_episode import prj_episode
+from .errors import ConfigError, finite_positive
+from .fast_paths import FastTables, prj_episode_rows, prj_episode_rows_fig2, walk_of
+from .marks import check_mark, prj_episode_for
 from .selection import least, roulette
 from .tables import IRRATIONAL, rules_where
 
@@ -41,13 +41,21 @@ class PAPSConfig(CreditConfig):
     penalty : float
         PS[-] penalty magnitude (the credit of the rule just before the
         penalty).  Default 1.0; finite and positive.
+    mark : {"s2.1", "fig2"}
+        The state mark of PRJ[episode] (PRJ-6): ``"s2.1"`` (default,
+        PRJE-3) or the literal Fig. 2 mark, ``"fig2"`` (PRJE-7,
+        interpretation I-3).
+        Both run on the fast path.
     """
 
     penalty: float = 1.0
+    #: The state mark of PRJ[episode], ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
+    mark: str = field(default="s2.1", metadata={"neutral": True})
 
     def __post_init__(self) -> None:
         super().__post_init__()
         finite_positive(self.penalty, "AG-9", "penalty")
+        check_mark(self.mark, error=ConfigError)
 
 
 class PAPS(FastTables, Agent):
@@ -236,7 +244,8 @@ class PAPS(FastTables, Agent):
                 prior.add(rule)
             elif not nv[i]:  # an episode's rule is known even if not recorded so
                 live[rule[0]] += 1
-        for row, ai in prj_episode_rows(trace, live, prior, irrational):  # PAPS-1
+        judge = prj_episode_rows_fig2 if self.config.mark == "fig2" else prj_episode_rows  # PRJ-6
+        for row, ai in judge(trace, live, prior, irrational):  # PAPS-1
             if not kv[row * M + ai]:
                 kv[row * M + ai] = True
                 self._free[row] = self._subset(tuple(a for a in self._free[row] if a != ai))
@@ -252,7 +261,7 @@ class PAPS(FastTables, Agent):
             classify_reward_episode(self.cls, trace)
             return
         rows = self._states_rows()
-        judged = prj_episode(  # PAPS-1: marks are permanent penalty status
+        judged = prj_episode_for(self.config.mark)(  # PAPS-1: marks are permanent penalty status; PRJ-6
             trace,
             known_rules=rules_where(rows, self.known[rows]),
             penalty_rules=rules_where(rows, self.marked[rows]),

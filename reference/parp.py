@@ -25,6 +25,12 @@ Either way the result equals ``prj(transitions, penalized, irrational)``
 after every episode (PARP-2; checked by the property tests against a full
 recomputation).
 
+Under ``mark="fig2"`` (PRJ-6) the judgment is the literal Fig. 2 mark
+instead, :func:`xol.marks.prj_fig2` (PRJ-7): a state is marked only when no
+rule known there can transit to an unmarked state, a reward counting as one.
+It is run over everything stored after every episode, in time linear in the
+store, not incrementally.
+
 Glossary: ``T[r]`` the successor counts of rule ``r``; ``live[s]`` the rules
 known at ``s`` that are neither irrational nor penalty rules; ``k/n`` the
 rule's one-step penalty count over its recorded consequences.
@@ -35,7 +41,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from collections.abc import Hashable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from statistics import NormalDist
 
 import numpy as np
@@ -43,6 +49,7 @@ import numpy as np
 from .agent import Agent, CreditConfig, Outcome
 from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, check_unit
+from .marks import check_mark, prj_fig2
 from .prj import prj
 from .selection import penalty_avoiding_policy
 from .tables import IRRATIONAL, RATIONAL
@@ -108,10 +115,18 @@ class PARPConfig(CreditConfig):
         in (0, 1).  Default 0.95.  The level itself is ``k/n`` (L-3).
     selection : {"ps", "rpm"}
         Among the candidates: PS[+] roulette (default) or uniform.
+    mark : {"s2.1", "fig2"}
+        The state mark of PRJ (PRJ-6): ``"s2.1"`` (default, PEN-2), kept
+        current incrementally (PARP-6), or the literal Fig. 2 mark,
+        ``"fig2"`` (PRJ-7, interpretation I-3), judged by
+        :func:`xol.marks.prj_fig2` over everything stored after every
+        episode (linear in the store, not incremental).
     """
 
     confidence: float = 0.95
     selection: str = "ps"
+    #: The state mark of PRJ, ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
+    mark: str = field(default="s2.1", metadata={"neutral": True})
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -120,6 +135,7 @@ class PARPConfig(CreditConfig):
             raise ConfigError("PARP-7", "confidence must lie in (0, 1)", self.confidence)
         if not isinstance(self.selection, str) or self.selection not in ("ps", "rpm"):
             raise ConfigError("PARP-3", "selection must be 'ps' or 'rpm'", self.selection)
+        check_mark(self.mark, error=ConfigError)
 
 
 class PARP(Agent):
@@ -177,7 +193,7 @@ class PARP(Agent):
         self.penalty_rules: set[tuple[int, int]] = set()
         self.penalty_states: set[int] = set()
         self.live: dict[int, int] = defaultdict(int)
-        self.recomputations = 0  # full PRJ runs (with ``_full_recompute``)
+        self.recomputations = 0  # full PRJ runs (with ``_full_recompute``, or every episode under mark="fig2")
         self.revisited = 0  # states unmarked and judged again, over all episodes
         super().__init__(actions, config, seed, observations=observations)
         self.z = NormalDist().inv_cdf(0.5 + self.config.confidence / 2)
@@ -291,6 +307,8 @@ class PARP(Agent):
     def _learn(self, outcome: Outcome, kind: Hashable | None) -> None:
         trace = self._trace
         S = self.penalty_states
+        # Under mark="fig2" the tables are recorded alike and judged afresh at the end (PRJ-7).
+        incremental = self.config.mark == "s2.1"
         seeds = []  # penalty states that may lose their mark: a live rule appeared there
         for r in dict.fromkeys(trace):  # rules newly known count as live (PRJ-3)
             if r not in self.transitions:
@@ -304,7 +322,7 @@ class PARP(Agent):
             succ = self.transitions[r]
             if s2 not in succ:
                 self.leads_to[s2].append(r)
-                if s2 in S:
+                if s2 in S and incremental:
                     self._mark_rule(r)
             succ[s2] = succ.get(s2, 0) + 1
         last = trace[-1]
@@ -327,13 +345,16 @@ class PARP(Agent):
                     self.live[r[0]] -= 1
                     exhausted.append(r[0])
             for s in exhausted:
-                if self.live[s] == 0:
+                if self.live[s] == 0 and incremental:
                     self._mark_state(s)
         else:
             self.n_penalized[last] += 1
             self.penalized.add(last)
-            self._mark_rule(last)
-        if seeds:
+            if incremental:
+                self._mark_rule(last)
+        if not incremental:
+            self._recompute()
+        elif seeds:
             if self._full_recompute:
                 self._recompute()
             else:
@@ -395,11 +416,24 @@ class PARP(Agent):
             if live[s] == 0:
                 self._mark_state(s)
 
+    def rewarded_rules(self) -> set[tuple[int, int]]:
+        """The ``(row, ai)`` rules of which some recorded consequence was a reward (PRJ-7's ``rewarded``).
+
+        A consequence is a transition, a penalty or a reward (PARP-1), so a
+        rule was rewarded iff it has more consequences than transitions and
+        penalties.
+        """
+        nc, npen = self.n_consequences, self.n_penalized
+        return {r for r, succ in self.transitions.items() if nc[r] > npen[r] + sum(succ.values())}
+
     def _recompute(self) -> None:
-        """Run the full PRJ on every stored transition (PRJ-2) and rebuild ``live``."""
+        """Run the full PRJ on every stored transition (PRJ-2; PRJ-7 under ``mark="fig2"``) and rebuild ``live``."""
         self.recomputations += 1
         irrational = self.irrational_rules()
-        judged = prj(self.transitions, self.penalized, irrational)
+        if self.config.mark == "fig2":
+            judged = prj_fig2(self.transitions, self.penalized, irrational, self.rewarded_rules())
+        else:
+            judged = prj(self.transitions, self.penalized, irrational)
         self.penalty_rules = set(judged.rules)
         self.penalty_states = set(judged.states)
         self.live = defaultdict(int)

@@ -6,6 +6,8 @@ the property tests check that each equals its efficient twin.
 
 from .detours import detour_free_path_spec as detour_free_path
 from .detours import detours_spec as detours
+from .marks import prj_episode_fig2_spec as prj_episode_fig2
+from .marks import prj_fig2_spec as prj_fig2
 from .penalty_level import penalty_level_spec as penalty_level
 from .prj import prj_spec as prj
 from .prj_episode import prj_episode_spec as prj_episode
@@ -22,6 +24,8 @@ __all__ = [
     "classify",
     "prj",
     "prj_episode",
+    "prj_fig2",
+    "prj_episode_fig2",
     "penalty_level",
     "ps_credits",
     "satisfies_rationality",

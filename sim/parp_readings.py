@@ -28,7 +28,9 @@ Level readings (used only where a state has no candidate, PARP-4):
 Mark readings: ``s2.1`` (the reference's PRJ, PEN-2: a state is a penalty
 state when every rule known there is a penalty rule or irrational) and
 ``fig2`` (Fig. 2 word for word: when no rule known there can transit to an
-unmarked state, a reward counting as an unmarked successor).
+unmarked state, a reward counting as an unmarked successor).  Both are the
+learners' own ``mark`` option (spec ``spec/core.md`` PRJ-6, PRJ-7, PRJE-7;
+:mod:`xol.marks`).
 
 Run ``python -m xol.sim.parp_readings`` (about ten minutes of one core), or
 ``--quick``; ``--tasks``, ``--learners`` and ``--seeds`` choose a part, for
@@ -39,20 +41,17 @@ from __future__ import annotations
 
 import argparse
 import time
-from collections import defaultdict
 from statistics import fmean
 from typing import Any
 
 import numpy as np
 
 import xol
-from xol.agent import Outcome
 from xol.parp import wilson_lower, wilson_upper
-from xol.penalty_level import np_increments
 from xol.selection import penalty_avoiding_policy
-from xol.tables import IRRATIONAL, RATIONAL, rules_where
+from xol.tables import RATIONAL
 
-__all__ = ["READINGS", "learner", "prj_fig2", "prj_episode_fig2", "run", "main"]
+__all__ = ["READINGS", "learner", "penalty_fraction", "run", "main"]
 
 #: reading -> level(k, n, z) for n >= 1, and the level of an untried rule.
 READINGS = {
@@ -64,78 +63,13 @@ READINGS = {
 }
 
 
-# --- the Fig. 2 mark -------------------------------------------------------------
-
-
-def prj_fig2(transitions, penalized, irrational, rewarded):
-    """Fig. 2 word for word, as a least fixpoint (spec form; quadratic).
-
-    A rule is marked when penalised directly or when a state it has led to
-    is marked; a state with known rules is marked when each of them is
-    irrational or *closed*: never ended in a reward and led only to marked
-    states.  Returns ``(rules, states)``.
-    """
-    known = set(transitions) | set(penalized) | set(irrational)
-    at = defaultdict(list)
-    for r in known:
-        at[r[0]].append(r)
-    states: set = set()
-    while True:
-        new = {
-            s
-            for s, rs in at.items()
-            if all(
-                r in irrational or (r not in rewarded and all(s2 in states for s2 in transitions.get(r, ())))
-                for r in rs
-            )
-        }
-        if new == states:
-            break
-        states = new
-    rules = set(penalized) | {r for r in known if any(s2 in states for s2 in transitions.get(r, ()))}
-    return rules, states
-
-
-def prj_episode_fig2(episode, known_rules, penalty_rules, irrational):
-    """PRJ[episode] with the Fig. 2 state mark (spec form).
-
-    A state of the episode is marked when each rule known there is
-    irrational, a penalty rule already, or a rule of the episode whose every
-    successor in the episode is marked (the last rule's consequence is the
-    penalty); any other known rule may lead somewhere unmarked.  Returns the
-    rules of the episode judged (PRJE-2's existential rule mark).
-    """
-    n = len(episode)
-    succ = defaultdict(set)
-    for i in range(n - 1):
-        succ[episode[i]].add(episode[i + 1][0])
-    ep = set(episode)
-    states_ep = {s for s, _ in episode}
-    at = defaultdict(set)
-    for r in set(known_rules) | set(penalty_rules) | set(irrational) | ep:
-        if r[0] in states_ep:
-            at[r[0]].add(r)
-    marked: set = set()
-    while True:
-        new = {
-            s
-            for s, rs in at.items()
-            if all(r in irrational or r in penalty_rules or (r in ep and succ[r] <= marked) for r in rs)
-        }
-        if new == marked:
-            break
-        marked = new
-    return frozenset({episode[-1]} | {episode[i] for i in range(n - 1) if episode[i + 1][0] in marked})
-
-
 # --- the learners ----------------------------------------------------------------
 
 
 class ReadingPARP(xol.PARP):
-    """PARP with a chosen level reading and state mark (the policy in spec form)."""
+    """PARP with a chosen level reading (the policy in spec form); its state mark is the config's ``mark``."""
 
     reading = "wilson-upper"
-    mark = "s2.1"
 
     def _level(self, row, ai):
         fn, untried = READINGS[self.reading]
@@ -160,63 +94,29 @@ class ReadingPARP(xol.PARP):
             acts, rational, penalty, dict(zip(acts, self.weights[row].tolist())), levels, mode=self.config.selection
         )
 
-    def _learn(self, outcome, kind):
-        super()._learn(outcome, kind)
-        if self.mark == "fig2":
-            rewarded = {
-                r
-                for r, succ in self.transitions.items()
-                if self.n_consequences[r] > self.n_penalized[r] + sum(succ.values())
-            }
-            rules, states = prj_fig2(self.transitions, self.penalized, self.irrational_rules(), rewarded)
-            self.penalty_rules, self.penalty_states = rules, states
-            self.live = defaultdict(int)  # the next episode's incremental marks start from these
-            irr = self.irrational_rules()
-            for r in self.transitions:
-                self.live[r[0]] += r not in irr and r not in rules
 
-    def penalty_fraction(self):
-        known = len(self.transitions)
-        return len(self.penalty_rules) / known if known else 0.0
+def penalty_fraction(agent) -> float:
+    """The fraction of the agent's known rules that are penalty rules now.
 
-
-class MarkImprovedPARP(xol.ImprovedPARP):
-    """Improved PARP whose PRJ[episode] uses the chosen state mark."""
-
-    mark = "s2.1"
-
-    def _learn(self, outcome, kind):
-        if self.mark != "fig2" or outcome is Outcome.REWARD:
-            return super()._learn(outcome, kind)
-        trace = self._trace
-        rows = self._states_rows()
-        n = self.n[rows]
-        levels = np.divide(self.n_penalty[rows], n, out=np.zeros(n.shape), where=n > 0)
-        judged = prj_episode_fig2(
-            trace,
-            rules_where(rows, n > 0),
-            rules_where(rows, levels > self.gamma),
-            rules_where(rows, self.cls[rows] == IRRATIONAL),
-        )
-        for rule, k in np_increments(trace, judged, self.config.counting).items():
-            self.n_penalty[rule] += k
-
-    def penalty_fraction(self):
-        known = self.n > 0
-        if not known.any():
-            return 0.0
-        levels = np.divide(self.n_penalty, self.n, out=np.zeros(self.n.shape), where=known)
-        return float(((levels > self.gamma) & known).sum() / known.sum())
+    For PARP its judged rules, for Improved PARP the rules of ``PL > gamma``.
+    """
+    if isinstance(agent, xol.PARP):
+        known = len(agent.transitions)
+        return len(agent.penalty_rules) / known if known else 0.0
+    known_ = agent.n > 0
+    if not known_.any():
+        return 0.0
+    levels = np.divide(agent.n_penalty, agent.n, out=np.zeros(agent.n.shape), where=known_)
+    return float(((levels > agent.gamma) & known_).sum() / known_.sum())
 
 
 def learner(name: str, n_actions: int, seed: int):
-    """A learner by name: ``PARP/<reading>/<mark>`` or ``IPARP/<gamma>/<mark>``."""
+    """A learner by name: ``PARP/<reading>/<mark>`` or ``IPARP/<gamma>/<mark>``, the mark as the config's ``mark``."""
     kind, arg, mark = name.split("/")
     if kind == "PARP":
-        cls = type("P", (ReadingPARP,), {"reading": arg, "mark": mark})
-        return cls(n_actions, seed=seed)
-    cls = type("I", (MarkImprovedPARP,), {"mark": mark})
-    return cls(n_actions, xol.ImprovedPARPConfig(gamma=float(arg)), seed=seed)
+        cls = type("P", (ReadingPARP,), {"reading": arg})
+        return cls(n_actions, xol.PARPConfig(mark=mark), seed=seed)
+    return xol.ImprovedPARP(n_actions, xol.ImprovedPARPConfig(gamma=float(arg), mark=mark), seed=seed)
 
 
 # --- the tasks -------------------------------------------------------------------
@@ -269,7 +169,7 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
                 env, env_id, agent, seed=seed * 100_003 if t == 0 else None, timeout_penalty=timeout_penalty
             )
             successes.append(res["success"])
-            fractions.append(agent.penalty_fraction())
+            fractions.append(penalty_fraction(agent))
         env.close()
     else:
         from xol.sim.compare import sparse_world
@@ -280,7 +180,7 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
         rng = np.random.default_rng(seed + 7)
         for _ in range(n_trials):
             successes.append(run_trial(world, agent, rng, 200)[0] == "reward")
-            fractions.append(agent.penalty_fraction())
+            fractions.append(penalty_fraction(agent))
     return {
         "task": task,
         "learner": name,

@@ -32,7 +32,8 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
     "core": (
         "The core: `xol`",
         "The notions of `spec/core.md`, one module each: rules and episodes, detours, rationality, "
-        "PRJ and PRJ[episode], the penalty level and γ, selection, Profit Sharing, and the errors. "
+        "PRJ and PRJ[episode] (with §2.1's state mark, or Fig. 2's as a documented variant), the penalty "
+        "level and γ, selection, Profit Sharing, and the errors. "
         "The names most people call are re-exported by `xol` itself (`xol.prj`, `xol.penalty_level`, …).",
         [
             "xol.rules",
@@ -40,6 +41,7 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
             "xol.rationality",
             "xol.prj",
             "xol.prj_episode",
+            "xol.marks",
             "xol.penalty_level",
             "xol.selection",
             "xol.profit_sharing",

@@ -85,3 +85,15 @@ def test_parp_confidence_outside_the_open_unit_interval_is_a_config_error(bad):
     assert "confidence" in str(err.value)
     with pytest.raises(xol.ConfigError, match="PARP-7"):
         xol.PARPConfig().replace(confidence=bad)
+
+
+@pytest.mark.spec("PRJ-6", "AG-9")
+@pytest.mark.parametrize("config_cls", [xol.PARPConfig, xol.PAPSConfig, xol.ImprovedPARPConfig])
+@pytest.mark.parametrize("bad", ["Fig2", "fig 2", "s2", "", None, 2.1, ("fig2",)])
+def test_a_mark_other_than_s2_1_or_fig2_is_a_config_error(config_cls, bad):
+    assert config_cls().mark == "s2.1" and config_cls(mark="fig2").mark == "fig2"
+    with pytest.raises(xol.ConfigError, match=r"\[PRJ-6\]") as err:
+        config_cls(mark=bad)
+    assert "mark" in str(err.value)
+    with pytest.raises(xol.ConfigError, match=r"\[PRJ-6\]"):
+        config_cls().replace(mark=bad)

@@ -1,4 +1,9 @@
-"""PARP's incremental judgment against full PRJ, and its fast policy against its spec form (PARP-2..PARP-4, PARP-6)."""
+"""PARP's incremental judgment against full PRJ, and its fast policy against its spec form (PARP-2..PARP-4, PARP-6).
+
+Under the Fig. 2 mark (PRJ-6, PRJ-7) PARP judges with ``prj_fig2`` after every episode: against its spec form.
+"""
+
+from collections import defaultdict
 
 import pytest
 from hypothesis import given, settings
@@ -29,6 +34,8 @@ def _full(ag):
 
 
 def _drive(agents, program):
+    """Feed ``program`` to ``agents``; after each episode yield the rules seen to end one in a reward."""
+    rewarded = set()
     for episode, outcome in program:
         for ag in agents:
             for s, a in episode:
@@ -37,7 +44,9 @@ def _drive(agents, program):
                 ag.reset_episode()
             else:
                 ag.end_episode(outcome)
-        yield
+        if outcome == "reward":
+            rewarded.add(agents[0].rule(*episode[-1]))
+        yield rewarded
 
 
 @pytest.mark.spec("PARP-2", "PARP-6")
@@ -100,3 +109,88 @@ def test_incremental_judgment_equals_full_recomputation_on_a_generated_world(n_o
         # the same judgment, hence the same policy and the same draws
         assert (inc.penalty_rules, inc.penalty_states) == (full.penalty_rules, full.penalty_states)
     assert inc.revisited > 0 and full.recomputations > 0
+
+
+# --- the Fig. 2 mark (PRJ-6, PRJ-7) ----------------------------------------------------
+
+
+@pytest.mark.spec("PARP-2", "PRJ-6", "PRJ-7")
+@settings(max_examples=300, deadline=None)
+@given(programs)
+def test_fig2_judgment_equals_the_spec_form_after_every_episode(program):
+    from xol import spec_forms
+
+    ag = xol.PARP(ACTS, xol.PARPConfig(mark="fig2"), seed=0)
+    for rewarded in _drive([ag], program):
+        assert ag.rewarded_rules() == rewarded
+        irrational = {r for r in ag.transitions if ag.cls[r] == IRRATIONAL}
+        expected = spec_forms.prj_fig2(
+            {r: set(succ) for r, succ in ag.transitions.items()}, ag.penalized, irrational, rewarded
+        )
+        assert ag.penalty_rules == set(expected.rules) and ag.penalty_states == set(expected.states)
+        for s in {r[0] for r in ag.transitions}:
+            n_live = sum(
+                1 for r in ag.transitions if r[0] == s and ag.cls[r] != IRRATIONAL and r not in ag.penalty_rules
+            )
+            assert ag.live[s] == n_live
+        # Fig. 2 keeps PEN-1's rule mark, so k > 0 exactly for the penalty rules still (PARP-4)
+        for r in ag.transitions:
+            assert (ag.penalty_level(*r) > 0) == (r in ag.penalty_rules)
+        for s in range(8):
+            assert ag.policy(s) == ag.policy_spec(s)
+
+
+class _SpecFig2PARP(xol.PARP):
+    """PARP under ``mark="fig2"`` in spec form: the judgment by ``spec_forms.prj_fig2`` on a
+    ``rewarded`` set of its own, the policy by ``policy_spec``."""
+
+    def __init__(self, *args, **kwargs):
+        self.won = set()
+        super().__init__(*args, **kwargs)
+
+    def end_episode(self, outcome, kind=None):
+        last = self._trace[-1] if self._trace else None
+        super().end_episode(outcome, kind)
+        if outcome == "reward":
+            self.won.add(last)
+            self._recompute()  # the judgment again, now with the reward recorded
+
+    def _recompute(self):
+        from xol import spec_forms
+
+        irrational = self.irrational_rules()
+        T = {r: set(succ) for r, succ in self.transitions.items()}
+        judged = spec_forms.prj_fig2(T, self.penalized, irrational, self.won)
+        self.penalty_rules, self.penalty_states = set(judged.rules), set(judged.states)
+        self.live = defaultdict(int)
+        for r in self.transitions:
+            self.live[r[0]] += 0
+            if r not in irrational and r not in self.penalty_rules:
+                self.live[r[0]] += 1
+
+    def _distribution(self, row):
+        return self.policy_spec(self.index.observation(row))
+
+
+@pytest.mark.spec("PARP-2", "PRJ-7", "AG-3", "AG-7")
+@pytest.mark.parametrize("n_observations", [None, 12])
+def test_fig2_parp_equals_its_spec_form_bit_for_bit_on_a_generated_world(n_observations):
+    import numpy as np
+
+    from tests.learners.strategies_learners import state_of
+    from xol.sim.worlds import generate_world, run_trial
+
+    world = generate_world(
+        n_states=30, n_actions=3, branching=3, n_penalty=3, n_traps=2, n_observations=n_observations, seed=5
+    )
+    cfg = xol.PARPConfig(mark="fig2")
+    fast, spec = xol.PARP(3, cfg, seed=1), _SpecFig2PARP(3, cfg, seed=1)
+    rngs = [np.random.default_rng(2), np.random.default_rng(2)]
+    differs = 0
+    for _ in range(300):
+        results = [run_trial(world, ag, rng, 60) for ag, rng in zip((fast, spec), rngs)]
+        assert results[0] == results[1]
+        assert (fast.penalty_rules, fast.penalty_states) == (spec.penalty_rules, spec.penalty_states)
+        assert state_of(fast) == state_of(spec)  # tables, episode and generator state
+        differs += set(_full(fast).states) != fast.penalty_states
+    assert differs > 0  # the two marks do differ on this world

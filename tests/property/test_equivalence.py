@@ -110,3 +110,22 @@ def test_selection(rational, penalty, weights, levels, mode):
     for a in acts:
         assert math.isclose(got[a], want[a], rel_tol=1e-12, abs_tol=1e-15)
     assert math.isclose(sum(got.values()), 1.0, rel_tol=1e-12)
+
+
+@st.composite
+def _prj_fig2_inputs(draw):
+    T, penalized, irrational = draw(S.prj_inputs())
+    rewarded = draw(S.subset_of(list(T) + draw(st.lists(S.rules, max_size=2))))
+    return T, penalized, irrational, rewarded
+
+
+@pytest.mark.spec("PRJ-7", "PEN-1")
+@given(_prj_fig2_inputs())
+def test_prj_fig2(args):
+    assert xol.prj_fig2(*args) == spec_forms.prj_fig2(*args)
+
+
+@pytest.mark.spec("PRJE-7")
+@given(S.prj_episode_inputs())
+def test_prj_episode_fig2(args):
+    assert xol.prj_episode_fig2(*args) == spec_forms.prj_episode_fig2(*args)

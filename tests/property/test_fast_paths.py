@@ -19,7 +19,7 @@ import xol
 from tests import strategies as S
 from tests.learners.strategies_learners import state_of
 from xol import spec_forms
-from xol.fast_paths import COUNT_LIMIT, prj_episode_rows, rational_positions, spec_paths, walk_of
+from xol.fast_paths import COUNT_LIMIT, prj_episode_rows, prj_episode_rows_fig2, rational_positions, spec_paths, walk_of
 
 ACTS = ["a", "b", "c"]
 FEW = ["x", "y", "z", 0]
@@ -42,6 +42,16 @@ CONFIGS = {
         for c in ("selections", "once")
     ],
     xol.PAPS: [None, xol.PAPSConfig(penalty=3.0, ratio=0.5)],
+}
+#: The same learners under the literal Fig. 2 mark (PRJ-6, PRJE-7).
+FIG2_CONFIGS = {
+    xol.ImprovedPARP: [
+        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c, mark="fig2")
+        for g in (0.0, 1 / 3, 0.8, 1.0)
+        for m in ("ps", "rpm")
+        for c in ("selections", "once")
+    ],
+    xol.PAPS: [xol.PAPSConfig(mark="fig2"), xol.PAPSConfig(penalty=3.0, ratio=0.5, mark="fig2")],
 }
 
 
@@ -96,6 +106,17 @@ def _drive(fast, spec, program, states=FEW):
 @given(data=st.data(), program=programs, seed=st.integers(0, 2**16))
 def test_fast_and_spec_paths_agree_after_every_step(cls, data, program, seed):
     fast, spec = _pair(cls, data.draw(st.sampled_from(CONFIGS[cls])), seed)
+    _drive(fast, spec, program)
+
+
+@pytest.mark.spec("PRJ-6", "PRJE-7", "IPARP-2", "PAPS-1", "AG-3", "AG-7", "SEL-7")
+@pytest.mark.parametrize("cls", [xol.ImprovedPARP, xol.PAPS], ids=lambda c: c.__name__)
+@settings(max_examples=80)
+@given(data=st.data(), program=programs, seed=st.integers(0, 2**16))
+def test_fast_and_spec_paths_agree_under_the_fig2_mark(cls, data, program, seed):
+    # Actions, tables, episode and generator state after every step, as above.
+    fast, spec = _pair(cls, data.draw(st.sampled_from(FIG2_CONFIGS[cls])), seed)
+    assert fast.config.mark == spec.config.mark == "fig2"
     _drive(fast, spec, program)
 
 
@@ -205,9 +226,17 @@ def test_rational_positions_is_the_detour_free_path(ep):
     assert rational_positions(trace) == xol.detour_free_path(ep) == spec_forms.detour_free_path(ep)
 
 
-@pytest.mark.spec("PRJE-1", "PRJE-2", "PRJE-3", "PRJE-4")
+@pytest.mark.spec("PRJE-1", "PRJE-2", "PRJE-3", "PRJE-4", "PRJE-7")
+@pytest.mark.parametrize(
+    "rows, core, spec",
+    [
+        (prj_episode_rows, xol.prj_episode, spec_forms.prj_episode),
+        (prj_episode_rows_fig2, xol.prj_episode_fig2, spec_forms.prj_episode_fig2),
+    ],
+    ids=["s2.1", "fig2"],
+)
 @given(S.prj_episode_inputs())
-def test_prj_episode_rows_is_prj_episode(inputs):
+def test_prj_episode_rows_is_prj_episode(rows, core, spec, inputs):
     episode, known, penalty, irrational = inputs
     # Rows and action indices for every state and action in play.
     states = sorted({s for s, _ in known | penalty | irrational}, key=repr)
@@ -223,10 +252,10 @@ def test_prj_episode_rows_is_prj_episode(inputs):
     for r in at_states:
         if r not in irrational and r not in penalty:
             live[row[r[0]]] += 1
-    got = prj_episode_rows(trace, live, {enc(r) for r in ep_rules & penalty}, {enc(r) for r in ep_rules & irrational})
-    expected = xol.prj_episode(episode, known, penalty, irrational)
+    got = rows(trace, live, {enc(r) for r in ep_rules & penalty}, {enc(r) for r in ep_rules & irrational})
+    expected = core(episode, known, penalty, irrational)
     assert got == {enc(r) for r in expected}
-    assert expected == spec_forms.prj_episode(episode, known, penalty, irrational)
+    assert expected == spec(episode, known, penalty, irrational)
 
 
 @pytest.mark.spec("SEL-7", "AG-3")

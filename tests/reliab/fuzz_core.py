@@ -227,6 +227,7 @@ GOOD = {
     "penalty_rules": st.sets(rules, max_size=4),
     "irrational": st.sets(rules, max_size=4),
     "penalized": st.sets(rules, max_size=3),
+    "rewarded": st.sets(rules, max_size=3),
     "judged": st.sets(rules, max_size=3),
     "transitions": st.dictionaries(rules, st.sets(states, max_size=3), max_size=6),
     "classification": classifications,

@@ -7,30 +7,19 @@ from hypothesis import strategies as st
 import xol
 from xol.sim import parp_readings as pr
 
-
-def test_fig2_mark_leaves_a_state_with_a_safe_successor_unmarked():
-    # x.a has led to y (whose only rule was penalised) and to w (whose rule was
-    # rewarded).  §2.1 (PEN-2): x knows only x.a, a penalty rule, so x is a
-    # penalty state.  Fig. 2: x.a can transit to the unmarked w, so x is not.
-    T = {("x", "a"): {"y", "w"}, ("y", "a"): set(), ("w", "a"): set()}
-    penalized, rewarded = {("y", "a")}, {("w", "a")}
-    assert xol.prj(T, penalized).states == {"x", "y"}
-    rules, states = pr.prj_fig2(T, penalized, set(), rewarded)
-    assert states == {"y"} and rules == {("x", "a"), ("y", "a")}
-
-
-def test_fig2_episode_mark_needs_every_successor_in_the_episode_marked():
-    ep = [("x", "a"), ("y", "a"), ("x", "a"), ("z", "a")]
-    # x.a is followed by y and by z; z's only rule ends the episode (closed),
-    # y's only rule leads to x.  Fig. 2 marks z only (x.a can go to y, y.a to
-    # x), and judges z.a and x.a, which is followed by z once.  §2.1 marks x
-    # too (its only rule is a penalty rule), hence y, and judges y.a as well.
-    judged = pr.prj_episode_fig2(ep, set(ep), set(), set())
-    assert judged == {("x", "a"), ("z", "a")}
-    assert xol.prj_episode(ep, set(ep)) == {("x", "a"), ("y", "a"), ("z", "a")}
-
-
 ACTS = ["a", "b", "c"]
+
+
+@pytest.mark.spec("PRJ-6")
+def test_the_marks_are_the_learners_own_option():
+    # The experiment sets the learners' mark (PRJ-6) rather than overriding their internals.
+    for name, cls in (("PARP/point/fig2", xol.PARP), ("IPARP/0.8/fig2", xol.ImprovedPARP)):
+        ag = pr.learner(name, ACTS, 0)
+        assert isinstance(ag, cls) and ag.config.mark == "fig2"
+    ag = pr.learner("IPARP/0/s2.1", ACTS, 0)
+    assert type(ag) is xol.ImprovedPARP and ag.config.mark == "s2.1" and not ag._plain
+
+
 programs = st.lists(
     st.tuples(
         st.lists(st.tuples(st.integers(0, 5), st.sampled_from(ACTS)), min_size=1, max_size=12),

@@ -1,0 +1,123 @@
+"""Invariants of the Fig. 2 state mark against §2.1's (PRJ-6, PRJ-7, PRJE-7, interpretation I-3)."""
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import xol
+from tests import strategies as S
+from tests.property.test_invariants import small_prj_inputs
+from xol.prj_episode import episode_transitions
+
+
+def _fig2_step(T, penalized, irrational, rewarded, states):
+    """One application of PRJ-7's state mark to a set of marked states."""
+    known = set(T) | set(penalized) | set(irrational) | set(rewarded)
+    return frozenset(
+        r[0]
+        for r in known
+        if all(q in irrational or (q not in rewarded and set(T.get(q, ())) <= states) for q in known if q[0] == r[0])
+    )
+
+
+#: PRJ's small inputs of ``test_invariants``, with a set of rewarded rules.
+small = st.tuples(small_prj_inputs, st.frozensets(st.tuples(st.sampled_from("xyz"), st.sampled_from("ab")), max_size=2))
+
+
+@pytest.mark.spec("PRJ-7")
+@given(small)
+def test_prj_fig2_is_the_least_fixpoint_by_brute_force(args):
+    # Every set of states is tried; PRJ-7's answer is a fixpoint of its state
+    # mark and lies inside every other fixpoint.
+    (T, pen, irr), won = args
+    universe = sorted({s for s, _ in set(T) | pen | irr | won} | {s for succ in T.values() for s in succ})
+    fixpoints = []
+    for mask in range(1 << len(universe)):
+        states = frozenset(s for i, s in enumerate(universe) if mask >> i & 1)
+        if _fig2_step(T, pen, irr, won, states) == states:
+            fixpoints.append(states)
+    j = xol.prj_fig2(T, pen, irr, won)
+    assert j.states in fixpoints and all(j.states <= F for F in fixpoints)
+    assert j.rules == pen | {r for r, succ in T.items() if succ & j.states}  # PEN-1
+
+
+@st.composite
+def one_consequence_each(draw):
+    """Inputs where every known rule has exactly one consequence: a state, a penalty or a reward."""
+    T, pen, won = {}, set(), set()
+    for r in draw(st.sets(S.rules, max_size=12)):
+        c = draw(st.one_of(S.states, st.sampled_from(["<penalty>", "<reward>"])))
+        if c == "<penalty>":
+            T[r] = set()
+            pen.add(r)
+        elif c == "<reward>":
+            T[r] = set()
+            won.add(r)
+        else:
+            T[r] = {c}
+    return T, pen, draw(S.subset_of(list(T))), won
+
+
+@pytest.mark.spec("PRJ-6", "PRJ-7", "PRJ-2")
+@given(one_consequence_each())
+def test_the_marks_agree_where_each_rule_has_one_consequence(args):
+    # Deterministic outcomes: a rule is closed iff it is a penalty rule, so the two marks coincide (I-3).
+    T, pen, irr, won = args
+    assert xol.prj_fig2(T, pen, irr, won) == xol.prj(T, pen, irr)
+
+
+@pytest.mark.spec("PRJ-6", "PRJ-7", "PRJ-2")
+@given(S.prj_inputs(), st.data())
+def test_fig2_marks_no_more_than_section_2_1(args, data):
+    # Where every known rule has some consequence (a recorded state, a penalty or
+    # a reward), a closed rule is a penalty rule, so Fig. 2 marks a subset.
+    T, pen, irr = args
+    won = data.draw(S.subset_of(list(T)))
+    lone = {r for r in set(T) | pen | irr if not T.get(r)} - pen - irr - won
+    won = won | lone
+    fig2, s21 = xol.prj_fig2(T, pen, irr, won), xol.prj(T, pen, irr)
+    assert fig2.states <= s21.states and fig2.rules <= s21.rules
+
+
+@pytest.mark.spec("PRJ-7")
+@given(S.prj_inputs(), st.data())
+def test_fig2_more_irrational_or_penalised_never_fewer_marks(args, data):
+    T, pen, irr = args
+    won = data.draw(S.subset_of(list(T)))
+    base = xol.prj_fig2(T, pen, irr, won)
+    more_irr = xol.prj_fig2(T, pen, irr | data.draw(S.subset_of(list(T))), won)
+    assert base.states <= more_irr.states and base.rules <= more_irr.rules
+    assert base.rules <= xol.prj_fig2(T, pen | data.draw(S.subset_of(list(T))), irr, won).rules
+
+
+@pytest.mark.spec("PRJE-7", "PRJE-4")
+@given(S.prj_episode_inputs())
+def test_prj_episode_fig2_judges_a_subset_of_section_2_1(args):
+    ep, known, pen, irr = args
+    out = xol.prj_episode_fig2(ep, known, pen, irr)
+    assert ep[-1] in out and out <= set(ep)
+    assert out <= xol.prj_episode(ep, known, pen, irr)
+
+
+@pytest.mark.spec("PRJE-7", "PRJ-7")
+@given(S.episodes, st.data())
+def test_prj_episode_fig2_equals_prj_fig2_when_known_rules_are_the_episodes(ep, data):
+    irr = data.draw(S.subset_of(ep))
+    own = xol.prj_fig2(episode_transitions(ep), {ep[-1]}, irr)
+    assert xol.prj_episode_fig2(ep, set(ep), frozenset(), irr) == own.rules
+
+
+def _one_successor_each(ep) -> bool:
+    """Each rule of ``ep`` is followed by one state only, and the last rule occurs once."""
+    nxt: dict = {}
+    return ep.count(ep[-1]) == 1 and all(nxt.setdefault(r, ep[i + 1][0]) == ep[i + 1][0] for i, r in enumerate(ep[:-1]))
+
+
+@pytest.mark.spec("PRJE-7", "PRJ-6")
+@given(st.lists(S.rules, min_size=1, max_size=8).filter(_one_successor_each), st.data())
+def test_the_episode_marks_agree_where_each_rule_leads_to_one_state(ep, data):
+    # A rule of the episode is then closed iff it is judged, so the two marks coincide.
+    extra = data.draw(st.lists(S.rules, max_size=6))
+    known = frozenset(ep) | frozenset(extra)
+    pen, irr = data.draw(S.subset_of(known)), data.draw(S.subset_of(known))
+    assert xol.prj_episode_fig2(ep, known, pen, irr) == xol.prj_episode(ep, known, pen, irr)
