@@ -336,6 +336,11 @@ def _sensitivity() -> Study:
             "Improved PARP grows Np once per judging episode (PL-7; the default, per selection, is I-5's)",
             learner=(("improved_parp", "counting", "once"),),
         ),
+        Variant(
+            "mark-fig2",
+            "Improved PARP and PAPS mark penalty states by Fig. 2 word for word (PRJ-6; the default is §2.1's, I-3)",
+            learner=(("improved_parp", "mark", "fig2"), ("paps", "mark", "fig2")),
+        ),
         _sim(
             "opponent-fast+reaction-fast",
             "opponent top speed 0.5 m/s and gain 20 /s",

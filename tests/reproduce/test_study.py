@@ -340,7 +340,7 @@ def test_the_sensitivity_study_is_as_specified():
     assert st.base.methods == ("improved_parp", "paps", "q_learning", "random")
     changed = {k for v in st.variants for k, _ in v.soccer} | {k for v in st.variants for _, k, _ in v.learner}
     assert {"opponent_speed", "opponent_gain", "timeout", "move_noise", "angle_noise", "decision_period"} <= changed
-    assert {"learner_0_start", "opponent_start", "counting"} <= changed
+    assert {"learner_0_start", "opponent_start", "counting", "mark"} <= changed
     assert any(v.timeouts == "discard" for v in st.variants)
     speeds = sorted(dict(v.soccer)["opponent_speed"] for v in st.variants if set(dict(v.soccer)) == {"opponent_speed"})
     assert speeds[0] < 0.3 < speeds[-1]  # both sides of the default
