@@ -121,13 +121,16 @@ def job_parts(job: Job) -> tuple[Any, list, list[int]]:
 
     One env seed per trial, so any single trial can be replayed on its own.
     """
-    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS
+    from xol.sim.soccer import LEARNERS, n_observations
 
     ss_env, ss_0, ss_1 = streams(job)
     env = job_env(job, ss_env)
     n_actions = env.action_space(LEARNERS[0]).n
     learners = [
-        make_learner(job.method, job.gamma, np.random.default_rng(ss), n_actions, N_OBSERVATIONS) for ss in (ss_0, ss_1)
+        make_learner(
+            job.method, job.gamma, np.random.default_rng(ss), n_actions, n_observations(job.config.soccer_config())
+        )
+        for ss in (ss_0, ss_1)
     ]
     return env, learners, ss_env.generate_state(job.config.trials, dtype=np.uint32).tolist()
 

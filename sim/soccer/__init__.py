@@ -16,12 +16,21 @@ from typing import Any
 
 import gymnasium
 
-from .config import ACTIONS, LEARNERS, SoccerConfig, make_config
+from .config import ACTIONS, LEARNERS, OBSERVATION_BINS, SoccerConfig, make_config
 from .env import SoccerPassEnv, make_env
 from .geometry import Poses
-from .observation import N_OBSERVATIONS, SIZES, flatten, learner_observation, observation_from_poses, unflatten
+from .observation import (
+    N_OBSERVATIONS,
+    SIZES,
+    flatten,
+    learner_observation,
+    n_observations,
+    observation_from_poses,
+    sizes,
+    unflatten,
+)
 from .outcome import OUTCOMES, PENALTIES, judge_outcome
-from .policies import POLICIES, pass_policy, random_policy, stop_policy
+from .policies import POLICIES, pass_policy, policy_for, random_policy, stop_policy
 
 __all__ = [
     "parallel_env",
@@ -40,7 +49,11 @@ __all__ = [
     "PENALTIES",
     "SIZES",
     "N_OBSERVATIONS",
+    "OBSERVATION_BINS",
+    "sizes",
+    "n_observations",
     "POLICIES",
+    "policy_for",
     "pass_policy",
     "random_policy",
     "stop_policy",

@@ -32,6 +32,7 @@ __all__ = [
     "PASS_KICK",
     "LEARNERS",
     "OPPONENT",
+    "OBSERVATION_BINS",
 ]
 
 #: The seven actions of a learner (SOC-9), in the order of their index.
@@ -43,6 +44,10 @@ STOP, FORWARD, TURN_TO_BALL, TURN_RIGHT, TURN_LEFT, DRIBBLE_KICK, PASS_KICK = ra
 LEARNERS = ("learner_0", "learner_1")
 #: Name of the opponent robot, which is not a learner (SOC-8).
 OPPONENT = "opponent"
+
+#: The readings of the observation bins ``observation_bins`` selects (SOC-10a): Fig. 5 as SOC-10 reads
+#: it, and a coarser and a finer one for a sensitivity study.
+OBSERVATION_BINS = ("coarse", "fig5", "fine")
 
 Pose = tuple[float, float, float]
 
@@ -66,6 +71,8 @@ class SoccerConfig:
         another body, or if the ball could cross a wall in one step
         (:attr:`ball_top_speed` ``* dt > ball_radius + wall_thickness / 2``,
         interpretation SI-13).
+        ``SOC-10a`` if ``observation_bins`` is not one of
+        :data:`OBSERVATION_BINS`.
     """
 
     # --- time (SOC-1) ---------------------------------------------------
@@ -147,6 +154,9 @@ class SoccerConfig:
     #: Largest |angle| between heading and ball-to-mate direction that counts
     #: as "aligned" for the destination component.
     aligned_angle: float = math.radians(5.0)
+    #: Reading of the bins (SOC-10a): ``"fig5"`` (SOC-10, 9000 observations), ``"coarse"`` (no
+    #: distance rings, 2500) or ``"fine"`` (twice the angular resolution, 110,160).  Neutral (REP-3a).
+    observation_bins: str = field(default="fig5", metadata={"neutral": True})
 
     # --- initial poses (x, y, θ) as near Fig. 4 as the text allows ----------
     #: Initial pose of learner_0, the passer, facing +x.
@@ -214,6 +224,8 @@ class SoccerConfig:
         if abs(steps - round(steps)) > 1e-6:
             raise ConfigError("SOC-2", "timeout must be a whole number of time steps dt", self.timeout)
         object.__setattr__(self, "timeout_steps", int(round(steps)))
+        if not isinstance(self.observation_bins, str) or self.observation_bins not in OBSERVATION_BINS:
+            raise ConfigError("SOC-10a", f"observation_bins must be one of {OBSERVATION_BINS}", self.observation_bins)
         self._check_start()
         if self.ball_top_speed * self.dt > self.ball_radius + self.wall_thickness / 2:
             raise ConfigError(

@@ -12,7 +12,10 @@ Observation space
     ``Discrete(9000)`` per learner: the flat index of the 5-tuple of bins of
     :mod:`xol.sim.soccer.observation`, a ``numpy.int64`` (the dtype of the
     space, as PettingZoo's ``api_test`` requires); the tuple itself is in
-    ``info[agent]["observation_tuple"]`` (SOC-10).
+    ``info[agent]["observation_tuple"]`` (SOC-10).  Under the config's
+    ``observation_bins = "coarse"`` or ``"fine"`` the tuple, the index and the
+    space (``Discrete(2500)``, ``Discrete(110160)``) are that reading's
+    (SOC-10a).
 Rewards
     Both learners get +1 on success, -1 on any penalty (intercept, timeout,
     short pass), 0 otherwise (SOC-13).
@@ -35,6 +38,11 @@ Speed
     is the readable form, step by step as the clauses say (``World.step``,
     ``World.poses``, ``learner_observation``, ``judge_outcome``, the whole
     noise table at reset); the tests hold the two equal bit for bit.
+    Under ``observation_bins = "coarse"`` the fast env looks its fig5
+    observation up in a table; under ``"fine"`` it computes the observation
+    through the spec form from the poses
+    (:func:`~xol.sim.soccer.observation.pair_observer`), which costs that
+    reading some speed.
 
 Examples
 --------
@@ -72,7 +80,15 @@ from .geometry import Poses, bearing
 from .noise import KICK as _KICK
 from .noise import TURN as _TURN
 from .noise import NoiseRows, noise_bounds, noise_table_spec
-from .observation import N_OBSERVATIONS, _flatten, learner_observation, observation_constants, observe_pair
+from .observation import (
+    N_OBSERVATIONS,
+    _flatten_over,
+    learner_observation,
+    n_observations,
+    observation_constants,
+    pair_observer,
+    sizes,
+)
 from .opponent import opponent_velocity
 from .outcome import PENALTIES, judge_outcome
 from .physics import LeanWorld, World, chipmunk
@@ -124,7 +140,7 @@ class SoccerPassEnv(ParallelEnv):
         self.possible_agents = list(LEARNERS)
         #: The learners still acting in the current trial: both after ``reset``, none once it has ended.
         self.agents: list[str] = []
-        self._observation_space = spaces.Discrete(N_OBSERVATIONS)
+        self._observation_space = spaces.Discrete(n_observations(self.config))
         self._action_space = spaces.Discrete(len(ACTIONS))
         self._rng: np.random.Generator | None = None
         self._noise_rows: NoiseRows | None = None
@@ -144,6 +160,12 @@ class SoccerPassEnv(ParallelEnv):
         self._window = None
         cfg = self.config
         self._obs_consts = observation_constants(cfg)
+        # both learners' observations in the config's reading, and their flat indices as numpy
+        # scalars: observe_pair and _OBS for fig5 and coarse (2500 < 9000), an array for fine
+        self._observe = pair_observer(cfg)
+        n = n_observations(cfg)
+        self._scalars: Any = _OBS if n <= len(_OBS) else np.arange(n, dtype=np.int64)
+        self._sizes = sizes(cfg)
         self._noise_bounds = noise_bounds(cfg)
         self._reach = cfg.robot_radius + cfg.ball_radius + cfg.contact_tolerance
         self._feet = cfg.robot_radius, cfg.ball_radius, cfg.kick_reach, cfg.kick_half_angle
@@ -153,7 +175,7 @@ class SoccerPassEnv(ParallelEnv):
     # One space object for both learners, returned on every call (pettingzoo
     # requires the same object each time).
     def observation_space(self, agent: str) -> spaces.Discrete:
-        """The observation space of ``agent``: ``Discrete(9000)``.
+        """The observation space of ``agent``: ``Discrete(9000)``, or the size of the config's reading (SOC-10a).
 
         The same object for both learners and every call (SOC-10).
         """
@@ -196,14 +218,15 @@ class SoccerPassEnv(ParallelEnv):
         self._steps = 0
         self.outcome = None
         self.agents = list(self.possible_agents)
-        t0, t1, f0, f1 = observe_pair(ax, ay, at, bx, by, bt, ox, oy, qx, qy, self._obs_consts)
+        t0, t1, f0, f1 = self._observe(ax, ay, at, bx, by, bt, ox, oy, qx, qy, self._obs_consts)
         infos = {
             "learner_0": {"observation_tuple": t0, "outcome": None, "event": None, "steps": 0},
             "learner_1": {"observation_tuple": t1, "outcome": None, "event": None, "steps": 0},
         }
         if self.render_mode == "human":
             self.render()
-        return {"learner_0": _OBS[f0], "learner_1": _OBS[f1]}, infos
+        scalars = self._scalars
+        return {"learner_0": scalars[f0], "learner_1": scalars[f1]}, infos
 
     def _ended(self, actions) -> tuple:
         """``step`` when no agent is live: before any reset, after close, or after the trial's outcome."""
@@ -317,14 +340,15 @@ class SoccerPassEnv(ParallelEnv):
         self._poses = None
         self._steps = k
         self.outcome = outcome
-        t0, t1, f0, f1 = observe_pair(ax, ay, at, bx, by, bt, ox, oy, qx, qy, self._obs_consts)
+        t0, t1, f0, f1 = self._observe(ax, ay, at, bx, by, bt, ox, oy, qx, qy, self._obs_consts)
+        scalars = self._scalars
         if outcome is None:
             i0 = {"observation_tuple": t0, "outcome": None, "event": None, "steps": k}
             i1 = {"observation_tuple": t1, "outcome": None, "event": None, "steps": k}
             if self.render_mode == "human":
                 self.render()
             return (
-                {"learner_0": _OBS[f0], "learner_1": _OBS[f1]},
+                {"learner_0": scalars[f0], "learner_1": scalars[f1]},
                 {"learner_0": 0.0, "learner_1": 0.0},
                 {"learner_0": False, "learner_1": False},
                 {"learner_0": False, "learner_1": False},
@@ -340,7 +364,7 @@ class SoccerPassEnv(ParallelEnv):
         if self.render_mode == "human":
             self.render()
         return (
-            {"learner_0": _OBS[f0], "learner_1": _OBS[f1]},
+            {"learner_0": scalars[f0], "learner_1": scalars[f1]},
             {"learner_0": reward, "learner_1": reward},
             {"learner_0": True, "learner_1": True},
             {"learner_0": False, "learner_1": False},
@@ -449,7 +473,7 @@ class SoccerPassSpecEnv(SoccerPassEnv):
         obs, infos = {}, {}
         for i, agent in enumerate(LEARNERS):
             tup = learner_observation(start, cfg, i)
-            obs[agent] = np.int64(_flatten(tup))
+            obs[agent] = np.int64(_flatten_over(tup, self._sizes))
             infos[agent] = {"observation_tuple": tup, "outcome": None, "event": None, "steps": 0}
         if self.render_mode == "human":
             self.render()
@@ -489,7 +513,7 @@ class SoccerPassSpecEnv(SoccerPassEnv):
         obs, rewards, terms, truncs, infos = {}, {}, {}, {}, {}
         for i, agent in enumerate(LEARNERS):
             tup = learner_observation(poses, cfg, i)
-            obs[agent] = np.int64(_flatten(tup))
+            obs[agent] = np.int64(_flatten_over(tup, self._sizes))
             rewards[agent] = reward
             terms[agent] = done
             truncs[agent] = False

@@ -8,7 +8,8 @@ Description
     imported.
 Spaces, rewards, episode end
     As :class:`~xol.sim.soccer.env.SoccerPassEnv`: ``Discrete(9000)``
-    observations, ``Discrete(7)`` actions, +1 / -1 / 0, terminated on every
+    observations (or the size of the config's ``observation_bins`` reading,
+    SOC-10a), ``Discrete(7)`` actions, +1 / -1 / 0, terminated on every
     outcome, never truncated.
 Arguments
     ``partner_policy``, ``agent``, ``render_mode`` and any field of
@@ -37,7 +38,7 @@ from xol.errors import ConfigError, SpecError
 from .config import LEARNERS, make_config
 from .env import RENDER_MODES, SoccerPassEnv
 from .geometry import Poses
-from .policies import stop_policy
+from .policies import policy_for, stop_policy
 
 __all__ = ["SoccerPassGymEnv"]
 
@@ -51,7 +52,10 @@ class SoccerPassGymEnv(gym.Env):
     ----------
     partner_policy : callable, optional
         ``partner_policy(observation, rng) -> action`` for the other learner;
-        ``rng`` is this env's ``np_random``.  Default: always stop.
+        ``rng`` is this env's ``np_random``.  Default: always stop.  It gets
+        flat observations in the config's reading of the bins (SOC-10a); a
+        policy of :mod:`~xol.sim.soccer.policies` is told that reading
+        (:func:`~xol.sim.soccer.policies.policy_for`).
     agent : {"learner_0", "learner_1"}
         The learner this env controls.
     render_mode : {None, "human", "rgb_array"}
@@ -82,7 +86,7 @@ class SoccerPassGymEnv(gym.Env):
         self.env = SoccerPassEnv(make_config(**config), render_mode=render_mode)
         self.agent = agent
         self.partner = LEARNERS[1 - LEARNERS.index(agent)]
-        self.partner_policy = partner_policy
+        self.partner_policy = policy_for(partner_policy, self.env.config)
         self.render_mode = render_mode
         # one frame per decision in simulated time, so RecordVideo plays in real time (SOC-17)
         self.metadata = {**type(self).metadata, "render_fps": self.env.metadata["render_fps"]}

@@ -1,4 +1,4 @@
-"""The learners' discrete observation, a pure function of the poses (SOC-10, SOC-11; paper §4.1, Fig. 5).
+"""The learners' discrete observation, a pure function of the poses (SOC-10, SOC-10a, SOC-11; paper §4.1, Fig. 5).
 
 An observation of a learner is the 5-tuple ``(ball, opponent, mate,
 destination, self_from_mate)`` of bin indices with sizes ``(9, 10, 5, 4, 5)``,
@@ -22,37 +22,93 @@ are interpretations, see spec/soccer.md):
 2 back ``[135°, 225°)``, 3 right ``[225°, 315°)``.  ``pentant``: five 72°
 sectors starting with front ``[-36°, 36°)`` and going counter-clockwise.
 ``ring``: 0 if the distance is below ``near_distance``, else 1.
+
+That is the reading ``"fig5"``, the default of
+``SoccerConfig.observation_bins``.  Two others serve a sensitivity study
+(SOC-10a, interpretation SI-15), with the same components in the same order:
+
+``"coarse"``, sizes ``(5, 5, 5, 4, 5)``, 2500 observations
+    the distance rings dropped: ``ball`` 0 at the feet else ``1 + quadrant``,
+    ``opponent`` = ``pentant``; the rest as ``"fig5"``.  A function of the
+    fig5 tuple (:func:`coarse_from_fig5`).
+``"fine"``, sizes ``(17, 20, 9, 4, 9)``, 110,160 observations
+    twice the angular resolution: ``ball`` 0 at the feet else
+    ``1 + 2*octant + ring``, ``opponent`` = ``2*decant + ring``, ``mate`` and
+    ``self_from_mate`` 0 within ``min_pass_distance`` else ``1 + octant``;
+    ``destination`` as ``"fig5"``.  ``octant``: eight 45° sectors, ``decant``:
+    ten 36° sectors, each starting with one centred on the heading.
+
+:func:`sizes` and :func:`n_observations` give a config's sizes and their
+product; :func:`flatten` and :func:`unflatten` take the sizes of the reading
+(``SIZES``, fig5's, by default).
 """
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 
 import numpy as np
 
 from xol.errors import ObservationError
 
-from .config import SoccerConfig
+from .config import OBSERVATION_BINS, SoccerConfig
 from .geometry import TWO_PI, Poses, ball_at_feet, bearing, check_poses, distance
 
 __all__ = [
     "SIZES",
     "N_OBSERVATIONS",
+    "READING_SIZES",
+    "sizes",
+    "n_observations",
     "observation_from_poses",
     "learner_observation",
     "flatten",
     "unflatten",
+    "coarse_from_fig5",
     "quadrant",
     "pentant",
+    "octant",
+    "decant",
 ]
 
-#: Number of bins of each component, in tuple order.
+#: Number of bins of each component, in tuple order (the reading ``"fig5"``, SOC-10).
 SIZES = (9, 10, 5, 4, 5)
-#: Size of the flat observation space, 9*10*5*4*5.
+#: Size of the flat observation space, 9*10*5*4*5 (the reading ``"fig5"``).
 N_OBSERVATIONS = math.prod(SIZES)
+#: Number of bins of each component under each reading of ``observation_bins`` (SOC-10a).
+READING_SIZES = {"coarse": (5, 5, 5, 4, 5), "fig5": SIZES, "fine": (17, 20, 9, 4, 9)}
+assert tuple(sorted(READING_SIZES)) == OBSERVATION_BINS
 
 _QUARTER = math.pi / 2
 _FIFTH = TWO_PI / 5
+_EIGHTH_TURN = TWO_PI / 8
+_TENTH_TURN = TWO_PI / 10
+
+
+def sizes(config: SoccerConfig) -> tuple[int, ...]:
+    """The number of bins of each component under ``config.observation_bins`` (SOC-10a).
+
+    Examples
+    --------
+    >>> from xol.sim.soccer.config import make_config
+    >>> sizes(make_config()), sizes(make_config(observation_bins="fine"))
+    ((9, 10, 5, 4, 5), (17, 20, 9, 4, 9))
+    """
+    return READING_SIZES[config.observation_bins]
+
+
+def n_observations(config: SoccerConfig) -> int:
+    """The number of flat observations under ``config.observation_bins``: the product of :func:`sizes` (SOC-10a).
+
+    Examples
+    --------
+    >>> from xol.sim.soccer.config import make_config
+    >>> [n_observations(make_config(observation_bins=b)) for b in ("coarse", "fig5", "fine")]
+    [2500, 9000, 110160]
+    """
+    return math.prod(sizes(config))
 
 
 def quadrant(beta: float) -> int:
@@ -65,36 +121,69 @@ def pentant(beta: float) -> int:
     return int(((beta + math.pi / 5) % TWO_PI) // _FIFTH) % 5
 
 
-def _mate_bin(me, mate, config: SoccerConfig) -> int:
+def octant(beta: float) -> int:
+    """Eight 45° sectors, 0 centred on the heading, counting counter-clockwise (SOC-10a, ``"fine"``)."""
+    return int(((beta + math.pi / 8) % TWO_PI) // _EIGHTH_TURN) % 8
+
+
+def decant(beta: float) -> int:
+    """Ten 36° sectors, 0 centred on the heading, counting counter-clockwise (SOC-10a, ``"fine"``)."""
+    return int(((beta + math.pi / 10) % TWO_PI) // _TENTH_TURN) % 10
+
+
+#: Per reading: the sectors of the ball and the mate, the sectors of the opponent, and whether the
+#: ball and the opponent have distance rings (SOC-10, SOC-10a).
+_READINGS: dict[str, tuple[Callable[[float], int], Callable[[float], int], bool]] = {
+    "fig5": (quadrant, pentant, True),
+    "coarse": (quadrant, pentant, False),
+    "fine": (octant, decant, True),
+}
+
+
+def _ring(me, point, config: SoccerConfig) -> int:
+    return 0 if distance(me, point) < config.near_distance else 1
+
+
+def _mate_bin(me, mate, config: SoccerConfig, sector: Callable[[float], int]) -> int:
     if distance(me, mate) <= config.min_pass_distance:
         return 0
-    return 1 + quadrant(bearing(me, mate[0], mate[1]))
+    return 1 + sector(bearing(me, mate[0], mate[1]))
+
+
+def _destination(me, mate, ball) -> float:
+    """The angle δ from the heading to the direction ball → mate, wrapped into ``[-π, π)``."""
+    delta = math.atan2(mate[1] - ball[1], mate[0] - ball[0]) - me[2]
+    return (delta + math.pi) % TWO_PI - math.pi
 
 
 def _observe(me, mate, opponent, ball, config: SoccerConfig) -> tuple[int, int, int, int, int]:
-    # ball (9)
+    sector, opponent_sector, rings = _READINGS[config.observation_bins]
+    # ball (9; coarse 5, fine 17)
     if ball_at_feet(me, ball, config):
         b = 0
+    elif rings:
+        b = 1 + 2 * sector(bearing(me, ball[0], ball[1])) + _ring(me, ball, config)
     else:
-        ring = 0 if distance(me, ball) < config.near_distance else 1
-        b = 1 + 2 * quadrant(bearing(me, ball[0], ball[1])) + ring
-    # opponent (10)
-    ring = 0 if distance(me, opponent) < config.near_distance else 1
-    o = 2 * pentant(bearing(me, opponent[0], opponent[1])) + ring
+        b = 1 + sector(bearing(me, ball[0], ball[1]))
+    # opponent (10; coarse 5, fine 20)
+    o = opponent_sector(bearing(me, opponent[0], opponent[1]))
+    if rings:
+        o = 2 * o + _ring(me, opponent, config)
     # destination (4): where a kick along the heading goes relative to the mate
-    delta = math.atan2(mate[1] - ball[1], mate[0] - ball[0]) - me[2]
-    delta = (delta + math.pi) % TWO_PI - math.pi
+    delta = _destination(me, mate, ball)
     if abs(delta) <= config.aligned_angle:
         d = 0
     elif abs(delta) <= _QUARTER:
         d = 1 if delta > 0 else 2
     else:
         d = 3
-    return (b, o, _mate_bin(me, mate, config), d, _mate_bin(mate, me, config))
+    return (b, o, _mate_bin(me, mate, config, sector), d, _mate_bin(mate, me, config, sector))
 
 
 def learner_observation(poses: Poses, config: SoccerConfig, learner: int) -> tuple[int, int, int, int, int]:
-    """The 5-tuple observation of learner ``learner`` (0 or 1) from ``poses`` (SOC-10).
+    """The 5-tuple observation of learner ``learner`` (0 or 1) from ``poses`` (SOC-10, SOC-10a).
+
+    In the reading ``config.observation_bins``.
 
     Parameters
     ----------
@@ -110,7 +199,7 @@ def learner_observation(poses: Poses, config: SoccerConfig, learner: int) -> tup
 
 
 def observation_from_poses(poses, config: SoccerConfig) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """The observations of ``(learner_0, learner_1)`` from the poses alone (SOC-10, SOC-11).
+    """The observations of ``(learner_0, learner_1)`` from the poses alone (SOC-10, SOC-10a, SOC-11).
 
     A pure function: the simulator uses it on its true poses, and the camera
     pipeline of paper §5 can use it on measured ones.
@@ -121,6 +210,7 @@ def observation_from_poses(poses, config: SoccerConfig) -> tuple[tuple[int, ...]
         ``(learner_0, learner_1, opponent, ball)``; robots ``(x, y, θ)``,
         ball ``(x, y)``, SI units.
     config : SoccerConfig
+        Its ``observation_bins`` is the reading of the bins.
 
     Returns
     -------
@@ -134,36 +224,71 @@ def observation_from_poses(poses, config: SoccerConfig) -> tuple[tuple[int, ...]
 
     Examples
     --------
-    >>> from xol.sim.soccer.config import SoccerConfig
+    >>> from xol.sim.soccer.config import SoccerConfig, make_config
     >>> cfg = SoccerConfig()
     >>> p = Poses((0, 0, 0), (1, 0, math.pi), (0, 1, 0), (0.12, 0.0))
     >>> observation_from_poses(p, cfg)
     ((0, 3, 1, 0, 1), (2, 9, 1, 0, 1))
+    >>> observation_from_poses(p, make_config(observation_bins="coarse"))
+    ((0, 1, 1, 0, 1), (1, 4, 1, 0, 1))
     """
     poses = check_poses(poses)
     return learner_observation(poses, config, 0), learner_observation(poses, config, 1)
 
 
-def flatten(observation: tuple[int, ...]) -> int:
-    """The flat index in ``range(9000)`` of a 5-tuple observation (SOC-10).
+def coarse_from_fig5(observation: tuple[int, ...]) -> tuple[int, int, int, int, int]:
+    """The ``"coarse"`` tuple of a ``"fig5"`` tuple: the distance rings dropped (SOC-10a).
+
+    ``ball' = 0 if ball == 0 else 1 + (ball - 1) // 2``, ``opponent' = opponent // 2``;
+    ``mate``, ``destination`` and ``self_from_mate`` kept.  Not validated.
+
+    Examples
+    --------
+    >>> coarse_from_fig5((1, 3, 4, 2, 1)), coarse_from_fig5((8, 9, 0, 3, 4))
+    ((1, 1, 4, 2, 1), (4, 4, 0, 3, 4))
+    """
+    b, o, m, d, s = observation
+    return (0 if b == 0 else 1 + (b - 1) // 2, o // 2, m, d, s)
+
+
+def _check_sizes(given: object) -> tuple[int, ...]:
+    """The reading's sizes ``given`` is (a tuple or list equal to one of :data:`READING_SIZES`), or raise (SOC-10a)."""
+    if given is SIZES:
+        return SIZES
+    if isinstance(given, (tuple, list)):
+        for known in READING_SIZES.values():
+            if tuple(given) == known:
+                return known
+    raise ObservationError("SOC-10a", f"sizes are those of a reading, one of {list(READING_SIZES.values())}", given)
+
+
+def flatten(observation: tuple[int, ...], sizes: tuple[int, ...] = SIZES) -> int:
+    """The flat index of a 5-tuple observation over the reading's ``sizes`` (SOC-10, SOC-10a).
+
+    Mixed radix, ``ball`` most significant; in ``range(9000)`` for the
+    default ``SIZES`` (the reading ``"fig5"``).
 
     Raises
     ------
     ObservationError
-        ``SOC-10`` if ``observation`` is not five integers within ``SIZES``.
+        ``SOC-10`` if ``observation`` is not five integers within ``sizes``;
+        ``SOC-10a`` if ``sizes`` are not those of a reading.
 
     Examples
     --------
     >>> flatten((0, 0, 0, 0, 1)), flatten((8, 9, 4, 3, 4))
     (1, 8999)
+    >>> flatten((3, 7, 8, 2, 2), (17, 20, 9, 4, 9))
+    22016
     """
+    radix = _check_sizes(sizes)
     try:
         values = tuple(observation)
     except TypeError:
         values = ()
-    if len(values) != len(SIZES) or not all(_is_index(v) and 0 <= v < n for v, n in zip(values, SIZES)):
-        raise ObservationError("SOC-10", f"an observation is five bin indices below {SIZES}", observation)
-    return _flatten(tuple(int(v) for v in values))
+    if len(values) != len(radix) or not all(_is_index(v) and 0 <= v < n for v, n in zip(values, radix)):
+        raise ObservationError("SOC-10", f"an observation is five bin indices below {radix}", observation)
+    return _flatten_over(tuple(int(v) for v in values), radix)
 
 
 def _is_index(value: object) -> bool:
@@ -176,20 +301,37 @@ def _flatten(observation: tuple[int, ...]) -> int:
     return (((b * 10 + o) * 5 + m) * 4 + d) * 5 + s
 
 
-def unflatten(index: int) -> tuple[int, int, int, int, int]:
-    """The 5-tuple observation of a flat index; inverse of :func:`flatten`.
+def _flatten_over(observation: tuple[int, ...], sizes: tuple[int, ...]) -> int:
+    """:func:`flatten` over ``sizes``, unchecked."""
+    index = 0
+    for v, n in zip(observation, sizes):
+        index = index * n + v
+    return index
+
+
+def unflatten(index: int, sizes: tuple[int, ...] = SIZES) -> tuple[int, int, int, int, int]:
+    """The 5-tuple observation of a flat index over the reading's ``sizes``; inverse of :func:`flatten`.
 
     Raises
     ------
     ObservationError
         ``SOC-10`` if ``index`` is not an integer (``int`` or numpy integer,
-    not ``bool``) in ``range(9000)``.
+        not ``bool``) in ``range(prod(sizes))`` (``range(9000)`` for the
+        default ``SIZES``); ``SOC-10a`` if ``sizes`` are not those of a
+        reading.
+
+    Examples
+    --------
+    >>> unflatten(8999), unflatten(691, (5, 5, 5, 4, 5))
+    ((8, 9, 4, 3, 4), (1, 1, 4, 2, 1))
     """
-    if not _is_index(index) or not 0 <= index < N_OBSERVATIONS:
-        raise ObservationError("SOC-10", f"a flat observation lies in range({N_OBSERVATIONS})", index)
+    radix = _check_sizes(sizes)
+    n_flat = math.prod(radix)
+    if not _is_index(index) or not 0 <= index < n_flat:
+        raise ObservationError("SOC-10", f"a flat observation lies in range({n_flat})", index)
     index = int(index)
     out = []
-    for n in reversed(SIZES):
+    for n in reversed(radix):
         index, v = divmod(index, n)
         out.append(v)
     return out[4], out[3], out[2], out[1], out[0]
@@ -304,3 +446,63 @@ def observe_pair(
         (((b0 * 10 + o0) * 5 + ma) * 4 + d0) * 5 + mb,
         (((b1 * 10 + o1) * 5 + mb) * 4 + d1) * 5 + ma,
     )
+
+
+# --- the other readings in the fast env ------------------------------------------
+# ``observe_pair`` gives the reading "fig5".  The env calls ``pair_observer(config)`` instead,
+# which is ``observe_pair`` itself for "fig5" (so that reading costs nothing more), a lookup of
+# observe_pair's flat fig5 indices for "coarse" (a function of the fig5 tuple, SOC-10a), and the
+# spec form ``_observe`` on the floats for "fine".
+
+
+@functools.cache
+def coarse_tables() -> tuple[tuple[tuple[int, int, int, int, int], ...], tuple[int, ...]]:
+    """For every flat fig5 observation, its coarse tuple and the flat index of that (SOC-10a).
+
+    Two tuples of length 9000, indexed by the flat fig5 observation:
+    :func:`coarse_from_fig5` of its tuple, and that tuple flattened over the
+    coarse sizes.  Built once, on first use.
+    """
+    coarse = READING_SIZES["coarse"]
+    tuples = tuple(coarse_from_fig5(unflatten(i)) for i in range(N_OBSERVATIONS))
+    return tuples, tuple(_flatten_over(t, coarse) for t in tuples)
+
+
+def pair_observer(config: SoccerConfig) -> Callable[..., tuple]:
+    """The function the fast env calls for both learners' observations in ``config``'s reading (SOC-10a).
+
+    Its arguments and results are those of :func:`observe_pair`:
+    ``(ax, ay, at, bx, by, bt, ox, oy, qx, qy, consts)`` to
+    ``(tuple_0, tuple_1, flat_0, flat_1)``, in the reading
+    ``config.observation_bins``.
+
+    ``"fig5"``
+        :func:`observe_pair` itself.
+    ``"coarse"``
+        :func:`observe_pair`, its flat fig5 indices looked up in
+        :func:`coarse_tables`.
+    ``"fine"``
+        The spec form (:func:`learner_observation`'s ``_observe``) on the
+        poses, for both learners, flattened over the fine sizes: the reading
+        has no fast twin, and costs that much more per step.
+    """
+    reading = config.observation_bins
+    if reading == "fig5":
+        return observe_pair
+    if reading == "coarse":
+        tuples, flats = coarse_tables()
+
+        def observe_coarse(ax, ay, at, bx, by, bt, ox, oy, qx, qy, consts):
+            f0, f1 = observe_pair(ax, ay, at, bx, by, bt, ox, oy, qx, qy, consts)[2:]
+            return tuples[f0], tuples[f1], flats[f0], flats[f1]
+
+        return observe_coarse
+    fine = READING_SIZES[reading]
+
+    def observe_fine(ax, ay, at, bx, by, bt, ox, oy, qx, qy, consts):
+        me, mate, opponent, ball = (ax, ay, at), (bx, by, bt), (ox, oy), (qx, qy)
+        t0 = _observe(me, mate, opponent, ball, config)
+        t1 = _observe(mate, me, opponent, ball, config)
+        return t0, t1, _flatten_over(t0, fine), _flatten_over(t1, fine)
+
+    return observe_fine

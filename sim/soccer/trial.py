@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .config import LEARNERS
+from .policies import policy_for
 from .render import render_top_view, write_gif
 
 if TYPE_CHECKING:
@@ -56,13 +57,16 @@ def run_trial(
     ----------
     env : SoccerPassEnv
     policies : (policy, policy)
-        For ``learner_0`` and ``learner_1``.
+        For ``learner_0`` and ``learner_1``; called through
+        :func:`~xol.sim.soccer.policies.policy_for` the env's config, so the
+        fixed policies read its reading of the bins (SOC-10a).
     seed : int or None
         Seeds the env; the policies draw from a generator seeded with
         ``[seed, 1]`` (or from the operating system when ``seed`` is None).
     on_step : callable, optional
         Called with the env after the reset and after every step.
     """
+    policies = (policy_for(policies[0], env.config), policy_for(policies[1], env.config))
     obs, _ = env.reset(seed=seed)
     rng = np.random.default_rng(None if seed is None else [seed, 1])
     if on_step is not None:

@@ -9,7 +9,8 @@ env is :class:`~xol.sim.soccer.env.SoccerPassEnv` unchanged
 learners' observations differ: at each decision the camera renders the true
 poses with its noise, :class:`~xol.sim.vision.measure.Vision` measures them,
 missing bodies are held at their latest value (VIS-11), and
-:func:`~xol.sim.soccer.observation.observation_from_poses` bins the result.
+:func:`~xol.sim.soccer.observation.observation_from_poses` bins the result
+(in the simulator's reading of the bins, ``observation_bins``, SOC-10a).
 
 >>> env = make_camera_env(decision_period=100, noise="none", seed=0)
 >>> obs, infos = env.reset(seed=0)
@@ -27,7 +28,7 @@ from pettingzoo import ParallelEnv
 from xol.errors import ConfigError
 from xol.sim.soccer.config import LEARNERS, SoccerConfig, make_config
 from xol.sim.soccer.env import SoccerPassEnv
-from xol.sim.soccer.observation import _flatten, observation_from_poses
+from xol.sim.soccer.observation import _flatten_over, observation_from_poses, sizes
 
 from .camera import Camera, CameraConfig, camera_config
 from .latest import LatestPoses
@@ -98,6 +99,7 @@ class CameraPassEnv(ParallelEnv):
         self.camera = Camera(self.config, camera)
         self.vision = Vision(self.camera)
         self.latest = LatestPoses(self.config)
+        self._sizes = sizes(self.config)  # the simulator's reading of the bins (SOC-10a)
         self.possible_agents = list(self.env.possible_agents)
         self._reseed = rng is None
         self._rng = rng if rng is not None else np.random.default_rng(seed)
@@ -165,7 +167,7 @@ class CameraPassEnv(ParallelEnv):
             info["true_observation_tuple"] = info["observation_tuple"]
             info["observation_tuple"] = tup
             info["missing"] = self.measured.missing
-            obs[agent] = _flatten(tup)
+            obs[agent] = _flatten_over(tup, self._sizes)
             out[agent] = info
         return obs, out
 

@@ -159,21 +159,24 @@ def host_main(conn, spec: dict) -> None:
     conn : multiprocessing.connection.Connection
         Gets ``("address", (host, port))`` of the vision's action socket
         after the host has sent ``("port", port)`` of its own pose socket;
-        gets the result dict at the end.
+        gets the result dict at the end (with ``observations``, the number
+        of flat observations the learners were sized to: that of the
+        ``soccer`` config's reading of the bins, SOC-10a).
     spec : dict
         ``method`` (``improved_parp``, ``q_learning`` or ``random``),
         ``gamma``, ``seed``, ``soccer`` (config overrides), ``deadline``
         (seconds; the host stops and reports then, whatever happened) and
         ``idle`` (seconds to wait in ``select`` when nothing is new).
     """
-    from xol.sim.soccer import LEARNERS, N_OBSERVATIONS, make_config, observation_from_poses
-    from xol.sim.soccer.observation import _flatten
+    from xol.sim.soccer import LEARNERS, make_config, n_observations, observation_from_poses, sizes
+    from xol.sim.soccer.observation import _flatten_over
 
     from .latest import LatestPoses
     from .learners import make_learner, step_outcome
 
     config = make_config(**spec.get("soccer", {}))
-    learners = [make_learner(spec["method"], spec.get("gamma"), [spec["seed"], i], N_OBSERVATIONS) for i in range(2)]
+    n_flat, radix = n_observations(config), sizes(config)  # the config's reading of the bins (SOC-10a)
+    learners = [make_learner(spec["method"], spec.get("gamma"), [spec["seed"], i], n_flat) for i in range(2)]
     latest = LatestPoses(config)
     receiver = PoseReceiver()
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -209,7 +212,9 @@ def host_main(conn, spec: dict) -> None:
             latest.reset()
         poses = latest.update(_measured(message["poses"]))
         tuples = observation_from_poses(poses, config)
-        actions = {name: learner.act(_flatten(tup)) for name, learner, tup in zip(LEARNERS, learners, tuples)}
+        actions = {
+            name: learner.act(_flatten_over(tup, radix)) for name, learner, tup in zip(LEARNERS, learners, tuples)
+        }
         sock.sendto(encode(actions_message(sent, round(time.monotonic() - start, 6), message["seq"], actions)), address)
         sent += 1
         acted += 1
@@ -225,6 +230,7 @@ def host_main(conn, spec: dict) -> None:
             "unresolved": unresolved,
             "held": latest.held,
             "ended": receiver.end is not None,
+            "observations": n_flat,  # what the learners were sized to: the reading's (SOC-10a)
         }
     )
 

@@ -4,8 +4,10 @@
 directly, the noise drawn in chunks) against ``SoccerPassSpecEnv`` (the
 clauses step by step: ``World.step``, ``World.poses``,
 ``learner_observation``, ``judge_outcome``, the whole noise table at
-reset); ``observe_pair`` against ``learner_observation``; ``NoiseRows``
-against ``noise_table_spec``, including the generator's state after a trial.
+reset); ``observe_pair`` against ``learner_observation``, and the fast env's
+observer of each reading of the bins (SOC-10a) against it in that reading;
+``NoiseRows`` against ``noise_table_spec``, including the generator's state
+after a trial.
 A short job of the reproduction writes the same job file with either env,
 and the committed example's first block is reproduced.
 """
@@ -24,16 +26,25 @@ import xol.sim.soccer as soccer
 from xol.sim.soccer import Poses, SoccerConfig, learner_observation, make_config
 from xol.sim.soccer.env import SoccerPassEnv, SoccerPassSpecEnv
 from xol.sim.soccer.noise import N_COLUMNS, NoiseRows, noise_table_spec
-from xol.sim.soccer.observation import observation_constants, observe_pair
+from xol.sim.soccer.observation import (
+    READING_SIZES,
+    coarse_from_fig5,
+    coarse_tables,
+    observation_constants,
+    observe_pair,
+    pair_observer,
+)
 
 sys.path.insert(0, str(Path(__file__).parent))
 from test_soccer_determinism import assert_same, trajectory  # noqa: E402
 
 CFG = SoccerConfig()
+READINGS = ("coarse", "fig5", "fine")
 EXAMPLE = Path(__file__).parents[2] / "sim" / "reproduce" / "example"
 
-# Angles on and next to the sector edges (multiples of 5°, 36°, 45°), where a bin could flip.
-_edges = st.sampled_from([k * math.pi / 180 * d for d in (5, 36, 45) for k in range(-8, 9)])
+# Angles on and next to the sector edges (multiples of 5°, 36°, 45°, and 18°, 22.5° of the fine
+# reading), where a bin could flip.
+_edges = st.sampled_from([k * math.pi / 180 * d for d in (5, 18, 22.5, 36, 45) for k in range(-8, 9)])
 _angle = st.one_of(
     st.floats(-math.pi, math.pi),
     _edges,
@@ -71,6 +82,42 @@ def test_observe_pair_equals_learner_observation(p):
     assert (f0, f1) == (soccer.flatten(t0), soccer.flatten(t1))
 
 
+@pytest.mark.spec("SOC-19", "SOC-10a")
+@settings(max_examples=500, deadline=None)
+@given(poses(), st.sampled_from(READINGS))
+def test_the_fast_envs_observer_equals_learner_observation_in_each_reading(p, reading):
+    cfg = make_config(observation_bins=reading)
+    t0, t1, f0, f1 = pair_observer(cfg)(
+        *p.learner_0, *p.learner_1, *p.opponent[:2], *p.ball, observation_constants(cfg)
+    )
+    assert (t0, t1) == (learner_observation(p, cfg, 0), learner_observation(p, cfg, 1))
+    assert (f0, f1) == (soccer.flatten(t0, READING_SIZES[reading]), soccer.flatten(t1, READING_SIZES[reading]))
+
+
+@pytest.mark.spec("SOC-19", "SOC-10a")
+@settings(max_examples=500, deadline=None)
+@given(poses())
+def test_the_coarse_table_of_observe_pair_equals_the_spec_forms_coarse_tuples(p):
+    # the coarse reading is a function of the fig5 tuple: the table of observe_pair's flat fig5
+    # index, and coarse_from_fig5 of the spec form's fig5 tuple, give the spec form's coarse tuple
+    coarse = make_config(observation_bins="coarse")
+    tuples, flats = coarse_tables()
+    _, _, f0, f1 = observe_pair(*p.learner_0, *p.learner_1, *p.opponent[:2], *p.ball, observation_constants(CFG))
+    for learner, f in ((0, f0), (1, f1)):
+        expected = learner_observation(p, coarse, learner)
+        assert tuples[f] == expected == coarse_from_fig5(learner_observation(p, CFG, learner))
+        assert flats[f] == soccer.flatten(expected, READING_SIZES["coarse"])
+
+
+@pytest.mark.spec("SOC-10a")
+def test_the_coarse_table_is_coarse_from_fig5_of_every_fig5_observation():
+    tuples, flats = coarse_tables()
+    assert len(tuples) == len(flats) == 9000
+    assert all(tuples[i] == coarse_from_fig5(soccer.unflatten(i)) for i in range(9000))
+    assert sorted(set(flats)) == list(range(2500))  # onto: every coarse observation comes from a fig5 one
+    assert pair_observer(CFG) is observe_pair  # fig5: the fast twin itself, nothing in between
+
+
 @pytest.mark.spec("SOC-19", "SOC-7")
 @settings(max_examples=60, deadline=None)
 @given(st.integers(0, 2**32 - 1), st.lists(st.integers(0, 3999), max_size=6), st.booleans())
@@ -88,26 +135,26 @@ def test_noise_rows_equal_the_table_and_leave_the_generator_alike(seed, reach, s
     assert all(len(r) == N_COLUMNS for r in rows.rows)
 
 
-@pytest.mark.spec("SOC-19", "SOC-14", "SOC-7", "SOC-9", "SOC-12")
+@pytest.mark.spec("SOC-19", "SOC-14", "SOC-7", "SOC-9", "SOC-12", "SOC-10a")
+@pytest.mark.parametrize("reading", READINGS)
 @pytest.mark.parametrize("period", [1, 3, 10])
-def test_fast_env_equals_spec_env_over_whole_trials(period):
-    for seed in range(4):
-        cfg = make_config(decision_period=period)
+def test_fast_env_equals_spec_env_over_whole_trials(period, reading):
+    for seed in range(4 if reading == "fig5" else 2):
+        cfg = make_config(decision_period=period, observation_bins=reading)
         assert_same(trajectory(seed, env=SoccerPassEnv(cfg)), trajectory(seed, env=SoccerPassSpecEnv(cfg)))
 
 
 def _scripted(env, seed, trials):
     """Trials with kicks often (so passes, intercepts and short passes happen), reset without a seed after the first."""
     rng = np.random.default_rng([seed, 7])
+    passer = soccer.policy_for(soccer.pass_policy, env.config)
     rows = []
     for t in range(trials):
         obs, infos = env.reset(seed=seed if t == 0 else None)
         rows.append(repr((sorted(obs.items()), infos)))
         while env.agents:
             # mostly the scripted pass policy, with random turns, forwards and kicks mixed in
-            acts = {
-                a: (soccer.pass_policy(obs[a], rng) if rng.random() < 0.6 else int(rng.integers(7))) for a in env.agents
-            }
+            acts = {a: (passer(obs[a], rng) if rng.random() < 0.6 else int(rng.integers(7))) for a in env.agents}
             acts["learner_1"] = np.int64(acts["learner_1"])  # numpy actions take the checked path
             obs, rewards, terms, truncs, infos = env.step(acts)
             rows.append(
@@ -126,9 +173,10 @@ def _scripted(env, seed, trials):
     return rows
 
 
-@pytest.mark.spec("SOC-19", "SOC-14", "SOC-7", "SOC-12", "SOC-13")
-def test_fast_env_equals_spec_env_with_kicks_and_unseeded_resets():
-    cfg = make_config(decision_period=5)
+@pytest.mark.spec("SOC-19", "SOC-14", "SOC-7", "SOC-12", "SOC-13", "SOC-10a")
+@pytest.mark.parametrize("reading", READINGS)
+def test_fast_env_equals_spec_env_with_kicks_and_unseeded_resets(reading):
+    cfg = make_config(decision_period=5, observation_bins=reading)
     fast, spec = _scripted(SoccerPassEnv(cfg), 11, 12), _scripted(SoccerPassSpecEnv(cfg), 11, 12)
     assert_same(fast, spec)
     outcomes = {o for o in ("success", "intercept", "timeout", "short_pass") if any(f"'{o}'" in r for r in fast)}
@@ -149,12 +197,23 @@ def _job_bytes(monkeypatch, env_class, job):
     return (json.dumps(result, indent=1, sort_keys=True) + "\n").encode()
 
 
-@pytest.mark.spec("SOC-19", "REP-1")
-@pytest.mark.parametrize("method,gamma", [("improved_parp", 0.8), ("random", None)])
-def test_a_short_job_writes_the_same_file_with_the_fast_and_the_spec_env(monkeypatch, method, gamma):
+@pytest.mark.spec("SOC-19", "REP-1", "SOC-10a")
+@pytest.mark.parametrize(
+    "method,gamma,reading",
+    [
+        ("improved_parp", 0.8, "fig5"),
+        ("random", None, "fig5"),
+        ("improved_parp", 0.8, "coarse"),
+        ("q_learning", None, "fine"),
+    ],
+)
+def test_a_short_job_writes_the_same_file_with_the_fast_and_the_spec_env(monkeypatch, method, gamma, reading):
     from xol.sim.reproduce.experiment import Job, JobConfig
 
-    job = Job(method, gamma, 1, JobConfig(trials=6, block=3, soccer=(("decision_period", 10),)))
+    soccer_config = (
+        (("decision_period", 10),) if reading == "fig5" else (("decision_period", 10), ("observation_bins", reading))
+    )
+    job = Job(method, gamma, 1, JobConfig(trials=6, block=3, soccer=soccer_config))
     fast = _job_bytes(monkeypatch, SoccerPassEnv, job)
     spec = _job_bytes(monkeypatch, SoccerPassSpecEnv, job)
     assert fast == spec

@@ -79,3 +79,15 @@ def test_the_relay_plan_is_seeded_and_swaps_pairs():
     late = [s for i, s in enumerate(a) if s < max(a[:i], default=-1)]
     assert sorted(late) == sorted(log["swapped"])
     assert sorted(set(a) | set(log["dropped"])) == list(range(200))
+
+
+@pytest.mark.spec("SOC-10a", "UDP-6")
+def test_the_host_bins_in_the_simulators_reading():
+    # the learners are sized by the reading (17*20*9*4*9 observations), and learner_1's first fine
+    # observation (ball ahead and far: 1 + 2*0 + 1 = 2) is a flat index of at least 2 * 6480 = 12960,
+    # beyond fig5's 9000, which a learner sized for fig5 would refuse
+    soccer = {"decision_period": 100, "observation_bins": "fine"}
+    report = run_split(1, method="improved_parp", seed=0, soccer=soccer, wait=0.5, deadline=30.0)
+    assert report["host"] is not None and report["host"]["ended"] and report["vision"]["complete"]
+    assert report["host"]["acted"] > 0 and report["host"]["outcomes"] == report["vision"]["outcomes"]
+    assert report["host"]["observations"] == 110160
