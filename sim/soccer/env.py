@@ -41,7 +41,7 @@ Speed
     Under ``observation_bins = "coarse"`` the fast env looks its fig5
     observation up in a table; under ``"fine"`` it computes the observation
     through the spec form from the poses
-    (:func:`~xol.sim.soccer.observation.pair_observer`), which costs that
+    (``observation.pair_observer``), which costs that
     reading some speed.
 
 Examples
@@ -55,6 +55,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -101,6 +102,12 @@ RENDER_MODES = ("human", "rgb_array")
 _OBS = tuple(np.int64(i) for i in range(N_OBSERVATIONS))
 _PI, _TWO_PI = math.pi, 2.0 * math.pi
 _STILL = (0.0, 0.0)
+
+
+@functools.cache
+def _scalars(n: int) -> np.ndarray:
+    """``range(n)`` as ``numpy.int64``, indexed to numpy scalars: the flat observations beyond ``_OBS``."""
+    return np.arange(n, dtype=np.int64)
 
 
 class SoccerPassEnv(ParallelEnv):
@@ -164,7 +171,7 @@ class SoccerPassEnv(ParallelEnv):
         # scalars: observe_pair and _OBS for fig5 and coarse (2500 < 9000), an array for fine
         self._observe = pair_observer(cfg)
         n = n_observations(cfg)
-        self._scalars: Any = _OBS if n <= len(_OBS) else np.arange(n, dtype=np.int64)
+        self._scalars: Any = _OBS if n <= len(_OBS) else _scalars(n)
         self._sizes = sizes(cfg)
         self._noise_bounds = noise_bounds(cfg)
         self._reach = cfg.robot_radius + cfg.ball_radius + cfg.contact_tolerance

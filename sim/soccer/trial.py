@@ -57,9 +57,9 @@ def run_trial(
     ----------
     env : SoccerPassEnv
     policies : (policy, policy)
-        For ``learner_0`` and ``learner_1``; called through
-        :func:`~xol.sim.soccer.policies.policy_for` the env's config, so the
-        fixed policies read its reading of the bins (SOC-10a).
+        For ``learner_0`` and ``learner_1``; each is called as
+        :func:`~xol.sim.soccer.policies.policy_for` gives it for the env's
+        config, so the fixed policies read its reading of the bins (SOC-10a).
     seed : int or None
         Seeds the env; the policies draw from a generator seeded with
         ``[seed, 1]`` (or from the operating system when ``seed`` is None).
