@@ -53,7 +53,7 @@ import numpy as np
 
 from xol.errors import ObservationError
 
-from .config import OBSERVATION_BINS, SoccerConfig
+from .config import SoccerConfig
 from .geometry import TWO_PI, Poses, ball_at_feet, bearing, check_poses, distance
 
 __all__ = [
@@ -79,7 +79,6 @@ SIZES = (9, 10, 5, 4, 5)
 N_OBSERVATIONS = math.prod(SIZES)
 #: Number of bins of each component under each reading of ``observation_bins`` (SOC-10a).
 READING_SIZES = {"coarse": (5, 5, 5, 4, 5), "fig5": SIZES, "fine": (17, 20, 9, 4, 9)}
-assert tuple(sorted(READING_SIZES)) == OBSERVATION_BINS
 
 _QUARTER = math.pi / 2
 _FIFTH = TWO_PI / 5
@@ -140,20 +139,10 @@ _READINGS: dict[str, tuple[Callable[[float], int], Callable[[float], int], bool]
 }
 
 
-def _ring(me, point, config: SoccerConfig) -> int:
-    return 0 if distance(me, point) < config.near_distance else 1
-
-
 def _mate_bin(me, mate, config: SoccerConfig, sector: Callable[[float], int]) -> int:
     if distance(me, mate) <= config.min_pass_distance:
         return 0
     return 1 + sector(bearing(me, mate[0], mate[1]))
-
-
-def _destination(me, mate, ball) -> float:
-    """The angle δ from the heading to the direction ball → mate, wrapped into ``[-π, π)``."""
-    delta = math.atan2(mate[1] - ball[1], mate[0] - ball[0]) - me[2]
-    return (delta + math.pi) % TWO_PI - math.pi
 
 
 def _observe(me, mate, opponent, ball, config: SoccerConfig) -> tuple[int, int, int, int, int]:
@@ -162,15 +151,17 @@ def _observe(me, mate, opponent, ball, config: SoccerConfig) -> tuple[int, int, 
     if ball_at_feet(me, ball, config):
         b = 0
     elif rings:
-        b = 1 + 2 * sector(bearing(me, ball[0], ball[1])) + _ring(me, ball, config)
+        ring = 0 if distance(me, ball) < config.near_distance else 1
+        b = 1 + 2 * sector(bearing(me, ball[0], ball[1])) + ring
     else:
         b = 1 + sector(bearing(me, ball[0], ball[1]))
     # opponent (10; coarse 5, fine 20)
     o = opponent_sector(bearing(me, opponent[0], opponent[1]))
     if rings:
-        o = 2 * o + _ring(me, opponent, config)
+        o = 2 * o + (0 if distance(me, opponent) < config.near_distance else 1)
     # destination (4): where a kick along the heading goes relative to the mate
-    delta = _destination(me, mate, ball)
+    delta = math.atan2(mate[1] - ball[1], mate[0] - ball[0]) - me[2]
+    delta = (delta + math.pi) % TWO_PI - math.pi
     if abs(delta) <= config.aligned_angle:
         d = 0
     elif abs(delta) <= _QUARTER:
@@ -296,17 +287,11 @@ def _is_index(value: object) -> bool:
     return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
 
 
-def _flatten(observation: tuple[int, ...]) -> int:
-    b, o, m, d, s = observation
-    return (((b * 10 + o) * 5 + m) * 4 + d) * 5 + s
-
-
 def _flatten_over(observation: tuple[int, ...], sizes: tuple[int, ...]) -> int:
     """:func:`flatten` over ``sizes``, unchecked."""
-    index = 0
-    for v, n in zip(observation, sizes):
-        index = index * n + v
-    return index
+    b, o, m, d, s = observation
+    _, n_o, n_m, n_d, n_s = sizes
+    return (((b * n_o + o) * n_m + m) * n_d + d) * n_s + s
 
 
 def unflatten(index: int, sizes: tuple[int, ...] = SIZES) -> tuple[int, int, int, int, int]:

@@ -51,6 +51,7 @@ def polar(r, bearing_deg, origin=(0.0, 0.0)):
 @pytest.mark.spec("SOC-10a")
 def test_the_option_and_its_sizes():
     assert OBSERVATION_BINS == ("coarse", "fig5", "fine")
+    assert tuple(sorted(READING_SIZES)) == OBSERVATION_BINS
     assert soccer.SoccerConfig().observation_bins == "fig5"
     assert [sizes(c) for c in (COARSE, FIG5, FINE)] == [(5, 5, 5, 4, 5), (9, 10, 5, 4, 5), (17, 20, 9, 4, 9)]
     # 5*5*5*4*5, 9*10*5*4*5, 17*20*9*4*9
