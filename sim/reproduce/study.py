@@ -330,6 +330,16 @@ def _sensitivity() -> Study:
             30.0,
             decision_period=10,
         ),
+        _sim(
+            "bins-coarse",
+            "observation bins coarser than Fig. 5's reading: no distance rings, 2,500 observations (SOC-10a)",
+            observation_bins="coarse",
+        ),
+        _sim(
+            "bins-fine",
+            "observation bins finer than Fig. 5's reading: twice the angular resolution, 110,160 observations",
+            observation_bins="fine",
+        ),
         Variant("timeouts-discarded", "a TimeOut is told to no learner (the paper: a penalty)", timeouts="discard"),
         Variant(
             "counting-once",
