@@ -20,11 +20,14 @@ from typing import Any
 
 import xol
 
-from .encoding import decode_atom, decode_atoms
+from .encoding import decode_atom, decode_atoms, decode_config
 from .operations import OPERATIONS, reference_core
-from .protocol import PROTOCOL_VERSION, encode_line
+from .protocol import PROTOCOL_MINOR, PROTOCOL_VERSION, encode_line
 
-__all__ = ["ReferenceAdapter", "factory", "main"]
+__all__ = ["ReferenceAdapter", "OPTIONAL_FAMILIES", "factory", "main"]
+
+#: The optional families (VEC-19) the reference offers, declared in its handshake (PROTO-12).
+OPTIONAL_FAMILIES = ("beyond",)
 
 
 class ReferenceAdapter:
@@ -41,12 +44,23 @@ class ReferenceAdapter:
         registered when the adapter is made.
     name : str
         The implementation name reported in the handshake.
+    optional_families : sequence of str
+        The optional families (VEC-19) declared in the handshake (PROTO-12):
+        by default :data:`OPTIONAL_FAMILIES`, every one the reference offers.
     """
 
-    def __init__(self, core: Any = None, learners: dict | None = None, name: str = "xol-reference") -> None:
+    def __init__(
+        self,
+        core: Any = None,
+        learners: dict | None = None,
+        name: str = "xol-reference",
+        optional_families=None,
+    ) -> None:
         self.core = core if core is not None else reference_core()
         self.learners = learners if learners is not None else default_learners()
         self.name = name
+        #: The optional families declared in the handshake reply (PROTO-12).
+        self.optional_families = list(OPTIONAL_FAMILIES if optional_families is None else optional_families)
         #: The learners made by ``create`` requests, by the agent name the runner gave them.
         self.agents: dict[str, Any] = {}
 
@@ -54,18 +68,7 @@ class ReferenceAdapter:
         """The reply to one request, or None for ``stop``."""
         cmd = message.get("cmd")
         if cmd == "start":
-            # The reference speaks version 2 and, for --protocol 1, version 1 (CONF-16).
-            return {
-                "version": message.get("version")
-                if message.get("version") in (1, PROTOCOL_VERSION)
-                else PROTOCOL_VERSION,
-                "implementation": {
-                    "name": self.name,
-                    "language": "python",
-                    "version": xol.__version__,
-                    "homepage": "spec/conformance.md",
-                },
-            }
+            return self._start(message)
         if cmd == "stop":
             return None
         seq = message.get("seq", 0)
@@ -75,6 +78,21 @@ class ReferenceAdapter:
             return {"seq": seq, "error": {"message": str(exc), "clause": exc.clause}}
         except (KeyError, TypeError, ValueError) as exc:
             return {"seq": seq, "error": {"message": f"malformed input: {exc!r}"}}
+
+    def _start(self, message: dict) -> dict:
+        """The handshake reply: version 2 and, for ``--protocol 1``, version 1 (CONF-16); minor 1 (PROTO-12)."""
+        version = message.get("version") if message.get("version") in (1, PROTOCOL_VERSION) else PROTOCOL_VERSION
+        implementation: dict[str, Any] = {
+            "name": self.name,
+            "language": "python",
+            "version": xol.__version__,
+            "homepage": "spec/conformance.md",
+        }
+        if version == 1:
+            return {"version": version, "implementation": implementation}
+        if self.optional_families:
+            implementation["optional_families"] = list(self.optional_families)
+        return {"version": version, "minor": PROTOCOL_MINOR, "implementation": implementation}
 
     def _answer(self, cmd: object, message: dict) -> dict:
         if cmd == "run":
@@ -88,7 +106,7 @@ class ReferenceAdapter:
             if make is None:
                 return {"skipped": {"reason": f"learner {message['learner']!r} is not available"}}
             actions = decode_atoms(message["actions"], "$.actions")
-            self.agents[message["agent"]] = make(actions, message["config"])
+            self.agents[message["agent"]] = make(actions, decode_config(message["config"]))
             self.agents[message["agent"]].reset_episode()
             return {"result": {}}
         agent = self.agents[message["agent"]]
@@ -100,6 +118,12 @@ class ReferenceAdapter:
             return {"result": {}}
         if cmd == "end_episode":
             agent.end_episode(message["outcome"], kind=message.get("kind"))
+            return {"result": {}}
+        if cmd == "set_gamma":  # PROTO-13
+            set_gamma = getattr(agent, "set_gamma", None)
+            if set_gamma is None:
+                return {"error": {"message": f"{type(agent).__name__} has no set_gamma"}}
+            set_gamma(message["gamma"])
             return {"result": {}}
         return {"error": {"message": f"unknown command {cmd!r}"}}
 

@@ -19,7 +19,7 @@ import json
 from collections.abc import Hashable, Iterable, Mapping
 from typing import Any
 
-from xol.errors import ProtocolError, SpecError
+from xol.errors import ConfigError, ProtocolError, SpecError
 
 __all__ = [
     "canonical_json",
@@ -34,6 +34,7 @@ __all__ = [
     "decode_atoms",
     "decode_map",
     "decode_transitions",
+    "decode_config",
     "whole",
 ]
 
@@ -144,3 +145,19 @@ def decode_transitions(value: Any, path: str) -> dict:
     """``[[rule, [state, ...]], ...]`` as ``{rule: frozenset(states)}`` (PRJ-1, VEC-9)."""
     raw = decode_map(value, path, key="rule")
     return {r: frozenset(decode_atoms(states, f"{path}[{i}][1]")) for i, (r, states) in enumerate(raw.items())}
+
+
+def decode_config(config: Any) -> Any:
+    """A learner's ``config`` as sent, its ``kinds`` (if any) checked to be strings (VEC-18).
+
+    ``kinds`` is ``null`` or an array of kind names; the names are strings,
+    as the ``kind`` of an ``end_episode`` is, so a name of another type is
+    rejected citing KIND-2 here, before the learner sees it.  The rest of
+    KIND-2 (empty, repeated, ``null`` names) is the learner's to check.
+    """
+    kinds = config.get("kinds") if isinstance(config, dict) else None
+    if isinstance(kinds, list):
+        for i, name in enumerate(kinds):
+            if name is not None and not isinstance(name, str):
+                raise ConfigError("KIND-2", f"$.config.kinds[{i}]: a kind name must be a string", name)
+    return config

@@ -34,6 +34,8 @@ __all__ = [
     "reference_learners",
     "learner_vector_files",
     "record_run",
+    "record_step",
+    "world_info",
     "MARGIN",
 ]
 
@@ -169,14 +171,7 @@ def record_run(agent, world, rng: np.random.Generator, episodes: int, max_steps:
         s = world.start
         end: dict[str, str | None] = {"outcome": "penalty", "kind": "timeout"}
         for _ in range(max_steps):
-            obs = world.observation[s]
-            dist = agent.policy(obs)
-            u = _safe_u(rng, dist)
-            action = sample_walk(dist, u)
-            agent.take(obs, action)
-            trace.append({"observation": int(obs), "u": u})
-            steps.append({"distribution": [float(p) for p in dist.values()], "action": action})
-            s = world.step(s, action, float(rng.random()))
+            s = record_step(agent, world, rng, s, trace, steps)
             outcome = world.outcome(s)
             if outcome is not None:
                 end = {"outcome": outcome, "kind": None}
@@ -184,6 +179,27 @@ def record_run(agent, world, rng: np.random.Generator, episodes: int, max_steps:
         agent.end_episode(end["outcome"], kind=end["kind"])
         trace.append(end)
     return trace, steps
+
+
+def record_step(agent, world, rng: np.random.Generator, s: int, trace: list, steps: list) -> int:
+    """One step of a recorded run from state ``s``: the policy, a safe ``u``, the SEL-7 walk, the world's move.
+
+    Appends the step event to ``trace`` and the expected step to ``steps``;
+    returns the successor state.
+    """
+    obs = world.observation[s]
+    dist = agent.policy(obs)
+    u = _safe_u(rng, dist)
+    action = sample_walk(dist, u)
+    agent.take(obs, action)
+    trace.append({"observation": int(obs), "u": u})
+    steps.append({"distribution": [float(p) for p in dist.values()], "action": action})
+    return world.step(s, action, float(rng.random()))
+
+
+def world_info(fields: dict, seed: int, max_steps: int) -> dict:
+    """A learner vector's ``input.world``: how the run's world was generated (informational, C-2)."""
+    return {"generator": "xol.sim.worlds.generate_world", "config": fields, "seed": seed, "max_steps": max_steps}
 
 
 def _config_json(cls, overrides: dict) -> dict:
@@ -226,12 +242,7 @@ def learner_vector_files(learners: dict | None = None) -> dict[str, dict]:
                             "learner": name,
                             "config": config,
                             "actions": actions,
-                            "world": {
-                                "generator": "xol.sim.worlds.generate_world",
-                                "config": world_fields,
-                                "seed": world_seed,
-                                "max_steps": max_steps,
-                            },
+                            "world": world_info(world_fields, world_seed, max_steps),
                             "trace": trace,
                         },
                         "expected": {"output": {"steps": steps}},

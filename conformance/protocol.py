@@ -37,6 +37,7 @@ from xol.errors import is_whole
 
 __all__ = [
     "PROTOCOL_VERSION",
+    "PROTOCOL_MINOR",
     "TransportFault",
     "SubprocessTransport",
     "InProcessTransport",
@@ -52,6 +53,8 @@ __all__ = [
 
 #: The protocol version the runner speaks (PROTO-2); ``--protocol 1`` is the legacy one (CONF-16).
 PROTOCOL_VERSION = 2
+#: The minor version the runner speaks (PROTO-12): 1 adds optional families and ``set_gamma``.
+PROTOCOL_MINOR = 1
 #: Default cap on one reply line, in bytes, newline excluded (CONF-13).
 MAX_LINE = 1 << 20
 #: Default cap on text echoed from the implementation, in characters (CONF-13).

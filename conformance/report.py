@@ -16,7 +16,16 @@ from pathlib import Path
 
 from .vectors import family_order
 
-__all__ = ["format_table", "write_junit", "write_json", "exit_code", "verdict", "family_counts", "REPORT_FORMAT"]
+__all__ = [
+    "format_table",
+    "write_junit",
+    "write_json",
+    "exit_code",
+    "verdict",
+    "family_counts",
+    "unsupported_counts",
+    "REPORT_FORMAT",
+]
 
 #: The ``format`` field of the JSON report written by :func:`write_json`.
 REPORT_FORMAT = "xol-conformance-report"
@@ -30,12 +39,30 @@ def family_counts(run) -> dict[str, Counter]:
     return {f: counts[f] for f in family_order(counts)}
 
 
+def unsupported_counts(run) -> dict[str, int]:
+    """``{family: vectors skipped}`` for each optional family the implementation does not offer (CONF-17)."""
+    counts: Counter = Counter(r.family for r in run.results if _unsupported(r))
+    return {f: counts[f] for f in family_order(counts)}
+
+
+def _unsupported(r) -> bool:
+    return bool(getattr(r, "unsupported", False))
+
+
 def _bad(r) -> bool:
     return r.status in ("fail", "error")
 
 
 def _family_verdict(results) -> str:
-    """FAIL (a required failure), FAIL (optional), PARTIAL, SKIP or PASS: CONF-4 for one family."""
+    """FAIL (a required failure), FAIL (optional), PARTIAL, SKIP or PASS: CONF-4 for one family.
+
+    The vectors of an optional family the implementation does not offer are
+    left out (CONF-17); a family of nothing else is ``SKIP (optional)``.
+    """
+    offered = [r for r in results if not _unsupported(r)]
+    if results and not offered:
+        return "SKIP (optional)"
+    results = offered
     if any(_bad(r) and r.required for r in results):
         return "FAIL"
     if any(_bad(r) for r in results):
@@ -71,7 +98,7 @@ def verdict(run, strict: bool = False) -> tuple[int, str]:
                 f"--strict: {len(optional)} optional vector(s) failed; "
                 f"first: {optional[0].vector_id}: {optional[0].message}",
             )
-        skipped = [r for r in run.results if r.status == "skip"]
+        skipped = [r for r in run.results if r.status == "skip" and not _unsupported(r)]  # CONF-17
         if skipped:
             return 1, f"--strict: {len(skipped)} vector(s) skipped; first: {skipped[0].vector_id}: {skipped[0].message}"
     if not any(r.status == "pass" and not getattr(r, "rejection", False) for r in run.results):
@@ -121,9 +148,11 @@ def format_table(run, max_failures: int = 20, strict: bool = False) -> str:
         )
         if k == 0 or k == len(rows) - 2:
             lines.append("  ".join("-" * w for w in widths))
-    reasons = Counter((r.family, r.message) for r in run.results if r.status == "skip")
+    reasons = Counter((r.family, r.message) for r in run.results if r.status == "skip" and not _unsupported(r))
     for (family, reason), n in sorted(reasons.items()):
         lines.append(f"skipped {family} ({n}): {reason}")
+    for family, n in unsupported_counts(run).items():  # never silently (CONF-17)
+        lines.append(f"{n} optional vectors skipped: family {family} not supported")
     bad = [r for r in run.results if r.status in ("fail", "error")]
     for r in bad[:max_failures]:
         optional = "" if r.required else " (optional)"
@@ -152,6 +181,7 @@ def write_json(run, path: str | Path, strict: bool = False) -> None:
         "strict": strict,
         "limits": asdict(run.limits) if getattr(run, "limits", None) is not None else {},
         "families": {f: {s: c[s] for s in ("pass", "fail", "error", "skip")} for f, c in family_counts(run).items()},
+        "unsupported": unsupported_counts(run),
         "results": [
             {
                 "family": r.family,
@@ -159,6 +189,7 @@ def write_json(run, path: str | Path, strict: bool = False) -> None:
                 "file": r.file,
                 "status": r.status,
                 "required": r.required,
+                "unsupported": _unsupported(r),
                 "message": r.message,
                 "path": r.path,
                 "seconds": r.seconds,

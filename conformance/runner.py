@@ -34,6 +34,7 @@ from .operations import sample_walk
 from .protocol import (
     ECHO,
     MAX_LINE,
+    PROTOCOL_MINOR,
     PROTOCOL_VERSION,
     InProcessTransport,
     SubprocessTransport,
@@ -52,6 +53,7 @@ __all__ = [
     "main",
     "run_demo",
     "speaks_only_protocol_1",
+    "unsupported_reason",
     "MAX_CONSECUTIVE_FAULTS",
     "DEFAULT_TIMEOUT",
     "DEFAULT_BUDGET",
@@ -140,6 +142,9 @@ class Result:
     seconds: float = 0.0
     #: True for a rejection vector, one whose expected result is an error (VEC-6).
     rejection: bool = False
+    #: True for a vector of an optional family the implementation does not offer: skipped unsent,
+    #: never a failure (CONF-17).
+    unsupported: bool = False
 
 
 @dataclass
@@ -171,7 +176,7 @@ def _sanitised(implementation: dict, echo: int) -> dict:
     for k, v in list(implementation.items())[:20]:
         if isinstance(v, str):
             out[clip(k, echo)] = clip(v, echo)
-        elif k == "families" and isinstance(v, list):
+        elif k in ("families", "optional_families") and isinstance(v, list):
             out[k] = [clip(f, echo) for f in v[:50] if isinstance(f, str)]
     return out
 
@@ -189,6 +194,8 @@ class Session:
         self.last_fault = ""
         self.spent = False
         self.families: list | None = None
+        #: The optional families the implementation offers (PROTO-12); none under ``--protocol 1``.
+        self.optional_families: frozenset = frozenset()
         self.implementation: dict = {}
 
     def _budget_message(self) -> str:
@@ -218,7 +225,10 @@ class Session:
     def _handshake(self) -> None:
         self.transport.open()
         version = self.limits.protocol
-        reply = self._call({"cmd": "start", "version": version})
+        start: dict = {"cmd": "start", "version": version}
+        if version == PROTOCOL_VERSION:
+            start["minor"] = PROTOCOL_MINOR  # PROTO-12: ignored by an adapter of minor version 0
+        reply = self._call(start)
         assert reply is not None  # only stop has no reply
         fault = reply_fault(reply, "start_reply")
         if fault is None and reply["version"] != version:
@@ -233,6 +243,8 @@ class Session:
             )
         declared = reply["implementation"].get("families")
         self.families = list(declared) if isinstance(declared, list) else None
+        offered = reply["implementation"].get("optional_families", []) if version == PROTOCOL_VERSION else []
+        self.optional_families = frozenset(offered)
         self.implementation = _sanitised(reply["implementation"], self.limits.echo)
         self.open = True
 
@@ -328,23 +340,29 @@ def _run_core(session: Session, vector: dict) -> None:
 
 
 def _run_learner(session: Session, vector: dict) -> None:
-    x, steps = vector["input"], vector["expected"]["output"]["steps"]
+    """Replay a learner vector (PROTO-8, PROTO-9), with the ``set_gamma`` events and rejections of VEC-20."""
+    x, expected = vector["input"], vector["expected"]
     agent = vector["id"]
     actions = x["actions"]
-    _unwrap(
-        session.request(
-            {"cmd": "create", "agent": agent, "learner": x["learner"], "config": x["config"], "actions": actions}
-        )
-    )
+    create = {"cmd": "create", "agent": agent, "learner": x["learner"], "config": x["config"], "actions": actions}
+    if "error" in expected:  # a rejected configuration: nothing else is sent (VEC-20)
+        _unwrap(session.request(create), expected["error"]["clause"], session.limits.protocol)
+        return
+    steps = expected["output"]["steps"]
+    rejected = {r["event"]: r["clause"] for r in expected["output"].get("rejected", [])}
+    _unwrap(session.request(create))
     k = 0
     for i, event in enumerate(x["trace"]):
         where = f"trace[{i}] (step {k})"
         if "observation" not in event:
-            _unwrap(
-                session.request(
-                    {"cmd": "end_episode", "agent": agent, "outcome": event["outcome"], "kind": event.get("kind")}
-                )
-            )
+            if "set_gamma" in event:  # PROTO-13
+                request = {"cmd": "set_gamma", "agent": agent, "gamma": event["set_gamma"]}
+            else:
+                request = {"cmd": "end_episode", "agent": agent, "outcome": event["outcome"], "kind": event.get("kind")}
+            try:
+                _unwrap(session.request(request), rejected.get(i), session.limits.protocol)
+            except _Fail as f:
+                raise _Fail(f.status, f"{where}, {request['cmd']}: {f.message}", f.path) from None
             continue
         want = steps[k]
         ask = {"cmd": "policy", "agent": agent, "observation": event["observation"]}
@@ -409,27 +427,30 @@ def run_suite(
     if suite is None:
         suite = load_suite(vectors_dir, families)
     elif families is not None:
-        suite = Suite(
-            [fv for fv in suite.vectors if fv[1]["family"] in families],
-            [p for p in suite.problems if p.file.split("/")[0] in families],
-        )
+        suite = suite.select(families)
     run = Run(limits=limits)
     for p in suite.problems:
         run.results.append(_problem_result(p))
     session = Session(transport, limits)
     try:
         for file, vector in suite.vectors:
+            family = vector["family"]
             required = not is_optional(vector)
-            res = Result(
-                vector["family"], vector["id"], file, "pass", required, rejection="error" in vector["expected"]
-            )
+            res = Result(family, vector["id"], file, "pass", required, rejection="error" in vector["expected"])
             t = time.perf_counter()
             try:
+                if family in suite.optional:
+                    res.required = False  # until the handshake says the implementation offers it (CONF-18)
                 session.ensure()
                 declared = session.families
-                if declared is not None and vector["family"] not in declared:
+                if family in suite.optional:
+                    if family not in session.optional_families:  # CONF-17: skipped unsent, never a failure
+                        res.unsupported = True
+                        raise _Fail("skip", unsupported_reason(family))
+                    res.required = required
+                elif declared is not None and family not in declared:
                     raise _Fail("skip", "family not implemented (not in the handshake's families)")
-                if vector["family"].startswith("learner_"):
+                if vector["operation"] == "run":
                     _run_learner(session, vector)
                 else:
                     _run_core(session, vector)
@@ -450,6 +471,11 @@ def run_suite(
     run.implementation = session.implementation
     run.seconds = time.perf_counter() - t0
     return run
+
+
+def unsupported_reason(family: str) -> str:
+    """The skip reason of a vector of an optional family the implementation does not offer (CONF-17)."""
+    return f"optional family {family} not supported (not in the handshake's optional_families)"
 
 
 def _problem_result(p: Problem) -> Result:

@@ -69,6 +69,17 @@ class Suite:
     vectors: list[tuple[str, dict]] = field(default_factory=list)  # (file, vector)
     #: One :class:`Problem` for each malformed file or vector found while loading (CONF-9).
     problems: list[Problem] = field(default_factory=list)
+    #: The optional families (VEC-19): family -> the ``optional`` mark of its files, ``{"spec": FILE}``.
+    optional: dict[str, dict] = field(default_factory=dict)
+
+    def select(self, families) -> Suite:
+        """The vectors, problems and marks of ``families`` only."""
+        keep = set(families)
+        return Suite(
+            [fv for fv in self.vectors if fv[1]["family"] in keep],
+            [p for p in self.problems if p.file.split("/")[0] in keep],
+            {f: mark for f, mark in self.optional.items() if f in keep},
+        )
 
     def families(self) -> list[str]:
         """The families that have at least one vector or problem, in report order."""
@@ -155,6 +166,7 @@ def load_suite(directory: Path | str = VECTOR_DIR, families: list[str] | None = 
     directory = Path(directory)
     suite = Suite()
     seen: dict[str | None, str] = {}
+    marks: dict[str, tuple[str, dict | None]] = {}  # family -> (first file, its optional mark)
     for path in sorted(directory.rglob("*.json")):
         rel = path.relative_to(directory).as_posix()
         try:
@@ -174,6 +186,22 @@ def load_suite(directory: Path | str = VECTOR_DIR, families: list[str] | None = 
                 Problem(rel, None, "$.format_version", f"unsupported format version {content['format_version']!r}")
             )
             continue
+        mark = content.get("optional")
+        first, known = marks.setdefault(family, (rel, mark))
+        if known != mark:
+            suite.problems.append(
+                Problem(
+                    rel,
+                    None,
+                    "$.optional",
+                    f"the files of family {family!r} disagree on whether it is optional: {first} has "
+                    f"{'no optional mark' if known is None else known}, this file "
+                    f"{'none' if mark is None else mark} (VEC-19)",
+                )
+            )
+            continue
+        if mark is not None:
+            suite.optional[family] = mark
         for i, vector in enumerate(content["vectors"]):
             prefix = f"$.vectors[{i}]"
             vid = vector.get("id") if isinstance(vector.get("id"), str) else None
@@ -207,6 +235,10 @@ def _levels() -> dict[str, str]:
 
 
 def is_optional(vector: dict) -> bool:
-    """A vector citing a MAY clause tests an optional variant (VEC-7)."""
+    """A vector citing a MAY clause tests an optional variant (VEC-7).
+
+    This is not whether its family is optional (VEC-19): that is
+    :attr:`Suite.optional`.
+    """
     levels = _levels()
     return any(levels.get(c) == "MAY" for c in vector["clauses"])

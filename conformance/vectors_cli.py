@@ -23,10 +23,11 @@ __all__ = ["generated_files", "write_generated", "stale_files", "main"]
 @lru_cache(maxsize=1)
 def generated_files() -> dict[str, str]:
     """``{relative path: text}`` of every generated vector file (deterministic, so cached)."""
+    from .beyond_family import beyond_vector_files
     from .generate import core_vector_files
     from .learner_families import learner_vector_files
 
-    files = {**core_vector_files(), **learner_vector_files()}
+    files = {**core_vector_files(), **learner_vector_files(), **beyond_vector_files()}
     return {path: dump(content) for path, content in sorted(files.items())}
 
 
