@@ -117,6 +117,12 @@ RUNS: tuple[Run, ...] = (
     Run("kinds-two", TWO, 0.5),
     Run("kinds-three", THREE, 0.8, state_kinds=("crash", "fall")),
     Run("kinds-cuts", THREE, {"crash": 0.0, "fall": 0.5, "timeout": 1.0}, state_kinds=("crash", "fall")),
+    Run(
+        "kinds-cuts-high-first",
+        THREE,
+        {"crash": 1.0, "fall": 0.2, "timeout": 0.0},
+        state_kinds=("fall", "crash"),
+    ),
     Run("kinds-cut-zero", ("timeout", "crash"), 0.0),
     Run("kinds-checks", TWO, {"crash": 0.3, "timeout": 0.7}, bad_kinds=("fall", None)),
     Run(

@@ -60,3 +60,23 @@ def test_what_json_cannot_carry_is_listed_with_a_reason():
         assert "JSON" in reason, cid
     with pytest.raises(ValueError):
         json.dumps({"gamma": float("nan")}, allow_nan=False)
+
+
+@pytest.mark.spec("CONF-11", "VEC-19")
+def test_an_optional_spec_file_is_covered_by_its_optional_family():
+    """An in-scope file under 'optional' is covered by the vectors of the family named there, marked optional."""
+    index = _index()
+    optional = SCOPE["optional"]
+    assert optional == {"spec/beyond.md": "beyond"}
+    for spec_file, family in optional.items():
+        assert spec_file in SCOPE["in_scope"], spec_file
+        assert SUITE.optional.get(family) == {"spec": spec_file}, f"{family} is not marked optional for {spec_file}"
+        cited = {c for _, v in SUITE.vectors if v["family"] == family for c in v["clauses"]}
+        missing = sorted(
+            cid
+            for cid, c in index.items()
+            if c["file"] == spec_file and c["level"] == "MUST" and cid not in cited and cid not in SCOPE["exempt"]
+        )
+        assert not missing, f"MUST clauses of {spec_file} with no vector of {family} and no exemption: {missing}"
+    marked = set(SUITE.optional)
+    assert marked == set(optional.values()), "every optional family belongs to an in-scope spec file"

@@ -82,7 +82,7 @@ def test_an_implementation_that_ignores_stop_is_killed():
 def test_handshake_first_then_one_vector_per_run_request_without_its_answer():
     rec, run = _record(only=["prj"])
     first, reply = rec.log[0]
-    assert first == {"cmd": "start", "version": 2}
+    assert first == {"cmd": "start", "version": 2, "minor": 1}
     assert reply["version"] == 2 and {"name", "language"} <= set(reply["implementation"])
     runs = [m for m, _ in rec.log if m["cmd"] == "run"]
     assert len(runs) == len([v for _, v in SUITE.vectors if v["family"] == "prj"])

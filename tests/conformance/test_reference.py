@@ -40,5 +40,9 @@ def test_run_demo_prints_the_tables(capsys):
     assert run_demo(SUITE) == 0
     out = capsys.readouterr().out
     assert "reference adapter" in out and "all " in out
+    # The total counts the optional family too, which both implementations offer (CONF-17, CONF-18).
+    totals = [line.split() for line in out.splitlines() if line.startswith("all ")]
+    assert totals and all(cells[1] == cells[5] == str(len(SUITE.vectors)) for cells in totals), totals
+    assert any(line.split()[:2] == ["beyond", str(len(SUITE.select(["beyond"]).vectors))] for line in out.splitlines())
     if NODE:
-        assert "JavaScript example" in out and "PARTIAL" not in out
+        assert "JavaScript example" in out and "PARTIAL" not in out and len(totals) == 2

@@ -88,8 +88,8 @@ def test_generated_sets_are_in_canonical_order():
 
 @pytest.mark.spec("VEC-12", "VEC-13")
 def test_learner_vectors_keep_u_away_from_boundaries():
-    runs = [v for v in _vectors() if v["family"].startswith("learner_")]
-    assert {v["family"] for v in runs} >= {"learner_improved_parp", "learner_paps", "learner_parp"}
+    runs = [v for v in _vectors() if v["operation"] == "run" and "output" in v["expected"]]
+    assert {v["family"] for v in runs} >= {"learner_improved_parp", "learner_paps", "learner_parp", "beyond"}
     for v in runs:
         steps = [e for e in v["input"]["trace"] if "observation" in e]
         assert len(steps) == len(v["expected"]["output"]["steps"]), v["id"]
@@ -105,6 +105,7 @@ def test_learner_vectors_keep_u_away_from_boundaries():
 @pytest.mark.spec("VEC-15")
 def test_hand_written_edge_cases_exist_for_every_core_family():
     hand = {v["family"] for f, v in SUITE.vectors if v["generator"]["name"] == "hand"}
+    assert "beyond" in hand, "the optional family too"
     assert hand >= {
         "detours",
         "rational_rules",

@@ -52,8 +52,15 @@ def test_xol_conform_strict_passes_every_family(tmp_path):
 def test_every_rejection_names_the_clause_its_vector_cites():
     rejections = [v for v in _vectors() if "error" in v["expected"]]
     assert rejections
-    requests = [{"cmd": "start", "version": 2}]
+    requests = [{"cmd": "start", "version": 2, "minor": 1}]
     for seq, v in enumerate(rejections, 1):
+        x = v["input"]
+        if v["operation"] == "run":  # a refused configuration: its create (VEC-20)
+            requests.append(
+                {"cmd": "create", "seq": seq, "agent": v["id"], "learner": x["learner"], "config": x["config"]}
+                | {"actions": x["actions"]}
+            )
+            continue
         vector = {k: v[k] for k in ("id", "family", "operation", "input")}
         requests.append({"cmd": "run", "seq": seq, "vector": vector})
     requests.append({"cmd": "stop"})
@@ -121,3 +128,43 @@ def test_the_wilson_interval_has_its_closed_forms_at_the_ends():
     assert got["zero"][0] == 0 and got["zero"][1] == pytest.approx(z2 / (10 + z2), rel=1e-15)
     assert got["one"][1] == 1 and got["one"][0] == pytest.approx(10 / (10 + z2), rel=1e-15)
     assert got["none"] == [0, 1]
+
+
+@pytest.mark.spec("PROTO-12", "PROTO-13", "CONF-16")
+def test_the_handshake_declares_the_optional_family_under_version_2_only():
+    requests = [{"cmd": "start", "version": 2, "minor": 1}, {"cmd": "start", "version": 1}, {"cmd": "stop"}]
+    text = "".join(json.dumps(r) + "\n" for r in requests)
+    done = subprocess.run([NODE, str(ADAPTER)], input=text, capture_output=True, text=True, timeout=60)
+    two, one = (json.loads(line) for line in done.stdout.splitlines())
+    assert two["version"] == 2 and two["minor"] == 1 and two["implementation"]["optional_families"] == ["beyond"]
+    assert set(one) == {"version", "implementation"} and one["version"] == 1
+    assert "minor" not in one and "optional_families" not in one["implementation"]
+
+
+@pytest.mark.spec("PROTO-13", "GAM-1", "KIND-3")
+def test_set_gamma_and_penalty_kinds_over_the_protocol():
+    # kinds (a, b), gamma 0: one step at s, a penalty of kind b judges s0 (PL_b = 1/1); set_gamma refuses a
+    # mapping without b citing GAM-1, and a penalty without a kind is refused citing KIND-3, changing nothing.
+    config = {"gamma": 0.0, "kinds": ["a", "b"]}
+    agent = {"agent": "k"}
+    requests = [
+        {"cmd": "start", "version": 2, "minor": 1},
+        {"cmd": "create", "seq": 1, **agent, "learner": "ImprovedPARP", "config": config, "actions": [0, 1]},
+        {"cmd": "take", "seq": 2, **agent, "observation": "s", "action": 0},
+        {"cmd": "end_episode", "seq": 3, **agent, "outcome": "penalty", "kind": None},
+        {"cmd": "end_episode", "seq": 4, **agent, "outcome": "penalty", "kind": "b"},
+        {"cmd": "set_gamma", "seq": 5, **agent, "gamma": {"a": 1.0}},
+        {"cmd": "policy", "seq": 6, **agent, "observation": "s"},
+        {"cmd": "set_gamma", "seq": 7, **agent, "gamma": {"a": 0.0, "b": 1.0}},
+        {"cmd": "stop"},
+    ]
+    text = "".join(json.dumps(r) + "\n" for r in requests)
+    done = subprocess.run([NODE, str(ADAPTER)], input=text, capture_output=True, text=True, timeout=60)
+    replies = [json.loads(line) for line in done.stdout.splitlines()[1:]]
+    assert replies[0] == {"seq": 1, "result": {}} and replies[1] == {"seq": 2, "result": {}}
+    assert replies[2]["error"]["clause"] == "KIND-3"
+    assert replies[3] == {"seq": 4, "result": {}}
+    assert replies[4]["error"]["clause"] == "GAM-1"
+    # No rule rational, so the fallback: s0's vector (0, 1) against s1's (0, 0): s1.
+    assert replies[5] == {"seq": 6, "result": {"distribution": [0, 1]}}
+    assert replies[6] == {"seq": 7, "result": {}}

@@ -13,13 +13,17 @@ const { LEARNERS } = require("./learners");
 // The protocol versions this adapter speaks (PROTO-2): 2, and 1 for
 // `xol conform --protocol 1` (CONF-16).  Both have the same requests; 2
 // requires the clause of every rejection (PROTO-11), which this adapter
-// always names.
+// always names.  Under version 2 it speaks minor version 1 (PROTO-12): it
+// offers the optional family `beyond` (penalty kinds and set_gamma,
+// spec/beyond.md) and answers `set_gamma` (PROTO-13).
 const VERSIONS = [1, 2];
+const MINOR = 1;
+const OPTIONAL_FAMILIES = ["beyond"];
 
 const IMPLEMENTATION = {
   name: "xol-js",
   language: "javascript",
-  version: "2.0",
+  version: "2.1",
   homepage: "conformance/examples/xol_adapter.js",
 };
 
@@ -31,7 +35,8 @@ class Session {
   // PROTO-2: answer the handshake with the runner's version if spoken.
   start(request) {
     const version = VERSIONS.includes(request.version) ? request.version : VERSIONS[VERSIONS.length - 1];
-    return { version, implementation: IMPLEMENTATION };
+    if (version === 1) return { version, implementation: IMPLEMENTATION };
+    return { version, minor: MINOR, implementation: { ...IMPLEMENTATION, optional_families: OPTIONAL_FAMILIES } };
   }
 
   agent(id) {
@@ -58,8 +63,14 @@ class Session {
         this.agent(request.agent).take(request.observation, request.action); // PROTO-9, AG-4
         return {};
       case "end_episode":
-        this.agent(request.agent).endEpisode(request.outcome, request.kind); // AG-5
+        this.agent(request.agent).endEpisode(request.outcome, request.kind); // AG-5, KIND-3
         return {};
+      case "set_gamma": {
+        const agent = this.agent(request.agent);
+        if (typeof agent.setGamma !== "function") throw new Error(`${agent.constructor.name} has no set_gamma`);
+        agent.setGamma(request.gamma); // PROTO-13, GAM-1
+        return {};
+      }
       default:
         throw new SpecError("PROTO-4", `unknown command ${show(request.cmd)}`);
     }
@@ -96,4 +107,4 @@ class Session {
   }
 }
 
-module.exports = { Session, VERSIONS, IMPLEMENTATION };
+module.exports = { Session, VERSIONS, MINOR, OPTIONAL_FAMILIES, IMPLEMENTATION };

@@ -26,10 +26,11 @@ from xol.conformance import encoding, operations
 from xol.conformance.adapter import ReferenceAdapter
 from xol.conformance.learner_families import _maker, reference_learners
 from xol.conformance.operations import reference_core, sample_walk
+from xol.kinds import kinds_policy
 from xol.parp import wilson_upper
 from xol.tables import IRRATIONAL, RATIONAL, rules_where
 
-__all__ = ["Mutant", "MUTANTS"]
+__all__ = ["Mutant", "MUTANTS", "BEYOND_MUTANTS"]
 
 
 @dataclass(frozen=True)
@@ -463,6 +464,59 @@ class _QLearningUpdatesAtTheEnd(xol.QLearning):
         super()._learn(outcome, kind)
 
 
+# --- penalty kinds and set_gamma (the optional family beyond, spec/beyond.md) -------------
+
+
+class _KindsOrderReversed(xol.ImprovedPARP):
+    """Improved PARP whose fallback compares the level vectors least important kind first (KIND-5)."""
+
+    def _policy_kinds_row(self, row):
+        acts = self.actions
+        return kinds_policy(
+            acts,
+            [a for a, c in zip(acts, self.cls[row].tolist()) if c == RATIONAL],
+            dict(zip(acts, self.weights[row].tolist())),
+            self._kind_levels(row)[::-1],
+            self.gammas[::-1],
+            mode=self.config.selection,
+        )
+
+
+class _NpGrownForEveryKind(xol.ImprovedPARP):
+    """Improved PARP that grows every kind's Np by a penalty's judgment, not only its kind's (KIND-3)."""
+
+    def _learn_kinds(self, outcome, kind):
+        if outcome is not Outcome.PENALTY:
+            return super()._learn_kinds(outcome, kind)
+        table = self._np_table(kind, "KIND-3")
+        before = table.copy()
+        super()._learn_kinds(outcome, kind)
+        for name in self._kind_tables:
+            other = getattr(self, name)
+            if other is not table:
+                other += table - before
+
+
+class _SetGammaResetsCounts(xol.ImprovedPARP):
+    """Improved PARP whose set_gamma also zeroes N and every Np (GAM-2)."""
+
+    def set_gamma(self, gamma):
+        super().set_gamma(gamma)
+        for name in ("n", *getattr(self, "_kind_tables", ("n_penalty",))):
+            getattr(self, name)[...] = 0
+        self.tables_changed()
+
+
+class _OneCutForAllKinds(xol.ImprovedPARP):
+    """Improved PARP that cuts every kind at the most important kind's gamma (KIND-2, KIND-4)."""
+
+    def _set_cut(self, gamma):
+        super()._set_cut(gamma)
+        if self.kinds is not None:
+            self.gammas = (self.gammas[0],) * len(self.kinds)
+            self.gamma = dict(zip(self.kinds, self.gammas))
+
+
 MUTANTS: list[Mutant] = [
     Mutant(
         "detour_first_occurrence",
@@ -639,7 +693,31 @@ MUTANTS: list[Mutant] = [
         core_mutant(prj_episode=_prj_episode_last_position),
     ),
     Mutant("lax_states", "booleans and floats accepted as states and actions", _LaxStates),
+    # the optional family beyond (spec/beyond.md): penalty kinds and set_gamma
+    Mutant(
+        "kinds_order_reversed",
+        "the lexicographic fallback compares the least important kind first",
+        learner_mutant("ImprovedPARP", _KindsOrderReversed),
+    ),
+    Mutant(
+        "np_grown_for_every_kind",
+        "a penalty's judgment grows Np of every kind, not only of the episode's kind",
+        learner_mutant("ImprovedPARP", _NpGrownForEveryKind),
+    ),
+    Mutant(
+        "set_gamma_resets_counts",
+        "set_gamma zeroes N and Np",
+        learner_mutant("ImprovedPARP", _SetGammaResetsCounts),
+    ),
+    Mutant(
+        "one_cut_for_all_kinds",
+        "every kind cut at the most important kind's gamma, the per-kind cuts ignored",
+        learner_mutant("ImprovedPARP", _OneCutForAllKinds),
+    ),
 ]
+
+#: The mutants of the optional family beyond: each must fail a vector of that family (CONF-12, CONF-18).
+BEYOND_MUTANTS = ("kinds_order_reversed", "np_grown_for_every_kind", "set_gamma_resets_counts", "one_cut_for_all_kinds")
 
 # ``xol conform --python tests.conformance.mutants:<name>``
 globals().update({m.name: m.factory for m in MUTANTS})

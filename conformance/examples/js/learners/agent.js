@@ -4,7 +4,8 @@
 //
 // A learner subclass defines `distribution(observation)` (an array in
 // action-set order, AG-2), and may define `selected(rule)` (called by
-// `take`), `learnReward(episode)` and `learnPenalty(episode, kind)`.
+// `take`), `checkEnd(outcome, kind)` (called before anything changes),
+// `learnReward(episode)` and `learnPenalty(episode, kind)`.
 // Tables are keyed by rule keys (encoding.key of [observation, action]);
 // an observation never seen is a blank row (L-1).
 "use strict";
@@ -51,6 +52,7 @@ class Agent {
     if (outcome !== "reward" && outcome !== "penalty") {
       throw new SpecError("AG-5", `$.outcome: the outcome must be "reward" or "penalty", not ${show(outcome)}`);
     }
+    this.checkEnd(outcome, kind === undefined ? null : kind);
     if (kind !== undefined && kind !== null && typeof kind !== "string") {
       throw new SpecError("AG-5", `$.kind: a penalty kind must be a string or null, not ${show(kind)}`);
     }
@@ -62,6 +64,9 @@ class Agent {
   }
 
   selected() {}
+
+  // A learner's own checks of an end, before anything changes (KIND-3).
+  checkEnd() {}
 
   learnReward() {}
 
