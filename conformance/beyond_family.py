@@ -63,7 +63,9 @@ GAMMA_CLAUSES = ["GAM-1", "GAM-2", "GAM-3"]
 #: Seeds of the runs: ``BASE_SEED + 100 * run + world``, clear of the learner families' (4200 + ...).
 BASE_SEED = 4300
 
+#: Two kinds: a crash into a penalty state is worse than running out of steps.
 TWO = ("crash", "timeout")
+#: Three kinds, most important first.
 THREE = ("crash", "fall", "timeout")
 
 
@@ -71,38 +73,30 @@ THREE = ("crash", "fall", "timeout")
 class Run:
     """One run of the family, made on each of the learner families' worlds.
 
-    Attributes
-    ----------
-    name : str
-        The run's name, the first part of its vectors' ids.
-    kinds : tuple of str or None
-        The configuration's ``kinds``, most important first.
-    gamma : float or dict
-        The configuration's ``gamma``: one cut, or one per kind.
-    options : dict
-        Other configuration fields (``selection``, ``counting``).
-    state_kinds : tuple of str
-        The kinds given to the penalty states in turn, in state order.
-    timeout_kind : str or None
-        The kind of the penalty that ends an episode at the step limit.
-    schedule : tuple of (int, int, object)
-        ``set_gamma`` events: ``(episode, steps, gamma)`` puts ``{"set_gamma": gamma}``
-        after ``steps`` steps of that episode (before its end if it is shorter).
-    bad_kinds : tuple
-        Before each penalty end, an end with each of these kinds first, which
-        KIND-3 rejects (a kind not configured, or None).
-    clauses : list of str
-        Clauses cited besides the common ones.
+    A run is a configuration (``kinds``, ``gamma``, ``options``), the kinds
+    the world's penalties end episodes with, and the extra events of its
+    trace: ``set_gamma`` events (``schedule``) and penalty ends that KIND-3
+    rejects (``bad_kinds``).
     """
 
+    #: The run's name, the first part of its vectors' ids.
     name: str
+    #: The configuration's ``kinds``, most important first, or None (the paper's one kind).
     kinds: tuple | None
+    #: The configuration's ``gamma``: one cut, or a dict kind -> cut.
     gamma: Any
+    #: Other configuration fields (``selection``, ``counting``).
     options: dict = field(default_factory=dict)
+    #: The kinds given to the world's penalty states in turn, in state order.
     state_kinds: tuple = ("crash",)
+    #: The kind of the penalty that ends an episode at the step limit.
     timeout_kind: str | None = "timeout"
+    #: ``set_gamma`` events ``(episode, steps, gamma)``: ``{"set_gamma": gamma}`` after ``steps`` steps of that
+    #: episode (before its end if it is shorter); the reference decides which it rejects (GAM-1).
     schedule: tuple = ()
+    #: Before each penalty end, an end with each of these kinds first, which KIND-3 rejects.
     bad_kinds: tuple = ()
+    #: Clauses the run's vectors cite besides the common ones.
     clauses: tuple = ()
 
 
@@ -111,7 +105,7 @@ def _tries(episode: int, steps: int, *gammas: Any) -> tuple:
     return tuple((episode, steps, g) for g in gammas)
 
 
-#: The runs of the family, each on every world of :data:`~xol.conformance.learner_families.WORLDS`.
+#: The runs of the family, each on every small world of the learner families (``learner_families.WORLDS``).
 RUNS: tuple[Run, ...] = (
     Run("paper", None, 0.8, state_kinds=(None,), clauses=("KIND-1",)),
     Run("kinds-two", TWO, 0.5),
