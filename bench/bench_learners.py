@@ -10,6 +10,11 @@
   the medians and the median of the paired ratios are printed with the
   targets (Improved PARP at least 250,000 decisions/s, PAPS 150,000), and a
   profile of any learner that misses its target.
+* **The same loop with penalty kinds** (``spec/beyond.md``): Improved PARP
+  configured with the soccer task's three kinds, ``KINDS`` (most important
+  first), each penalty of the loop drawn a kind at ``KIND_MIX``, the mix of
+  the reproduction's full run; printed beside the one-kind learner, with the
+  median of the paired ratios to it.
 * Improved PARP's bytes per rule (target: at most 17, IPARP-6), from its
   table layout, from ``memory()`` and by tracemalloc, and the derived data
   of its fast path (``xol.fast_paths``), which ``memory()`` does not count.
@@ -48,8 +53,15 @@ from .dict_baseline import DictImprovedPARP
 
 #: The loop of issue 13: actions, declared observations, decisions per episode, episodes per run, runs.
 LOOP_M, LOOP_N, LOOP_W, LOOP_EPISODES, RUNS = 7, 10_000, 20, 6_000, 5
-#: Decisions per CPU second each learner should reach on the loop.
-TARGETS = {"Improved PARP": 250_000, "PAPS": 150_000}
+#: The soccer task's penalty kinds, most important first, for the loop's row with kinds.
+KINDS = ("intercept", "short_pass", "timeout")
+#: The share of each kind among the loop's penalties: the Improved PARP jobs of the reproduction's full run
+#: (``sim/reproduce/example/full/blocks.csv``: 4,517 intercepts, 3,036 short passes, 30,633 TimeOuts).
+KIND_MIX = (0.12, 0.08, 0.80)
+#: The loop's row of Improved PARP with the three kinds of ``KINDS``.
+KINDS_ROW = "Improved PARP, 3 kinds"
+#: Decisions per CPU second each learner should reach on the loop; with kinds, the one-kind learner's.
+TARGETS = {"Improved PARP": 250_000, "PAPS": 150_000, KINDS_ROW: 250_000}
 #: Improved PARP's bytes per rule should be at most this (IPARP-6).
 BYTES_TARGET = 17
 
@@ -100,14 +112,29 @@ def loop_script(episodes: int = LOOP_EPISODES, seed: int = 0) -> tuple[list[list
     return states, outcomes
 
 
-def loop_rate(agent, states: list[list[int]], outcomes: list[str]) -> float:
-    """Decisions per CPU second of ``act`` for every observation and ``end_episode`` after each episode."""
+def loop_kinds(outcomes: list[str], seed: int = 0) -> list:
+    """A kind of ``KINDS`` for each penalty of ``outcomes``, drawn at ``KIND_MIX``; None for a reward."""
+    drawn = np.random.default_rng([seed, 1]).choice(len(KINDS), size=len(outcomes), p=KIND_MIX).tolist()
+    return [KINDS[k] if o == "penalty" else None for o, k in zip(outcomes, drawn)]
+
+
+def loop_rate(agent, states: list[list[int]], outcomes: list[str], kinds: list | None = None) -> float:
+    """Decisions per CPU second of ``act`` for every observation and ``end_episode`` after each episode.
+
+    With ``kinds``, each episode ends with ``end_episode(outcome, kind)``.
+    """
     act, end = agent.act, agent.end_episode
     t0 = time.process_time()
-    for episode, outcome in zip(states, outcomes):
-        for s in episode:
-            act(s)
-        end(outcome)
+    if kinds is None:
+        for episode, outcome in zip(states, outcomes):
+            for s in episode:
+                act(s)
+            end(outcome)
+    else:
+        for episode, outcome, kind in zip(states, outcomes, kinds):
+            for s in episode:
+                act(s)
+            end(outcome, kind)
     return len(states) * LOOP_W / (time.process_time() - t0)
 
 
@@ -117,6 +144,7 @@ def loop_makers() -> dict:
         "plain-dict Improved PARP": lambda: DictImprovedPARP(LOOP_M, np.random.default_rng(0)),
         "Improved PARP": lambda: xol.ImprovedPARP(LOOP_M, seed=0, observations=LOOP_N),
         "PAPS": lambda: xol.PAPS(LOOP_M, seed=0, observations=LOOP_N),
+        KINDS_ROW: lambda: xol.ImprovedPARP(LOOP_M, xol.ImprovedPARPConfig(kinds=KINDS), seed=0, observations=LOOP_N),
     }
 
 
@@ -133,12 +161,12 @@ def same_actions(episodes: int = 2000) -> bool:
     return True
 
 
-def profile_loop(make, top: int = 8) -> str:
+def profile_loop(make, top: int = 8, *, with_kinds: bool = False) -> str:
     """The ``top`` functions by own time of one run of the loop (cProfile)."""
     states, outcomes = loop_script(LOOP_EPISODES // 3)
     agent = make()
     prof = cProfile.Profile()
-    prof.runcall(loop_rate, agent, states, outcomes)
+    prof.runcall(loop_rate, agent, states, outcomes, loop_kinds(outcomes) if with_kinds else None)
     out = io.StringIO()
     pstats.Stats(prof, stream=out).strip_dirs().sort_stats("tottime").print_stats(top)
     lines = [ln for ln in out.getvalue().splitlines() if ln.strip()]
@@ -149,11 +177,12 @@ def profile_loop(make, top: int = 8) -> str:
 def loop_rows(runs: int = RUNS) -> dict:
     """Median rates and paired ratios to the yardstick over ``runs`` turns; prints the rows."""
     states, outcomes = loop_script()
+    kinds = loop_kinds(outcomes)
     makers = loop_makers()
     rates: dict[str, list[float]] = {name: [] for name in makers}
     for _ in range(runs):
         for name, make in makers.items():
-            rates[name].append(loop_rate(make(), states, outcomes))
+            rates[name].append(loop_rate(make(), states, outcomes, kinds if name == KINDS_ROW else None))
     base = next(iter(makers))
     print(
         f"act + end of episode, M={LOOP_M}, {LOOP_N:,} declared states, {LOOP_W}-decision episodes, "
@@ -177,11 +206,17 @@ def loop_rows(runs: int = RUNS) -> dict:
         + ", ".join(f"{n} {r['spread'][0]:,.0f}..{r['spread'][1]:,.0f}" for n, r in result.items())
         + ")"
     )
+    one, three = rates["Improved PARP"], rates[KINDS_ROW]
+    print(
+        f"  {KINDS_ROW} (kinds {', '.join(KINDS)}; penalties at {', '.join(f'{p:.0%}' for p in KIND_MIX)}): "
+        f"{statistics.median(three):,.0f} decisions/s, "
+        f"{statistics.median(k / o for k, o in zip(three, one)):.2f}x the one-kind Improved PARP"
+    )
     print(f"  the yardstick selects the same actions as xol.ImprovedPARP: {'yes' if same_actions() else 'NO'}")
     for name, r in result.items():
         if r["target"] and r["rate"] < r["target"]:
             print(f"  profile of {name} (what the remaining gap is made of), own time per function:")
-            print(profile_loop(makers[name]))
+            print(profile_loop(makers[name], with_kinds=name == KINDS_ROW))
     return result
 
 
