@@ -232,7 +232,7 @@ class FastTables:
 
     def __setattr__(self, name: str, value: Any) -> None:
         object.__setattr__(self, name, value)
-        if name in type(self).TABLES:
+        if name in self.TABLES:  # the instance's: a learner may set its own (Improved PARP with kinds)
             object.__setattr__(self, "_views", None)
 
     #: The learner's own derived attributes, made by its ``_derive``.

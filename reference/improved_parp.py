@@ -61,8 +61,9 @@ class ImprovedPARPConfig(CreditConfig):
     kinds : tuple, optional
         Beyond the paper (``spec/beyond.md``): the penalty kinds in order of
         importance, most important first, each with its own ``Np_k`` and cut
-        ``gamma_k`` (KIND-1..KIND-7); ``gamma`` may then be a mapping kind ->
-        cut.  Default None: the paper's one kind of penalty, exactly.
+        ``gamma_k`` (KIND-1..KIND-9); ``gamma`` may then be a mapping kind ->
+        cut.  The learner keeps its fast path (KIND-8) and can be saved
+        (KIND-9).  Default None: the paper's one kind of penalty, exactly.
     """
 
     gamma: Any = PAPER_GAMMA
@@ -114,7 +115,12 @@ class ImprovedPARP(FastTables, Agent):
     :meth:`act` and the end of an episode run on flat views of the tables
     (:mod:`xol.fast_paths`, L-8); :meth:`policy_spec`, :meth:`act_spec` and
     ``_learn_spec`` are the literal forms, and an agent built inside
-    :func:`xol.fast_paths.spec_paths` uses them throughout.
+    :func:`xol.fast_paths.spec_paths` uses them throughout.  With penalty
+    kinds (KIND-*) ``n_penalty`` is replaced by one ``Np`` table per kind;
+    the fast path is the same, with the per-kind penalty test and the
+    lexicographic fallback (KIND-8), and the literal forms are
+    ``_policy_kinds_row`` (:func:`xol.kinds.kinds_policy`) and
+    ``_learn_kinds``.
     """
 
     Config = ImprovedPARPConfig
@@ -128,7 +134,7 @@ class ImprovedPARP(FastTables, Agent):
     #: The methods the fast path stands in for; a subclass that overrides one gets the plain path.
     FAST_HOOKS = ("_record", "_learn", "_distribution", "_probs")
     VIEWS = {"weights": "_wv", "n": "_nv", "n_penalty": "_pv", "cls": "_cv"}
-    DERIVED = ("_penalised", "_rational")
+    DERIVED = ("_penalised", "_rational", "_kind_views")
 
     config: ImprovedPARPConfig
     # The tables (made from TABLES by Agent._ensure) and their flat views (made by FastTables._rebuild).
@@ -148,12 +154,14 @@ class ImprovedPARP(FastTables, Agent):
     gamma: Any
     #: With kinds, the cut of each kind in the order of ``kinds`` (KIND-2).
     gammas: tuple[float, ...]
+    #: With kinds, the flat view of each kind's ``Np`` table, in the order of ``kinds`` (made by ``_derive``).
+    _kind_views: tuple[memoryview, ...]
 
     def __init__(self, actions, config=None, seed=None, *, observations=None):
         kinds = getattr(config, "kinds", None)
         #: The penalty kinds, most important first, or None (the paper's one kind; KIND-1).
         self.kinds: tuple | None = kinds
-        if kinds is not None:  # one Np table per kind instead of n_penalty (KIND-6)
+        if kinds is not None:  # one Np table per kind instead of n_penalty (KIND-6), each with its flat view
             self._kind_tables = tuple(f"n_penalty_{j}" for j in range(len(kinds)))
             self.TABLES = {
                 "weights": self.TABLES["weights"],
@@ -161,17 +169,16 @@ class ImprovedPARP(FastTables, Agent):
                 "cls": self.TABLES["cls"],
                 **{name: (np.int32, 0) for name in self._kind_tables},
             }
+            self.VIEWS = {
+                **{t: v for t, v in self.VIEWS.items() if t != "n_penalty"},
+                **{name: f"_pv_{j}" for j, name in enumerate(self._kind_tables)},
+            }
         super().__init__(actions, config, seed, observations=observations)
         self._ps = self.config.selection == "ps"
         self._set_cut(self.config.gamma)
-        if kinds is not None:  # the spec form is the only form with kinds (KIND-4, KIND-5)
-            self._plain = True
-            self._distribution = self._policy_kinds_row
-            self._learn = self._learn_kinds
-            self._record = self._record_spec
-        elif self._spec_paths:
-            self._distribution = self._policy_spec_row
-            self._learn = self._learn_spec
+        if self._spec_paths:  # the literal forms throughout (with kinds: KIND-3..KIND-5 read literally)
+            self._distribution = self._policy_spec_row if kinds is None else self._policy_kinds_row
+            self._learn = self._learn_spec if kinds is None else self._learn_kinds
             self._record = self._record_spec
             self.act = self.act_spec
 
@@ -237,13 +244,14 @@ class ImprovedPARP(FastTables, Agent):
     def policy_spec(self, observation: Hashable) -> dict:
         """Spec form of the policy: the core :func:`penalty_avoiding_policy` on this state's tables.
 
+        With kinds, :func:`xol.kinds.kinds_policy` (``_policy_kinds_row``).
         :meth:`policy` (through ``_policy_fast``) returns the same dict, bit
-        for bit; the property tests check it (IPARP-4).
+        for bit; the property tests check it (IPARP-4, KIND-8).
         """
         row = self.index.row(observation, create=False)
         if row is None or row >= self._capacity:
             return dict(self._uniform)
-        return self._policy_spec_row(row)
+        return self._policy_spec_row(row) if self.kinds is None else self._policy_kinds_row(row)
 
     def _policy_spec_row(self, row: int) -> dict:
         acts = self.actions
@@ -261,9 +269,20 @@ class ImprovedPARP(FastTables, Agent):
     def _probs(self, row: int) -> list[float] | None:
         # The same arithmetic as penalty_avoiding_policy (fsum, w / total, exact
         # min), without its argument checks; None stands for uniform.
-        npen = self.n_penalty[row].tolist()
         cls = self.cls[row].tolist()
-        if any(npen):
+        levels: list | None
+        if self.kinds is not None:  # KIND-4; the levels are vectors, compared lexicographically (KIND-5)
+            levels = self._kind_vectors(row)
+            if levels is None:
+                cand = [i for i, c in enumerate(cls) if c == RATIONAL]
+            else:
+                gammas = self.gammas
+                cand = [
+                    i
+                    for i, c in enumerate(cls)
+                    if c == RATIONAL and not any(pl > g for pl, g in zip(levels[i], gammas))
+                ]
+        elif any(npen := self.n_penalty[row].tolist()):
             levels = [0.0 if k == 0 else p / k for p, k in zip(npen, self.n[row].tolist())]
             gamma = self.gamma
             cand = [i for i, c in enumerate(cls) if c == RATIONAL and not levels[i] > gamma]  # SEL-2
@@ -284,7 +303,9 @@ class ImprovedPARP(FastTables, Agent):
             return probs
         if levels is None:  # SEL-5 with every level 0: uniform
             return None
-        lowest = min(levels)  # SEL-5: least PL over the whole action set, ties uniform
+        # SEL-5: least PL over the whole action set, ties uniform; with kinds the least
+        # vector, since Python orders tuples lexicographically (KIND-5).
+        lowest = min(levels)
         ties = [v == lowest for v in levels]
         p = 1.0 / sum(ties)
         return [p if t else 0.0 for t in ties]
@@ -339,19 +360,18 @@ class ImprovedPARP(FastTables, Agent):
         M = self.n_actions
         b = row * M
         if cand and penalised:  # SEL-2: drop the rational rules of PL > gamma
-            pv, nv, gamma = self._pv, self._nv, self.gamma
-            kept = [i for i in cand if not (pv[b + i] and nv[b + i] and pv[b + i] / nv[b + i] > gamma)]
+            if self.kinds is None:
+                pv, nv, gamma = self._pv, self._nv, self.gamma
+                kept = [i for i in cand if not (pv[b + i] and nv[b + i] and pv[b + i] / nv[b + i] > gamma)]
+            else:
+                kept = self._kinds_kept(b, cand)
             if len(kept) < len(cand):
                 cand = self._subset(tuple(kept))
         if not cand:
             if not penalised:  # no rational rule and every Np 0: uniform
                 walk = self._uniform_walk
             else:  # SEL-5: uniform over the least levels, not kept
-                levels = [
-                    0.0 if k == 0 else p / k for p, k in zip(self._pv[b : b + M].tolist(), self._nv[b : b + M].tolist())
-                ]
-                lowest = min(levels)
-                return self._even(self._subset(tuple(i for i, v in enumerate(levels) if v == lowest)))
+                return self._even(self._least(row))
         elif len(cand) == 1:  # w / fsum([w]) is w / w = 1.0, as is 1 / 1 (SEL-3, SEL-4)
             # _probs is None only with no candidate (uniform); here there is one, and no check on the hot path.
             walk = (
@@ -394,7 +414,7 @@ class ImprovedPARP(FastTables, Agent):
     def _learn(self, outcome: Outcome, kind: Hashable | None) -> None:
         if self._views is None:
             self._rebuild()
-        trace, M, walks = self._trace, self.n_actions, self._walks
+        trace, walks = self._trace, self._walks
         if outcome is Outcome.REWARD:  # PS[+] and classification (IPARP-3)
             self._add_credits(self._wv, trace, self.config.reward)
             for row, ai in self._classify(trace):
@@ -402,8 +422,22 @@ class ImprovedPARP(FastTables, Agent):
             for row, _ in trace:
                 walks[row] = None
             return
+        if self.kinds is None:
+            self._judge(self._pv, self.gamma)
+        else:  # KIND-3: judged for the penalty's kind alone, whose Np_k alone grows
+            j = self.kinds.index(kind)
+            self._judge(self._kind_views[j], self.gammas[j])
+
+    def _judge(self, pv: memoryview, gamma: float) -> None:
+        """PRJ[episode] on the trace for the ``Np`` view ``pv`` and cut ``gamma``; grows ``pv`` (PL-6, PL-7).
+
+        The one place the fast path judges a penalty-ended episode, with or
+        without kinds (IPARP-2, KIND-3).  ``_penalised`` (some ``Np > 0`` at
+        the row, of any kind) lets rows with none skip the level test.
+        """
+        trace, M, walks = self._trace, self.n_actions, self._walks
         # PRJ[episode], seeing the tables at the episode's states only (PRJE-3, I-4).
-        nv, pv, cv, gamma, penalised = self._nv, self._pv, self._cv, self.gamma, self._penalised
+        nv, cv, penalised = self._nv, self._cv, self._penalised
         live: dict[int, int] = {}  # known rules, neither irrational nor of PL > gamma
         for row in dict.fromkeys(r for r, _ in trace):
             b = row * M
@@ -461,7 +495,7 @@ class ImprovedPARP(FastTables, Agent):
         for rule, k in np_increments(trace, judged, self.config.counting).items():
             self.n_penalty[rule] += k  # PL-6
 
-    # --- penalty kinds (beyond the paper: KIND-3..KIND-6) --------------------------
+    # --- penalty kinds (beyond the paper: KIND-3..KIND-8) --------------------------
 
     def _kind_levels(self, row: int) -> list[dict]:
         n = self.n[row].tolist()
@@ -471,6 +505,7 @@ class ImprovedPARP(FastTables, Agent):
         ]
 
     def _policy_kinds_row(self, row: int) -> dict:
+        """Spec form of the policy with kinds: :func:`xol.kinds.kinds_policy` on the row's tables (KIND-4, KIND-5)."""
         acts = self.actions
         return kinds_policy(
             acts,
@@ -489,7 +524,11 @@ class ImprovedPARP(FastTables, Agent):
     end_episode.__doc__ = Agent.end_episode.__doc__
 
     def _learn_kinds(self, outcome: Outcome, kind: Hashable | None) -> None:
-        """End of an episode with kinds: PRJ[episode] for the penalty's kind alone, its ``Np_k`` grows (KIND-3)."""
+        """Spec form of the end of an episode with kinds: PRJ[episode] for the penalty's kind alone (KIND-3).
+
+        Only that kind's ``Np_k`` grows.  ``_learn`` (through ``_judge``) does
+        the same on the views, bit for bit (KIND-8).
+        """
         trace = self._trace
         if outcome is Outcome.REWARD:  # as IPARP-3
             add_credits(self.weights, trace, self.config.reward, self.ratio)
@@ -497,7 +536,7 @@ class ImprovedPARP(FastTables, Agent):
             return
         table = self._np_table(kind, "KIND-3")
         kinds = self.kinds
-        if kinds is None:  # only installed as _learn with kinds (the plain path)
+        if kinds is None:  # only installed as _learn with kinds (inside spec_paths)
             raise AssertionError("_learn_kinds needs kinds")
         gamma = self.gammas[kinds.index(kind)]
         rows = self._states_rows()
@@ -519,8 +558,55 @@ class ImprovedPARP(FastTables, Agent):
         return [(named.get(name, name), getattr(self, name)) for name in self.TABLES]
 
     def _derive(self) -> None:
-        if self.kinds is not None:  # plain path only: nothing derived (KIND-4)
-            raise AssertionError("an Improved PARP with kinds has no fast path")
-        # Per row: whether some Np > 0, and the rational actions (an interned tuple).
-        self._penalised = bytearray((self.n_penalty > 0).any(axis=1).astype(np.uint8).tobytes())
+        # Per row: whether some Np > 0 (of any kind), and the rational actions (an interned tuple).
+        if self.kinds is None:
+            penalised = (self.n_penalty > 0).any(axis=1)
+        else:
+            self._kind_views = tuple(getattr(self, self.VIEWS[t]) for t in self._kind_tables)
+            penalised = np.logical_or.reduce([(getattr(self, t) > 0).any(axis=1) for t in self._kind_tables])
+        self._penalised = bytearray(penalised.astype(np.uint8).tobytes())
         self._rational = self._subsets_of(self.cls == RATIONAL)
+
+    def _least(self, row: int) -> tuple:
+        """The actions of least PL at ``row`` (SEL-5); with kinds, of the lexicographically least level vector (KIND-5).
+
+        Python orders tuples lexicographically and compares their floats
+        exactly, so ``min`` over the vectors is KIND-5's order.
+        """
+        M = self.n_actions
+        b = row * M
+        levels: list
+        if self.kinds is None:
+            ns = self._nv[b : b + M].tolist()
+            levels = [0.0 if k == 0 else p / k for p, k in zip(self._pv[b : b + M].tolist(), ns)]
+        else:  # every vector 0 (None) ties every action
+            levels = self._kind_vectors(row) or [()] * M
+        lowest = min(levels)
+        return self._subset(tuple(i for i, v in enumerate(levels) if v == lowest))
+
+    def _kind_vectors(self, row: int) -> list[tuple[float, ...]] | None:
+        """Each action's level vector ``(PL_k1, ..., PL_km)`` at ``row``, or None if every ``Np_k`` there is 0 (KIND-5).
+
+        The levels are the floats ``Np_k / N`` of ``_kind_levels``, 0 while ``N = 0`` (PL-1).
+        """
+        counts = [getattr(self, t)[row].tolist() for t in self._kind_tables]
+        if not any(map(any, counts)):
+            return None
+        return [tuple(0.0 if k == 0 else c[i] / k for c in counts) for i, k in enumerate(self.n[row].tolist())]
+
+    def _kinds_kept(self, b: int, cand: tuple) -> list[int]:
+        """The actions of ``cand`` that are no penalty rule of any kind at the row of view item ``b`` (KIND-4)."""
+        nv, kinds = self._nv, tuple(zip(self._kind_views, self.gammas))
+        kept = []
+        for i in cand:
+            k = nv[b + i]
+            if k:
+                for pv, gamma in kinds:
+                    p = pv[b + i]
+                    if p and p / k > gamma:
+                        break
+                else:
+                    kept.append(i)
+            else:  # never selected: every PL_k is 0
+                kept.append(i)
+        return kept

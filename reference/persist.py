@@ -2,9 +2,8 @@
 
 The format is a numpy ``.npz`` archive (``numpy.savez``, read back with
 ``allow_pickle=False``), built on the learners' generic table mechanism: it
-holds every table the learner declares in its ``TABLES`` (each a
-``(rows, M)`` array), under ``table/<name>``, and one JSON document under
-``meta``::
+holds every table of the agent's ``TABLES`` (each a ``(rows, M)`` array),
+under ``table/<name>``, and one JSON document under ``meta``::
 
     {"format": "xol-agent", "version": 1,
      "learner": "ImprovedPARP",            # a class exported by xol
@@ -17,10 +16,17 @@ holds every table the learner declares in its ``TABLES`` (each a
      "tables": {"n": "int64", ...},        # dtype of each saved table
      "rng": {...} | null}                  # bit_generator.state, or null
 
-Actions and observations are encoded as JSON values, a tuple as
-``{"tuple": [...]}`` (so the tuples of ``Tuple`` observation spaces
-survive); only ``None``, booleans, integers, floats, strings and tuples of
-them can be saved.  The episode under way is not saved: a loaded agent
+Actions, observations and configuration values are encoded as JSON values,
+a tuple as ``{"tuple": [...]}`` (so the tuples of ``Tuple`` observation
+spaces survive) and a mapping as ``{"mapping": [[key, value], ...]}`` in its
+order (Improved PARP's per-kind ``gamma``); only ``None``, booleans,
+integers, floats, strings and tuples and mappings of them can be saved.
+
+An agent's ``TABLES`` are its class's, except where its configuration
+changes them: Improved PARP with penalty kinds holds ``n_penalty_0``,
+``n_penalty_1``, ... (one ``Np`` table per kind, in the order of ``kinds``)
+instead of ``n_penalty`` (KIND-6), and :func:`load` expects the tables of the
+agent that the saved configuration builds.  The episode under way is not saved: a loaded agent
 starts with an empty episode, as after :meth:`~xol.Agent.reset_episode`.
 
 A table is restored into the dtype that the learner's ``TABLES`` names
@@ -46,6 +52,7 @@ from __future__ import annotations
 
 import json
 import numbers
+from collections.abc import Mapping
 from dataclasses import fields
 from pathlib import Path
 from typing import IO, Any
@@ -72,25 +79,32 @@ def _encode(value: Any) -> Any:
         return value
     if isinstance(value, tuple):
         return {"tuple": [_encode(v) for v in value]}
-    raise SpecError("AG-12", "only None, booleans, numbers, strings and tuples of them can be saved", value)
+    if isinstance(value, Mapping):
+        return {"mapping": [[_encode(k), _encode(v)] for k, v in value.items()]}
+    raise SpecError(
+        "AG-12", "only None, booleans, numbers, strings, and tuples and mappings of them, can be saved", value
+    )
 
 
 def _decode(value: Any) -> Any:
     if isinstance(value, dict):
+        if "mapping" in value:
+            return {_decode(k): _decode(v) for k, v in value["mapping"]}
         return tuple(_decode(v) for v in value["tuple"])
     return value
 
 
 def _table_names(agent: Agent) -> list[str]:
-    names = [name for name, _ in agent._tables()]
-    extra = [n for n in names if n not in type(agent).TABLES]
+    # _tables() may name a table otherwise (Improved PARP's n_penalty[<kind>]): compared by identity.
+    held = {id(getattr(agent, name)) for name in agent.TABLES}
+    extra = [name for name, table in agent._tables() if id(table) not in held]
     if extra:
         raise SpecError(
             "AG-12",
             f"{type(agent).__name__} holds learned state outside its TABLES, which this format does not save",
             extra,
         )
-    return list(type(agent).TABLES)
+    return list(agent.TABLES)
 
 
 def state(agent: Agent, *, rng: bool = True) -> tuple[dict, dict[str, np.ndarray]]:
@@ -193,15 +207,15 @@ def load(file: str | Path | IO[bytes], *, seed: Any = None) -> Agent:
             agent.index.row(_decode(v))
     rows = int(meta["rows"])
     shape = (rows, agent.n_actions)
-    if set(tables) != set(cls.TABLES):
+    if set(tables) != set(agent.TABLES):
         raise SpecError(
-            "AG-12", f"the file's tables do not match {cls.__name__}'s {sorted(cls.TABLES)}", sorted(tables)
+            "AG-12", f"the file's tables do not match {cls.__name__}'s {sorted(agent.TABLES)}", sorted(tables)
         )
     if rows < agent.index.capacity:
         raise SpecError("AG-12", "the file's tables hold fewer rows than its observations", rows)
     agent._grow(rows)
     agent._capacity = rows
-    for name, (dtype, _) in cls.TABLES.items():
+    for name, (dtype, _) in agent.TABLES.items():
         saved = tables[name]
         if saved.shape != shape:
             raise SpecError("AG-12", f"table {name} must have shape {shape}", saved.shape)
