@@ -134,7 +134,7 @@ class ImprovedPARP(FastTables, Agent):
     #: The methods the fast path stands in for; a subclass that overrides one gets the plain path.
     FAST_HOOKS = ("_record", "_learn", "_distribution", "_probs")
     VIEWS = {"weights": "_wv", "n": "_nv", "n_penalty": "_pv", "cls": "_cv"}
-    DERIVED = ("_penalised", "_rational", "_kind_views")
+    DERIVED = ("_penalised", "_rational", "_kind_views", "_kind_cuts")
 
     config: ImprovedPARPConfig
     # The tables (made from TABLES by Agent._ensure) and their flat views (made by FastTables._rebuild).
@@ -156,6 +156,11 @@ class ImprovedPARP(FastTables, Agent):
     gammas: tuple[float, ...]
     #: With kinds, the flat view of each kind's ``Np`` table, in the order of ``kinds`` (made by ``_derive``).
     _kind_views: tuple[memoryview, ...]
+    #: Per row, whether some ``Np > 0`` (a bytearray of 0/1); with kinds, the mask of the kinds ``j`` with some
+    #: ``Np_j > 0``, bit ``1 << j`` (a list of ints: any number of kinds).  Made by ``_derive``, kept by ``_judge``.
+    _penalised: bytearray | list[int]
+    #: With kinds, ``{mask: ((view, cut), ...)}`` for the kinds of a row's mask (``_cuts``; emptied by set_gamma).
+    _kind_cuts: dict[int, tuple[tuple[memoryview, float], ...]]
 
     def __init__(self, actions, config=None, seed=None, *, observations=None):
         kinds = getattr(config, "kinds", None)
@@ -218,6 +223,8 @@ class ImprovedPARP(FastTables, Agent):
         self._set_cut(gamma)
         if self._views is not None:
             self._walks = [None] * len(self._walks)
+            if self.kinds is not None:
+                self._kind_cuts = {}
 
     # --- introspection -------------------------------------------------------
 
@@ -356,15 +363,21 @@ class ImprovedPARP(FastTables, Agent):
         some ``Np > 0`` is not kept, since ``N`` enters the levels.
         """
         cand = self._rational[row]
-        penalised = self._penalised[row]
+        penalised = self._penalised[row]  # with kinds, the mask of the kinds with some Np_k > 0 here
         M = self.n_actions
         b = row * M
         if cand and penalised:  # SEL-2: drop the rational rules of PL > gamma
             if self.kinds is None:
-                pv, nv, gamma = self._pv, self._nv, self.gamma
+                cuts = None
+                pv, gamma = self._pv, self.gamma
+            else:  # KIND-4: of PL_k > gamma_k for a kind k of the row's mask (the others have no Np_k > 0 here)
+                cuts = self._kind_cuts.get(penalised) or self._cuts(penalised)
+                pv, gamma = cuts[0]
+            if cuts is None or len(cuts) == 1:
+                nv = self._nv
                 kept = [i for i in cand if not (pv[b + i] and nv[b + i] and pv[b + i] / nv[b + i] > gamma)]
             else:
-                kept = self._kinds_kept(b, cand)
+                kept = self._kinds_kept(b, cand, cuts)
             if len(kept) < len(cand):
                 cand = self._subset(tuple(kept))
         if not cand:
@@ -423,17 +436,19 @@ class ImprovedPARP(FastTables, Agent):
                 walks[row] = None
             return
         if self.kinds is None:
-            self._judge(self._pv, self.gamma)
+            self._judge(self._pv, self.gamma, 1)
         else:  # KIND-3: judged for the penalty's kind alone, whose Np_k alone grows
             j = self.kinds.index(kind)
-            self._judge(self._kind_views[j], self.gammas[j])
+            self._judge(self._kind_views[j], self.gammas[j], 1 << j)
 
-    def _judge(self, pv: memoryview, gamma: float) -> None:
+    def _judge(self, pv: memoryview, gamma: float, bit: int) -> None:
         """PRJ[episode] on the trace for the ``Np`` view ``pv`` and cut ``gamma``; grows ``pv`` (PL-6, PL-7).
 
         The one place the fast path judges a penalty-ended episode, with or
-        without kinds (IPARP-2, KIND-3).  ``_penalised`` (some ``Np > 0`` at
-        the row, of any kind) lets rows with none skip the level test.
+        without kinds (IPARP-2, KIND-3).  ``bit`` is the kind's in the rows'
+        ``_penalised`` masks (1 without kinds): a row without it has no
+        ``Np > 0`` of this kind and skips the level test, and a judged row
+        gets it.
         """
         trace, M, walks = self._trace, self.n_actions, self._walks
         # PRJ[episode], seeing the tables at the episode's states only (PRJE-3, I-4).
@@ -442,7 +457,7 @@ class ImprovedPARP(FastTables, Agent):
         for row in dict.fromkeys(r for r, _ in trace):
             b = row * M
             ns, cs = nv[b : b + M].tolist(), cv[b : b + M].tolist()
-            if not penalised[row] and IRRATIONAL not in cs:
+            if not penalised[row] & bit and IRRATIONAL not in cs:
                 live[row] = M - ns.count(0)
             else:
                 count = 0
@@ -471,7 +486,7 @@ class ImprovedPARP(FastTables, Agent):
                 if (row, ai) in judged:
                     pv[row * M + ai] += 1
         for row, _ in judged:
-            penalised[row] = 1
+            penalised[row] |= bit
         for row, _ in trace:
             walks[row] = None
 
@@ -558,14 +573,28 @@ class ImprovedPARP(FastTables, Agent):
         return [(named.get(name, name), getattr(self, name)) for name in self.TABLES]
 
     def _derive(self) -> None:
-        # Per row: whether some Np > 0 (of any kind), and the rational actions (an interned tuple).
+        # Per row: whether some Np > 0 (with kinds, the mask of the kinds j with some Np_j > 0: bit 1 << j),
+        # and the rational actions (an interned tuple).
         if self.kinds is None:
-            penalised = (self.n_penalty > 0).any(axis=1)
+            self._penalised = bytearray((self.n_penalty > 0).any(axis=1).astype(np.uint8).tobytes())
         else:
             self._kind_views = tuple(getattr(self, self.VIEWS[t]) for t in self._kind_tables)
-            penalised = np.logical_or.reduce([(getattr(self, t) > 0).any(axis=1) for t in self._kind_tables])
-        self._penalised = bytearray(penalised.astype(np.uint8).tobytes())
+            self._kind_cuts = {}
+            masks = [0] * self._capacity
+            for j, t in enumerate(self._kind_tables):
+                for row in np.flatnonzero((getattr(self, t) > 0).any(axis=1)).tolist():
+                    masks[row] |= 1 << j
+            self._penalised = masks
         self._rational = self._subsets_of(self.cls == RATIONAL)
+
+    def _cuts(self, mask: int) -> tuple[tuple[memoryview, float], ...]:
+        """``(Np_k view, gamma_k)`` of the kinds in ``mask``, most important first; made once per mask and cut."""
+        cuts = self._kind_cuts.get(mask)
+        if cuts is None:
+            cuts = self._kind_cuts[mask] = tuple(
+                (v, g) for j, (v, g) in enumerate(zip(self._kind_views, self.gammas)) if mask >> j & 1
+            )
+        return cuts
 
     def _least(self, row: int) -> tuple:
         """The actions of least PL at ``row`` (SEL-5); with kinds, of the lexicographically least level vector (KIND-5).
@@ -575,12 +604,18 @@ class ImprovedPARP(FastTables, Agent):
         """
         M = self.n_actions
         b = row * M
+        ns = self._nv[b : b + M].tolist()
         levels: list
         if self.kinds is None:
-            ns = self._nv[b : b + M].tolist()
             levels = [0.0 if k == 0 else p / k for p, k in zip(self._pv[b : b + M].tolist(), ns)]
-        else:  # every vector 0 (None) ties every action
-            levels = self._kind_vectors(row) or [()] * M
+        else:
+            # Only the kinds of the row's mask: every other kind's PL is 0 for every action here, which
+            # changes neither the order of the vectors nor their ties.
+            columns = [
+                [0.0 if k == 0 else p / k for p, k in zip(pv[b : b + M].tolist(), ns)]
+                for pv, _ in self._cuts(self._penalised[row])
+            ]
+            levels = columns[0] if len(columns) == 1 else list(zip(*columns)) if columns else [()] * M
         lowest = min(levels)
         return self._subset(tuple(i for i, v in enumerate(levels) if v == lowest))
 
@@ -594,14 +629,17 @@ class ImprovedPARP(FastTables, Agent):
             return None
         return [tuple(0.0 if k == 0 else c[i] / k for c in counts) for i, k in enumerate(self.n[row].tolist())]
 
-    def _kinds_kept(self, b: int, cand: tuple) -> list[int]:
-        """The actions of ``cand`` that are no penalty rule of any kind at the row of view item ``b`` (KIND-4)."""
-        nv, kinds = self._nv, tuple(zip(self._kind_views, self.gammas))
+    def _kinds_kept(self, b: int, cand: tuple, cuts: tuple) -> list[int]:
+        """The actions of ``cand`` that are no penalty rule for any of ``cuts`` at the row of view item ``b`` (KIND-4).
+
+        ``cuts`` is ``_cuts(mask)`` of the row's mask: the other kinds have no ``Np_k > 0`` here.
+        """
+        nv = self._nv
         kept = []
         for i in cand:
             k = nv[b + i]
             if k:
-                for pv, gamma in kinds:
+                for pv, gamma in cuts:
                     p = pv[b + i]
                     if p and p / k > gamma:
                         break

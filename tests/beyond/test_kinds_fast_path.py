@@ -250,3 +250,23 @@ def test_an_outside_choice_that_lowers_a_level_below_its_cut_is_seen_by_the_next
     acts = [fast.act("x") for _ in range(20)]
     assert acts == [spec.act("x") for _ in range(20)]
     assert "a" in acts and "b" in acts
+
+
+@pytest.mark.spec("GAM-1", "GAM-2", "KIND-8")
+def test_a_per_kind_cut_set_between_two_acts_rules_the_next_one():
+    # a: rewarded, then penalised (kind q): N 2, PL_q 1/2 <= 0.8, the only candidate; act takes it
+    # (N 3, PL_q 1/3).  set_gamma lowers gamma_q to 0.3: a is now a penalty rule, no candidate is
+    # left, and the least vectors are b's and c's (0, 0), never selected: 1/2 each (KIND-5, GAM-2).
+    config = xol.ImprovedPARPConfig(kinds=("p", "q"), gamma=0.8)
+    fast = xol.ImprovedPARP(ACTS, config, seed=2)
+    with spec_paths():
+        spec = xol.ImprovedPARP(ACTS, config, seed=2)
+    for ag in (fast, spec):
+        _one_step(ag, "a", "reward")
+        _one_step(ag, "a", "penalty", "q")
+        assert ag.act("x") == "a"
+        ag.set_gamma({"p": 0.8, "q": 0.3})
+        assert ag.policy("x") == {"a": 0.0, "b": 0.5, "c": 0.5}
+    acts = [fast.act("x") for _ in range(20)]
+    assert acts == [spec.act("x") for _ in range(20)]
+    assert set(acts) == {"b", "c"}
