@@ -61,8 +61,9 @@ class ImprovedPARPConfig(CreditConfig):
     kinds : tuple, optional
         Beyond the paper (``spec/beyond.md``): the penalty kinds in order of
         importance, most important first, each with its own ``Np_k`` and cut
-        ``gamma_k`` (KIND-1..KIND-7); ``gamma`` may then be a mapping kind ->
-        cut.  Default None: the paper's one kind of penalty, exactly.
+        ``gamma_k`` (KIND-1..KIND-9); ``gamma`` may then be a mapping kind ->
+        cut.  The learner keeps its fast path (KIND-8) and can be saved
+        (KIND-9).  Default None: the paper's one kind of penalty, exactly.
     mark : {"s2.1", "fig2"}
         The state mark of PRJ[episode] (PRJ-6): ``"s2.1"`` (default,
         PRJE-3) or the literal Fig. 2 mark, ``"fig2"`` (PRJE-7,
@@ -122,7 +123,12 @@ class ImprovedPARP(FastTables, Agent):
     :meth:`act` and the end of an episode run on flat views of the tables
     (:mod:`xol.fast_paths`, L-8); :meth:`policy_spec`, :meth:`act_spec` and
     ``_learn_spec`` are the literal forms, and an agent built inside
-    :func:`xol.fast_paths.spec_paths` uses them throughout.
+    :func:`xol.fast_paths.spec_paths` uses them throughout.  With penalty
+    kinds (KIND-*) ``n_penalty`` is replaced by one ``Np`` table per kind;
+    the fast path is the same, with the per-kind penalty test and the
+    lexicographic fallback (KIND-8), and the literal forms are
+    ``_policy_kinds_row`` (:func:`xol.kinds.kinds_policy`) and
+    ``_learn_kinds``.
     """
 
     Config = ImprovedPARPConfig
@@ -134,9 +140,9 @@ class ImprovedPARP(FastTables, Agent):
         "cls": (np.int8, 0),
     }
     #: The methods the fast path stands in for; a subclass that overrides one gets the plain path.
-    FAST_HOOKS = ("_record", "_learn", "_distribution", "_probs")
+    FAST_HOOKS = ("_record", "_learn", "_distribution", "_probs", "_policy_kinds_row", "_learn_kinds")
     VIEWS = {"weights": "_wv", "n": "_nv", "n_penalty": "_pv", "cls": "_cv"}
-    DERIVED = ("_penalised", "_rational")
+    DERIVED = ("_penalised", "_rational", "_kind_views", "_kind_cuts")
 
     config: ImprovedPARPConfig
     # The tables (made from TABLES by Agent._ensure) and their flat views (made by FastTables._rebuild).
@@ -156,12 +162,19 @@ class ImprovedPARP(FastTables, Agent):
     gamma: Any
     #: With kinds, the cut of each kind in the order of ``kinds`` (KIND-2).
     gammas: tuple[float, ...]
+    #: With kinds, the flat view of each kind's ``Np`` table, in the order of ``kinds`` (made by ``_derive``).
+    _kind_views: tuple[memoryview, ...]
+    #: Per row, whether some ``Np > 0`` (a bytearray of 0/1); with kinds, the mask of the kinds ``j`` with some
+    #: ``Np_j > 0``, bit ``1 << j`` (a list of ints: any number of kinds).  Made by ``_derive``, kept by ``_judge``.
+    _penalised: bytearray | list[int]
+    #: With kinds, ``{mask: ((view, cut), ...)}`` for the kinds of a row's mask (``_cuts``; emptied by set_gamma).
+    _kind_cuts: dict[int, tuple[tuple[memoryview, float], ...]]
 
     def __init__(self, actions, config=None, seed=None, *, observations=None):
         kinds = getattr(config, "kinds", None)
         #: The penalty kinds, most important first, or None (the paper's one kind; KIND-1).
         self.kinds: tuple | None = kinds
-        if kinds is not None:  # one Np table per kind instead of n_penalty (KIND-6)
+        if kinds is not None:  # one Np table per kind instead of n_penalty (KIND-6), each with its flat view
             self._kind_tables = tuple(f"n_penalty_{j}" for j in range(len(kinds)))
             self.TABLES = {
                 "weights": self.TABLES["weights"],
@@ -169,19 +182,25 @@ class ImprovedPARP(FastTables, Agent):
                 "cls": self.TABLES["cls"],
                 **{name: (np.int32, 0) for name in self._kind_tables},
             }
+            self.VIEWS = {
+                **{t: v for t, v in self.VIEWS.items() if t != "n_penalty"},
+                **{name: f"_pv_{j}" for j, name in enumerate(self._kind_tables)},
+            }
         super().__init__(actions, config, seed, observations=observations)
         self._ps = self.config.selection == "ps"
         self._set_cut(self.config.gamma)
-        if kinds is not None:  # the spec form is the only form with kinds (KIND-4, KIND-5)
-            self._plain = True
-            self._distribution = self._policy_kinds_row
-            self._learn = self._learn_kinds
-            self._record = self._record_spec
-        elif self._spec_paths:
-            self._distribution = self._policy_spec_row
-            self._learn = self._learn_spec
+        if self._spec_paths:  # the literal forms throughout (with kinds: KIND-3..KIND-5 read literally)
+            self._distribution = self._policy_spec_row if kinds is None else self._policy_kinds_row
+            self._learn = self._learn_spec if kinds is None else self._learn_kinds
             self._record = self._record_spec
             self.act = self.act_spec
+        elif kinds is not None:
+            # A subclass that rewrites a literal form with kinds means it (the conformance suite's
+            # mutants do): its form runs instead of the fast one it stands beside (FAST_HOOKS).
+            if type(self)._learn_kinds is not ImprovedPARP._learn_kinds:
+                self._learn = self._learn_kinds
+            if type(self)._policy_kinds_row is not ImprovedPARP._policy_kinds_row:
+                self._distribution = self._policy_kinds_row
 
     def _set_cut(self, gamma: Any) -> None:
         # gamma was checked by the config (PL-4, KIND-2) or by set_gamma (GAM-1).
@@ -219,6 +238,8 @@ class ImprovedPARP(FastTables, Agent):
         self._set_cut(gamma)
         if self._views is not None:
             self._walks = [None] * len(self._walks)
+            if self.kinds is not None:
+                self._kind_cuts = {}
 
     # --- introspection -------------------------------------------------------
 
@@ -245,13 +266,14 @@ class ImprovedPARP(FastTables, Agent):
     def policy_spec(self, observation: Hashable) -> dict:
         """Spec form of the policy: the core :func:`penalty_avoiding_policy` on this state's tables.
 
+        With kinds, :func:`xol.kinds.kinds_policy` (``_policy_kinds_row``).
         :meth:`policy` (through ``_policy_fast``) returns the same dict, bit
-        for bit; the property tests check it (IPARP-4).
+        for bit; the property tests check it (IPARP-4, KIND-8).
         """
         row = self.index.row(observation, create=False)
         if row is None or row >= self._capacity:
             return dict(self._uniform)
-        return self._policy_spec_row(row)
+        return self._policy_spec_row(row) if self.kinds is None else self._policy_kinds_row(row)
 
     def _policy_spec_row(self, row: int) -> dict:
         acts = self.actions
@@ -269,9 +291,20 @@ class ImprovedPARP(FastTables, Agent):
     def _probs(self, row: int) -> list[float] | None:
         # The same arithmetic as penalty_avoiding_policy (fsum, w / total, exact
         # min), without its argument checks; None stands for uniform.
-        npen = self.n_penalty[row].tolist()
         cls = self.cls[row].tolist()
-        if any(npen):
+        levels: list | None
+        if self.kinds is not None:  # KIND-4; the levels are vectors, compared lexicographically (KIND-5)
+            levels = self._kind_vectors(row)
+            if levels is None:
+                cand = [i for i, c in enumerate(cls) if c == RATIONAL]
+            else:
+                gammas = self.gammas
+                cand = [
+                    i
+                    for i, c in enumerate(cls)
+                    if c == RATIONAL and not any(pl > g for pl, g in zip(levels[i], gammas))
+                ]
+        elif any(npen := self.n_penalty[row].tolist()):
             levels = [0.0 if k == 0 else p / k for p, k in zip(npen, self.n[row].tolist())]
             gamma = self.gamma
             cand = [i for i, c in enumerate(cls) if c == RATIONAL and not levels[i] > gamma]  # SEL-2
@@ -292,7 +325,9 @@ class ImprovedPARP(FastTables, Agent):
             return probs
         if levels is None:  # SEL-5 with every level 0: uniform
             return None
-        lowest = min(levels)  # SEL-5: least PL over the whole action set, ties uniform
+        # SEL-5: least PL over the whole action set, ties uniform; with kinds the least
+        # vector, since Python orders tuples lexicographically (KIND-5).
+        lowest = min(levels)
         ties = [v == lowest for v in levels]
         p = 1.0 / sum(ties)
         return [p if t else 0.0 for t in ties]
@@ -343,23 +378,28 @@ class ImprovedPARP(FastTables, Agent):
         some ``Np > 0`` is not kept, since ``N`` enters the levels.
         """
         cand = self._rational[row]
-        penalised = self._penalised[row]
+        penalised = self._penalised[row]  # with kinds, the mask of the kinds with some Np_k > 0 here
         M = self.n_actions
         b = row * M
         if cand and penalised:  # SEL-2: drop the rational rules of PL > gamma
-            pv, nv, gamma = self._pv, self._nv, self.gamma
-            kept = [i for i in cand if not (pv[b + i] and nv[b + i] and pv[b + i] / nv[b + i] > gamma)]
+            if self.kinds is None:
+                cuts = None
+                pv, gamma = self._pv, self.gamma
+            else:  # KIND-4: of PL_k > gamma_k for a kind k of the row's mask (the others have no Np_k > 0 here)
+                cuts = self._kind_cuts.get(penalised) or self._cuts(penalised)
+                pv, gamma = cuts[0]
+            if cuts is None or len(cuts) == 1:
+                nv = self._nv
+                kept = [i for i in cand if not (pv[b + i] and nv[b + i] and pv[b + i] / nv[b + i] > gamma)]
+            else:
+                kept = self._kinds_kept(b, cand, cuts)
             if len(kept) < len(cand):
                 cand = self._subset(tuple(kept))
         if not cand:
             if not penalised:  # no rational rule and every Np 0: uniform
                 walk = self._uniform_walk
             else:  # SEL-5: uniform over the least levels, not kept
-                levels = [
-                    0.0 if k == 0 else p / k for p, k in zip(self._pv[b : b + M].tolist(), self._nv[b : b + M].tolist())
-                ]
-                lowest = min(levels)
-                return self._even(self._subset(tuple(i for i, v in enumerate(levels) if v == lowest)))
+                return self._even(self._least(row))
         elif len(cand) == 1:  # w / fsum([w]) is w / w = 1.0, as is 1 / 1 (SEL-3, SEL-4)
             # _probs is None only with no candidate (uniform); here there is one, and no check on the hot path.
             walk = (
@@ -402,7 +442,7 @@ class ImprovedPARP(FastTables, Agent):
     def _learn(self, outcome: Outcome, kind: Hashable | None) -> None:
         if self._views is None:
             self._rebuild()
-        trace, M, walks = self._trace, self.n_actions, self._walks
+        trace, walks = self._trace, self._walks
         if outcome is Outcome.REWARD:  # PS[+] and classification (IPARP-3)
             self._add_credits(self._wv, trace, self.config.reward)
             for row, ai in self._classify(trace):
@@ -410,13 +450,29 @@ class ImprovedPARP(FastTables, Agent):
             for row, _ in trace:
                 walks[row] = None
             return
+        if self.kinds is None:
+            self._judge(self._pv, self.gamma, 1)
+        else:  # KIND-3: judged for the penalty's kind alone, whose Np_k alone grows
+            j = self.kinds.index(kind)
+            self._judge(self._kind_views[j], self.gammas[j], 1 << j)
+
+    def _judge(self, pv: memoryview, gamma: float, bit: int) -> None:
+        """PRJ[episode] on the trace for the ``Np`` view ``pv`` and cut ``gamma``; grows ``pv`` (PL-6, PL-7).
+
+        The one place the fast path judges a penalty-ended episode, with or
+        without kinds (IPARP-2, KIND-3).  ``bit`` is the kind's in the rows'
+        ``_penalised`` masks (1 without kinds): a row without it has no
+        ``Np > 0`` of this kind and skips the level test, and a judged row
+        gets it.
+        """
+        trace, M, walks = self._trace, self.n_actions, self._walks
         # PRJ[episode], seeing the tables at the episode's states only (PRJE-3, I-4).
-        nv, pv, cv, gamma, penalised = self._nv, self._pv, self._cv, self.gamma, self._penalised
+        nv, cv, penalised = self._nv, self._cv, self._penalised
         live: dict[int, int] = {}  # known rules, neither irrational nor of PL > gamma
         for row in dict.fromkeys(r for r, _ in trace):
             b = row * M
             ns, cs = nv[b : b + M].tolist(), cv[b : b + M].tolist()
-            if not penalised[row] and IRRATIONAL not in cs:
+            if not penalised[row] & bit and IRRATIONAL not in cs:
                 live[row] = M - ns.count(0)
             else:
                 count = 0
@@ -446,7 +502,7 @@ class ImprovedPARP(FastTables, Agent):
                 if (row, ai) in judged:
                     pv[row * M + ai] += 1
         for row, _ in judged:
-            penalised[row] = 1
+            penalised[row] |= bit
         for row, _ in trace:
             walks[row] = None
 
@@ -470,7 +526,7 @@ class ImprovedPARP(FastTables, Agent):
         for rule, k in np_increments(trace, judged, self.config.counting).items():
             self.n_penalty[rule] += k  # PL-6
 
-    # --- penalty kinds (beyond the paper: KIND-3..KIND-6) --------------------------
+    # --- penalty kinds (beyond the paper: KIND-3..KIND-8) --------------------------
 
     def _kind_levels(self, row: int) -> list[dict]:
         n = self.n[row].tolist()
@@ -480,6 +536,7 @@ class ImprovedPARP(FastTables, Agent):
         ]
 
     def _policy_kinds_row(self, row: int) -> dict:
+        """Spec form of the policy with kinds: :func:`xol.kinds.kinds_policy` on the row's tables (KIND-4, KIND-5)."""
         acts = self.actions
         return kinds_policy(
             acts,
@@ -498,7 +555,11 @@ class ImprovedPARP(FastTables, Agent):
     end_episode.__doc__ = Agent.end_episode.__doc__
 
     def _learn_kinds(self, outcome: Outcome, kind: Hashable | None) -> None:
-        """End of an episode with kinds: PRJ[episode] for the penalty's kind alone, its ``Np_k`` grows (KIND-3)."""
+        """Spec form of the end of an episode with kinds: PRJ[episode] for the penalty's kind alone (KIND-3).
+
+        Only that kind's ``Np_k`` grows.  ``_learn`` (through ``_judge``) does
+        the same on the views, bit for bit (KIND-8).
+        """
         trace = self._trace
         if outcome is Outcome.REWARD:  # as IPARP-3
             add_credits(self.weights, trace, self.config.reward, self.ratio)
@@ -506,7 +567,7 @@ class ImprovedPARP(FastTables, Agent):
             return
         table = self._np_table(kind, "KIND-3")
         kinds = self.kinds
-        if kinds is None:  # only installed as _learn with kinds (the plain path)
+        if kinds is None:  # only installed as _learn with kinds (inside spec_paths)
             raise AssertionError("_learn_kinds needs kinds")
         gamma = self.gammas[kinds.index(kind)]
         rows = self._states_rows()
@@ -528,8 +589,78 @@ class ImprovedPARP(FastTables, Agent):
         return [(named.get(name, name), getattr(self, name)) for name in self.TABLES]
 
     def _derive(self) -> None:
-        if self.kinds is not None:  # plain path only: nothing derived (KIND-4)
-            raise AssertionError("an Improved PARP with kinds has no fast path")
-        # Per row: whether some Np > 0, and the rational actions (an interned tuple).
-        self._penalised = bytearray((self.n_penalty > 0).any(axis=1).astype(np.uint8).tobytes())
+        # Per row: whether some Np > 0 (with kinds, the mask of the kinds j with some Np_j > 0: bit 1 << j),
+        # and the rational actions (an interned tuple).
+        if self.kinds is None:
+            self._penalised = bytearray((self.n_penalty > 0).any(axis=1).astype(np.uint8).tobytes())
+        else:
+            self._kind_views = tuple(getattr(self, self.VIEWS[t]) for t in self._kind_tables)
+            self._kind_cuts = {}
+            masks = [0] * self._capacity
+            for j, t in enumerate(self._kind_tables):
+                for row in np.flatnonzero((getattr(self, t) > 0).any(axis=1)).tolist():
+                    masks[row] |= 1 << j
+            self._penalised = masks
         self._rational = self._subsets_of(self.cls == RATIONAL)
+
+    def _cuts(self, mask: int) -> tuple[tuple[memoryview, float], ...]:
+        """``(Np_k view, gamma_k)`` of the kinds in ``mask``, most important first; made once per mask and cut."""
+        cuts = self._kind_cuts.get(mask)
+        if cuts is None:
+            cuts = self._kind_cuts[mask] = tuple(
+                (v, g) for j, (v, g) in enumerate(zip(self._kind_views, self.gammas)) if mask >> j & 1
+            )
+        return cuts
+
+    def _least(self, row: int) -> tuple:
+        """The actions of least PL at ``row`` (SEL-5); with kinds, of the lexicographically least level vector (KIND-5).
+
+        Python orders tuples lexicographically and compares their floats
+        exactly, so ``min`` over the vectors is KIND-5's order.
+        """
+        M = self.n_actions
+        b = row * M
+        ns = self._nv[b : b + M].tolist()
+        levels: list
+        if self.kinds is None:
+            levels = [0.0 if k == 0 else p / k for p, k in zip(self._pv[b : b + M].tolist(), ns)]
+        else:
+            # Only the kinds of the row's mask: every other kind's PL is 0 for every action here, which
+            # changes neither the order of the vectors nor their ties.
+            columns = [
+                [0.0 if k == 0 else p / k for p, k in zip(pv[b : b + M].tolist(), ns)]
+                for pv, _ in self._cuts(self._penalised[row])
+            ]
+            levels = columns[0] if len(columns) == 1 else list(zip(*columns)) if columns else [()] * M
+        lowest = min(levels)
+        return self._subset(tuple(i for i, v in enumerate(levels) if v == lowest))
+
+    def _kind_vectors(self, row: int) -> list[tuple[float, ...]] | None:
+        """Each action's level vector ``(PL_k1, ..., PL_km)`` at ``row``, or None if every ``Np_k`` there is 0 (KIND-5).
+
+        The levels are the floats ``Np_k / N`` of ``_kind_levels``, 0 while ``N = 0`` (PL-1).
+        """
+        counts = [getattr(self, t)[row].tolist() for t in self._kind_tables]
+        if not any(map(any, counts)):
+            return None
+        return [tuple(0.0 if k == 0 else c[i] / k for c in counts) for i, k in enumerate(self.n[row].tolist())]
+
+    def _kinds_kept(self, b: int, cand: tuple, cuts: tuple) -> list[int]:
+        """The actions of ``cand`` that are no penalty rule for any of ``cuts`` at the row of view item ``b`` (KIND-4).
+
+        ``cuts`` is ``_cuts(mask)`` of the row's mask: the other kinds have no ``Np_k > 0`` here.
+        """
+        nv = self._nv
+        kept = []
+        for i in cand:
+            k = nv[b + i]
+            if k:
+                for pv, gamma in cuts:
+                    p = pv[b + i]
+                    if p and p / k > gamma:
+                        break
+                else:
+                    kept.append(i)
+            else:  # never selected: every PL_k is 0
+                kept.append(i)
+        return kept
