@@ -277,6 +277,11 @@ STUDY_FIGURES = {
         "(mean ± 1 standard error across seeds).",
         "Late success rate of each method against each varied simulator setting.",
     ),
+    "study_curves": (
+        "Success and miss rates against trials for every arm of every row (mean across seeds per block; solid the "
+        "baseline's arms, dashed the rows').",
+        "Learning curves of success and miss rate, one line per arm.",
+    ),
     "study_seeds": (
         "Each seed's late success in each variant, Improved PARP γ = 0.8 and PAPS; the bar is the mean.",
         "Dots of per-seed late success, one row per variant.",

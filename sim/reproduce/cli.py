@@ -344,9 +344,11 @@ def _study(args: argparse.Namespace) -> int:
         made = write_study_outputs(st, out)
         print(f"wall time: {time.perf_counter() - t0:.1f} s")
     print()
-    print(f"{'variant':<30} " + " ".join(f"{cid:>4}" for cid in CLAIMS))
+    ids = [c.id for c in made["rows"][-1].claims] if made["rows"] else list(CLAIMS)
+    width = max(4, *(len(i) for i in ids))
+    print(f"{'variant':<30} " + " ".join(f"{cid:>{width}}" for cid in ids))
     for r in made["rows"]:
-        print(f"{r.variant.name:<30} " + " ".join(f"{VERDICT_MARKS[c.verdict]:>4}" for c in r.claims))
+        print(f"{r.variant.name:<30} " + " ".join(f"{VERDICT_MARKS[c.verdict]:>{width}}" for c in r.claims))
     print()
     print(f"report:  {made['report']}")
     print(f"table:   {made['csv']}")

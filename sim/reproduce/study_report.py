@@ -23,12 +23,13 @@ import io
 import json
 import math
 import textwrap
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .analysis import CLAIMS, Claim, Comparison, Rates, collect, evaluate_claims, late, seed_spread
+from .analysis import CLAIMS, Claim, Comparison, Rates, collect, early, evaluate_claims, late, seed_spread
 from .beyond_claims import BEYOND_CLAIMS, evaluate_kinds, evaluate_schedules, not_tested
 from .experiment import PAPER_GAMMA, gamma_text, method_label
 from .store import finished_jobs, write_text_atomic
@@ -54,7 +55,8 @@ VERDICT_MARKS = {"confirmed": "✔", "not supported": "✘", "inconclusive": "?"
 STUDY_FIGURES = {
     "study_verdicts.png": "verdict of each claim in each variant, with the key difference",
     "study_parameters.png": "late success against each varied setting",
-    "study_seeds.png": "each seed's late success in each variant (Improved PARP γ = 0.8 and PAPS)",
+    "study_seeds.png": "each seed's late success in each variant (Improved PARP γ = 0.8 and PAPS, or each arm)",
+    "study_curves.png": "success and miss rates against trials, every arm of every row (beyond the paper)",
 }
 
 
@@ -258,11 +260,86 @@ def _cell(c: Claim) -> str:
     return f"{mark} {cmp.mean:+.1f} [{cmp.low:+.1f}, {cmp.high:+.1f}]"
 
 
+def _diagnostics_section(rows: list[Row]) -> list[str]:
+    """The per-row diagnostics of a study of the paper's claims (STU-5)."""
+    lines = [
+        "",
+        "## What explains each row",
+        "",
+        "PAPS all-marked: share of PAPS's decisions in the last block taken in its all-marked branch (the least "
+        "PS[-] rule, PAPS-4), the branch the paper's argument against PAPS is about. Marked / penalty rules: "
+        "share of the rules each learner has selected that it judges penalty rules at the end (PAPS: marked; "
+        "Improved PARP γ = 0.8: PL > γ). Branches: Improved PARP γ = 0.8's last-block decisions by branch "
+        "(clean, lax cut, strict cut, no rational rule; REP-17b). Mix: its late success, TimeOut, miss and "
+        "short-pass rates (%). Seeds: learned (late success ≥ 90 %) / stuck (≤ 10 %) / finished.",
+        "",
+        "| variant | PAPS all-marked | PAPS marked | IPARP penalty rules | IPARP clean / lax / strict / none "
+        "| IPARP success / TimeOut / miss / short | IPARP seeds | PAPS seeds |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        d = r.diagnostics
+        br = d["iparp_branches"]
+        mix = d["mix"]
+        spread = d["spread"]
+        lines.append(
+            f"| {r.variant.name} | {_pct(d['paps_all_marked'])} | {_pct(d['paps_marked'])} | "
+            f"{_pct(d['iparp_penalty'])} | "
+            + " / ".join(_pct(br[b]) for b in ("clean", "lax_cut", "strict_cut", "no_rational"))
+            + " | "
+            + " / ".join(_rate(mix[k]) for k in ("success", "timeout", "miss", "short_pass"))
+            + f" | {_seeds(spread, 'improved_parp')} | {_seeds(spread, 'paps')} |"
+        )
+    return lines
+
+
+def arm_label(r: Row, arm: tuple) -> str:
+    """An arm as a study names it: its label, and the row's schedule or kinds when it has them."""
+    label = method_label(*arm)
+    if r.variant.gamma_schedule and arm[0] == "improved_parp":
+        return f"{r.variant.name}: Improved PARP, γ scheduled from {gamma_text(arm[1])}"
+    if not r.variant.changes_nothing:
+        return f"{r.variant.name}: {label}"
+    return label
+
+
+def _arms_section(rows: list[Row]) -> list[str]:
+    """Per row and arm, the rates the beyond-the-paper questions read (BEX-3, BEX-4)."""
+    lines = [
+        "",
+        "## The arms of each row",
+        "",
+        "Late rates (%, the last quarter of the blocks) and early success (the first half), mean over the "
+        "seeds finished, with the seeds learned (late success ≥ 90 %) / stuck (≤ 10 %) / finished (REP-17a).",
+        "",
+        "| variant | arm | late success | TimeOut | miss | short pass | early success | seeds |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        for arm, arrays in r.rates.values.items():
+            sp = seed_spread(r.rates, arm)
+            if not sp.n:
+                continue
+            cells = []
+            for name in ("success", "timeout", "miss", "short_pass"):
+                v = late(arrays[name])
+                cells.append(_rate(float(np.nanmean(v))))
+            e = early(arrays["success"])
+            cells.append(_rate(float(np.nanmean(e))))
+            lines.append(
+                f"| {r.variant.name} | {method_label(*arm)} | "
+                + " | ".join(cells)
+                + f" | {sp.learned} / {sp.stuck} / {sp.n} |"
+            )
+    return lines
+
+
 def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: list[Path]) -> str:
     """``study.md``: the verdicts, what reproduces the paper, what holds everywhere, the diagnostics, the cost."""
     out = Path(out)
     base = st.base
-    lines = [f"# Study `{st.name}`: the paper's claims under variants", ""]
+    what = "the paper's claims under variants" if st.claims == "paper" else "questions beyond the paper"
+    lines = [f"# Study `{st.name}`: {what}", ""]
     if st.purpose:
         lines += [st.purpose, ""]
     lines += [
@@ -340,34 +417,7 @@ def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: lis
         lines.append(
             f"| {r.variant.name} | {r.variant.label} | {r.finished}/{r.total} jobs | {', '.join(r.borrowed) or '–'} |"
         )
-    lines += [
-        "",
-        "## What explains each row",
-        "",
-        "PAPS all-marked: share of PAPS's decisions in the last block taken in its all-marked branch (the least "
-        "PS[-] rule, PAPS-4), the branch the paper's argument against PAPS is about. Marked / penalty rules: "
-        "share of the rules each learner has selected that it judges penalty rules at the end (PAPS: marked; "
-        "Improved PARP γ = 0.8: PL > γ). Branches: Improved PARP γ = 0.8's last-block decisions by branch "
-        "(clean, lax cut, strict cut, no rational rule; REP-17b). Mix: its late success, TimeOut, miss and "
-        "short-pass rates (%). Seeds: learned (late success ≥ 90 %) / stuck (≤ 10 %) / finished.",
-        "",
-        "| variant | PAPS all-marked | PAPS marked | IPARP penalty rules | IPARP clean / lax / strict / none "
-        "| IPARP success / TimeOut / miss / short | IPARP seeds | PAPS seeds |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for r in rows:
-        d = r.diagnostics
-        br = d["iparp_branches"]
-        mix = d["mix"]
-        spread = d["spread"]
-        lines.append(
-            f"| {r.variant.name} | {_pct(d['paps_all_marked'])} | {_pct(d['paps_marked'])} | "
-            f"{_pct(d['iparp_penalty'])} | "
-            + " / ".join(_pct(br[b]) for b in ("clean", "lax_cut", "strict_cut", "no_rational"))
-            + " | "
-            + " / ".join(_rate(mix[k]) for k in ("success", "timeout", "miss", "short_pass"))
-            + f" | {_seeds(spread, 'improved_parp')} | {_seeds(spread, 'paps')} |"
-        )
+    lines += _arms_section(rows) if st.claims != "paper" else _diagnostics_section(rows)
     if figures:
         lines += ["", "## Figures", ""]
         for f in figures:
@@ -493,30 +543,61 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
         )
         paths.append(_save(fig, plt, folder, "study_parameters.png", "\n".join(textwrap.wrap(cap, 120)), 0.3, 0.95))
     # 3. seeds per row
-    fig_h = 0.3 * len(rows) + 2.2
-    fig, axes = plt.subplots(1, 2, figsize=(10, fig_h), sharey=True, squeeze=False)
+    if st.claims == "paper":
+        panels = [
+            ("Improved PARP γ=0.8", [(r.variant.name, r, ("improved_parp", PAPER_GAMMA)) for r in rows]),
+            ("PAPS", [(r.variant.name, r, ("paps", None)) for r in rows]),
+        ]
+    else:
+        panels = [("Improved PARP", [(arm_label(r, a), r, a) for r in rows for a in r.rates.values])]
+    n_lines = max(len(entries) for _, entries in panels)
+    fig_h = 0.3 * n_lines + 2.2
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels) + 1, fig_h), sharey=True, squeeze=False)
     golden = (math.sqrt(5) - 1) / 2
-    for ax, arm, title in (
-        (axes[0][0], ("improved_parp", PAPER_GAMMA), "Improved PARP γ=0.8"),
-        (axes[0][1], ("paps", None), "PAPS"),
-    ):
-        for i, r in enumerate(rows):
+    for ax, (title, entries) in zip(axes[0], panels):
+        for i, (_, r, arm) in enumerate(entries):
             if arm not in r.rates.values:
                 continue
             sp = seed_spread(r.rates, arm)
             late_values = np.array([v for _, v in sp.values])
             offsets = np.array([((j * golden) % 1.0 - 0.5) * 0.5 for j in range(sp.n)])
-            ax.scatter(
-                late_values, i + offsets, s=10, alpha=0.7, linewidths=0, color="C0" if arm[0] == "paps" else "C3"
-            )
+            colour = "C0" if arm[0] == "paps" else "C3"
+            ax.scatter(late_values, i + offsets, s=10, alpha=0.7, linewidths=0, color=colour)
             if sp.n:
                 ax.plot([sp.mean], [i], marker="|", ms=12, color="black")
         ax.set_title(title, fontsize=9)
         ax.set_xlim(-2, 102)
         ax.grid(alpha=0.3, axis="x")
         ax.set_xlabel("late success rate (%)")
-    axes[0][0].set_yticks(range(len(rows)), [r.variant.name for r in rows], fontsize=8)
+    axes[0][0].set_yticks(range(n_lines), [name for name, _, _ in panels[0][1]], fontsize=8)
     axes[0][0].invert_yaxis()
     cap = "Each dot is one seed's late success in that variant; the bar is the mean."
     paths.append(_save(fig, plt, folder, "study_seeds.png", cap, 0.75 / fig_h + 0.05, 1 - 0.35 / fig_h))
+    # 4. learning curves of the arms, for the questions beyond the paper (they compare curves)
+    if st.claims != "paper":
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), squeeze=False)
+        for k, (rate, ylabel) in enumerate((("success", "success rate (%)"), ("miss", "miss rate (%)"))):
+            ax = axes[0][k]
+            i = 0
+            for r in rows:
+                for arm, arrays in r.rates.values.items():
+                    v = arrays[rate]
+                    if not np.any(~np.isnan(v)):
+                        continue
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore", RuntimeWarning)
+                        mean = np.nanmean(v, axis=0)
+                    style = "-" if r.variant.changes_nothing else "--"
+                    ax.plot(r.rates.x(), mean, style, marker="o", ms=3, label=arm_label(r, arm), color=f"C{i % 10}")
+                    i += 1
+            ax.set_xlabel("trials")
+            ax.set_ylabel(ylabel)
+            ax.set_ylim(-2, 102)
+            ax.grid(alpha=0.3)
+        axes[0][1].legend(fontsize=7, loc="upper right")
+        cap = (
+            "Mean across seeds per block. Solid: the baseline's arms; dashed: the rows'. The band of ±1 standard "
+            "error is left out to keep the lines apart; the tables of study.md give the intervals."
+        )
+        paths.append(_save(fig, plt, folder, "study_curves.png", "\n".join(textwrap.wrap(cap, 120)), 0.22, 0.95))
     return paths
