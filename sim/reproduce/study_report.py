@@ -543,6 +543,7 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
         )
         paths.append(_save(fig, plt, folder, "study_parameters.png", "\n".join(textwrap.wrap(cap, 120)), 0.3, 0.95))
     # 3. seeds per row
+    panels: list[tuple[str, list[tuple[str, Row, tuple]]]]
     if st.claims == "paper":
         panels = [
             ("Improved PARP γ=0.8", [(r.variant.name, r, ("improved_parp", PAPER_GAMMA)) for r in rows]),
@@ -576,9 +577,9 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
     # 4. learning curves of the arms, for the questions beyond the paper (they compare curves)
     if st.claims != "paper":
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), squeeze=False)
-        for k, (rate, ylabel) in enumerate((("success", "success rate (%)"), ("miss", "miss rate (%)"))):
-            ax = axes[0][k]
-            i = 0
+        for panel, (rate, ylabel) in enumerate((("success", "success rate (%)"), ("miss", "miss rate (%)"))):
+            ax = axes[0][panel]
+            line = 0
             for r in rows:
                 for arm, arrays in r.rates.values.items():
                     v = arrays[rate]
@@ -588,8 +589,9 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
                         warnings.simplefilter("ignore", RuntimeWarning)
                         mean = np.nanmean(v, axis=0)
                     style = "-" if r.variant.changes_nothing else "--"
-                    ax.plot(r.rates.x(), mean, style, marker="o", ms=3, label=arm_label(r, arm), color=f"C{i % 10}")
-                    i += 1
+                    colour = f"C{line % 10}"
+                    ax.plot(r.rates.x(), mean, style, marker="o", ms=3, label=arm_label(r, arm), color=colour)
+                    line += 1
             ax.set_xlabel("trials")
             ax.set_ylabel(ylabel)
             ax.set_ylim(-2, 102)
