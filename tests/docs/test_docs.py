@@ -111,6 +111,20 @@ def test_results_pages_are_read_from_the_committed_runs():
     assert [r.slug for r in runs] == [re.search(r"<runs/([^>]+)>", line).group(1) for line in rows]
 
 
+def test_a_committed_study_has_a_page_and_its_rows_are_not_runs():
+    """Each committed study (a folder with study.json) gets a page of its own; its rows stay off the runs table."""
+    results = _results_module()
+    studies = results.studies()
+    assert studies, "at least one study is committed under sim/reproduce/example/"
+    run_folders = {r.path for r in results.runs()}
+    for folder in studies:
+        assert not any(p.parent == folder for p in run_folders), folder
+        page = results.study_page(folder)
+        assert f"{folder.relative_to(ROOT).as_posix()}/study.md" in page
+        jobs = len(list(folder.glob("*/jobs/*.json")))
+        assert f"{jobs} job files" in page
+
+
 def test_intersphinx_inventories_are_current():
     """docs/_intersphinx/*.inv are exactly what make_inventories.py writes from its table."""
     import importlib.util
