@@ -278,8 +278,8 @@ STUDY_FIGURES = {
         "Late success rate of each method against each varied simulator setting.",
     ),
     "study_curves": (
-        "Success and miss rates against trials for every arm of every row (mean across seeds per block; solid the "
-        "baseline's arms, dashed the rows').",
+        "Success, TimeOut, miss and short-pass rates against trials for every arm of every row (mean across "
+        "seeds per block; solid the baseline's arms, dashed the rows').",
         "Learning curves of success and miss rate, one line per arm.",
     ),
     "study_seeds": (

@@ -56,7 +56,9 @@ STUDY_FIGURES = {
     "study_verdicts.png": "verdict of each claim in each variant, with the key difference",
     "study_parameters.png": "late success against each varied setting",
     "study_seeds.png": "each seed's late success in each variant (Improved PARP γ = 0.8 and PAPS, or each arm)",
-    "study_curves.png": "success and miss rates against trials, every arm of every row (beyond the paper)",
+    "study_curves.png": (
+        "success, TimeOut, miss and short-pass rates against trials, every arm of every row (beyond the paper)"
+    ),
 }
 
 
@@ -576,9 +578,15 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
     paths.append(_save(fig, plt, folder, "study_seeds.png", cap, 0.75 / fig_h + 0.05, 1 - 0.35 / fig_h))
     # 4. learning curves of the arms, for the questions beyond the paper (they compare curves)
     if st.claims != "paper":
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), squeeze=False)
-        for panel, (rate, ylabel) in enumerate((("success", "success rate (%)"), ("miss", "miss rate (%)"))):
-            ax = axes[0][panel]
+        fig, axes = plt.subplots(2, 2, figsize=(11, 8.0), squeeze=False)
+        panels_of = (
+            ("success", "success rate (%)"),
+            ("timeout", "TimeOut rate (%)"),
+            ("miss", "miss rate (%)"),
+            ("short_pass", "short-pass rate (%)"),
+        )
+        for panel, (rate, ylabel) in enumerate(panels_of):
+            ax = axes[panel // 2][panel % 2]
             line = 0
             for r in rows:
                 for arm, arrays in r.rates.values.items():
@@ -597,9 +605,11 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
             ax.set_ylim(-2, 102)
             ax.grid(alpha=0.3)
         axes[0][1].legend(fontsize=7, loc="upper right")
+        for ax in (axes[1][0], axes[1][1]):
+            ax.set_ylim(-1, 41)  # the penalty rates stay low once learned: a closer scale
         cap = (
             "Mean across seeds per block. Solid: the baseline's arms; dashed: the rows'. The band of ±1 standard "
             "error is left out to keep the lines apart; the tables of study.md give the intervals."
         )
-        paths.append(_save(fig, plt, folder, "study_curves.png", "\n".join(textwrap.wrap(cap, 120)), 0.22, 0.95))
+        paths.append(_save(fig, plt, folder, "study_curves.png", "\n".join(textwrap.wrap(cap, 120)), 0.13, 0.97))
     return paths
