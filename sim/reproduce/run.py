@@ -113,7 +113,7 @@ def run_experiment(
     write_json_atomic(out / "experiment.json", exp.as_dict())
     done = finished_jobs(out, exp)
     todo = [j for j in exp.jobs() if j not in done]
-    bar = progress_bar(len(exp.jobs()), len(done), progress, exp.name)
+    bar = lambda: progress_bar(len(exp.jobs()), len(done), progress, exp.name)  # noqa: E731
     run = run_jobs(todo, lambda job: out, executor=executor, workers=workers, ray_address=ray_address, bar=bar)
     run["skipped"] = len(done)
     write_json_atomic(out / "run.json", run)
@@ -129,13 +129,15 @@ def run_jobs(
     executor: str = "pool",
     workers: int | None = None,
     ray_address: str | None = None,
-    bar: Any = None,
+    bar: Callable[[], Any] | None = None,
 ) -> dict:
     """Run ``jobs`` on ``executor`` and write each result into ``folder_of(job)`` as it arrives (REP-10, REP-13).
 
     Returns the ``run.json`` record (executor, workers, jobs ran, wall
-    seconds, finish time); the caller adds ``skipped``.  The executor is
-    closed however the loop ends, and ``bar`` (a progress bar or None) with it.
+    seconds, finish time); the caller adds ``skipped``.  ``bar`` makes the
+    progress bar (or None); it is made once the executor has checked its
+    arguments (a Ray address, say), so a refusal is a line of its own, and
+    it is closed with the executor however the loop ends.
     """
     workers = workers or default_workers()
     if executor == "ray":
@@ -148,17 +150,18 @@ def run_jobs(
         raise ConfigError("REP-13", "executor must be 'pool', 'ray' or 'serial'", executor)
     t0 = time.perf_counter()
     ran = 0
+    progress = bar() if bar is not None else None  # after the executor has checked its arguments
     try:
         for job, result in stream:
             folder = folder_of(job)
             write_json_atomic(job_path(folder, job), result)
             ran += 1
-            if bar is not None:
-                bar.set_postfix_str(job.name, refresh=False)
-                bar.update(1)
+            if progress is not None:
+                progress.set_postfix_str(job.name, refresh=False)
+                progress.update(1)
     finally:
-        if bar is not None:
-            bar.close()
+        if progress is not None:
+            progress.close()
         close = getattr(stream, "close", None)
         if close is not None:
             close()

@@ -115,7 +115,7 @@ def run_study(
             else:
                 todo.append((v, job))
         where = {job: folders[v.name] for v, job in todo}
-        bar = progress_bar(len(todo) + done, done, progress, f"--study {st.name}")
+        bar = lambda: progress_bar(len(todo) + done, done, progress, f"--study {st.name}")  # noqa: E731
         jobs = [job for _, job in todo]
         run = run_jobs(jobs, where.__getitem__, executor=executor, workers=workers, ray_address=ray_address, bar=bar)
         run["skipped"] = done
