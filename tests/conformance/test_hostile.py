@@ -26,6 +26,15 @@ from .helpers import ROOT, SUITE, in_process
 
 HOSTILE = Path(__file__).with_name("hostile.py")
 RUNNER = "import sys; from xol.conformance.runner import main; sys.exit(main(sys.argv[1:]))"
+#: Starts the runner from a fresh, small interpreter and writes the runner's peak memory (KiB) to the
+#: file named by its first argument.  A process's peak counts its memory before its exec too, so the
+#: runner started straight from a pytest worker would report the worker's size (hundreds of MB after
+#: heavy tests), not its own.
+LAUNCH = (
+    "import resource, subprocess, sys; code = subprocess.call(sys.argv[2:]); "
+    "open(sys.argv[1], 'w').write(str(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)); "
+    "sys.exit(code)"
+)
 #: A run that is not bounded would take hours or gigabytes; these are generous bounds.  SECONDS
 #: is only a safety net for the wall clock of a loaded machine (the runner's own start
 #: included); the precise bound is the run's time in its report, which --budget caps.
@@ -44,7 +53,9 @@ def _alive(pid: int) -> bool:
 def conform(tmp_path, mode: str, *options: str, pidfile: Path | None = None, family: str | None = "detours"):
     """Run ``xol conform`` on the hostile ``mode``; return (status, seconds, peak MB, stdout, stderr)."""
     impl = f"{sys.executable} {HOSTILE} {mode}" + (f" {pidfile}" if pidfile else "")
-    argv = [sys.executable, "-c", RUNNER, "--impl", impl, "--timeout", "5", "--budget", str(BUDGET), *options]
+    peak = tmp_path / "peak-kib"
+    argv = [sys.executable, "-c", LAUNCH, str(peak), sys.executable, "-c", RUNNER]
+    argv += ["--impl", impl, "--timeout", "5", "--budget", str(BUDGET), *options]
     if family:
         argv += ["--family", family]
     stdout, stderr = tmp_path / "out.txt", tmp_path / "err.txt"
@@ -52,7 +63,7 @@ def conform(tmp_path, mode: str, *options: str, pidfile: Path | None = None, fam
     with stdout.open("wb") as o, stderr.open("wb") as e:
         proc = subprocess.Popen(argv, stdout=o, stderr=e, cwd=ROOT)
         while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+            pid, status, _ = os.wait4(proc.pid, os.WNOHANG)
             if pid:
                 break
             if time.monotonic() - t0 > 3 * SECONDS:
@@ -60,7 +71,8 @@ def conform(tmp_path, mode: str, *options: str, pidfile: Path | None = None, fam
                 pytest.fail(f"xol conform on {mode!r} did not end within {3 * SECONDS} s")
             time.sleep(0.05)
     proc.returncode = os.waitstatus_to_exitcode(status)
-    return proc.returncode, time.monotonic() - t0, usage.ru_maxrss / 1024, stdout.read_bytes(), stderr.read_bytes()
+    megabytes = int(peak.read_text()) / 1024
+    return proc.returncode, time.monotonic() - t0, megabytes, stdout.read_bytes(), stderr.read_bytes()
 
 
 def _last_line(out: bytes) -> str:
