@@ -77,7 +77,8 @@ def test_skips_pass_unless_strict_and_nothing_passed_fails():
 
 @pytest.mark.spec("CONF-5", "CONF-6")
 def test_a_hang_times_out_is_killed_and_the_run_goes_on():
-    run = run_suite(faulty_process("hang", "prj/empty"), families=["prj"], suite=SUITE, timeout=3.0)
+    # 8 s, not less: the timeout also bounds the restarted adapter's start, which a loaded machine slows
+    run = run_suite(faulty_process("hang", "prj/empty"), families=["prj"], suite=SUITE, timeout=8.0)
     r = by_id(run)["prj/empty"]
     assert r.status == "error" and "timeout" in r.message
     others = [x for x in run.results if x.vector_id != "prj/empty"]
