@@ -148,11 +148,15 @@ def test_the_figures_have_a_band_per_line(quick):
 
 
 def test_fixed_overhead_leaves_out_the_tables():
-    agent = xol.ImprovedPARP(2, seed=0)  # undeclared: 16 rows to start with
+    agent = xol.ImprovedPARP(8, seed=0)  # undeclared: 16 rows to start with
     tables = sum(getattr(agent, name).nbytes for name in agent.TABLES)
-    assert tables == 16 * 2 * 17  # IPARP-6: 17 bytes per rule
-    # what the emptying leaves out is the tables' data (tracemalloc varies by a few hundred bytes from call to call)
-    assert abs(traced_bytes(agent) - fixed_overhead(agent) - tables) < 400
+    assert tables == 16 * 8 * 17  # IPARP-6: 17 bytes per rule
+    # what the emptying leaves out is the tables' data.  tracemalloc varies by up to ~700 bytes from call to
+    # call (interpreter allocations during unpickling), so each side is the least of several measurements and
+    # the tables are made large enough (2,176 bytes) that leaving out none of them, or twice them, is far off
+    least_traced = min(traced_bytes(agent) for _ in range(9))
+    least_fixed = min(fixed_overhead(agent) for _ in range(9))
+    assert abs(least_traced - least_fixed - tables) < 0.2 * tables
     fresh = [
         fixed_overhead(compare.make_agent(name, 2, seed, None)) for name in compare.MEMORY_AGENTS for seed in (0, 1)
     ]
