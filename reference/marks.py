@@ -28,8 +28,8 @@ from typing import Any, TypeVar
 
 from .errors import SpecError, check_choice
 from .prj import Judgment, _rule_set, check_transitions
-from .prj_episode import prj_episode
-from .rules import Rule, check_episode, check_hashable, check_rule, plain
+from .prj_episode import episode_inputs, prj_episode
+from .rules import Rule, check_hashable, check_rule, plain
 
 __all__ = [
     "PRJ_MARKS",
@@ -309,10 +309,7 @@ def prj_episode_fig2(
     >>> sorted(prj_episode_fig2(ep, known_rules=ep))
     [('s', 'a'), ('t', 'a')]
     """
-    rules = check_episode(episode)
-    known = _rule_set(known_rules, "PRJE-3")
-    prior = _rule_set(penalty_rules, "PRJE-3")
-    irr = _rule_set(irrational, "PRJE-3")
+    rules, known, prior, irr = episode_inputs(episode, known_rules, penalty_rules, irrational)
     n = len(rules)
     # pending[r]: for the rules of the episode neither irrational nor penalty
     # rules now, the distinct successors in the episode not marked yet;
@@ -344,10 +341,9 @@ def prj_episode_fig2_spec(
     irrational: Iterable[Rule] = frozenset(),
 ) -> frozenset:
     """Spec form of :func:`prj_episode_fig2`: iterate PRJE-7's mark to a fixpoint, then PRJE-1, PRJE-2."""
-    rules = check_episode(episode)
-    prior, irr = _rule_set(penalty_rules, "PRJE-3"), _rule_set(irrational, "PRJE-3")
+    rules, known, prior, irr = episode_inputs(episode, known_rules, penalty_rules, irrational)
     own = set(rules)
-    known = _rule_set(known_rules, "PRJE-3") | prior | irr | own
+    known = known | prior | irr | own
     n = len(rules)
     succ: dict[Rule, set] = defaultdict(set)
     for i in range(n - 1):

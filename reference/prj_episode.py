@@ -41,6 +41,22 @@ def episode_transitions(episode: Sequence[Rule]) -> dict[Rule, set]:
     return T
 
 
+def episode_inputs(
+    episode: Sequence[Rule],
+    known_rules: Iterable[Rule],
+    penalty_rules: Iterable[Rule],
+    irrational: Iterable[Rule],
+) -> tuple[tuple[Rule, ...], frozenset, frozenset, frozenset]:
+    """Check the arguments of a PRJ[episode] function (PRJE-3); return ``(rules, known, prior, irrational)``.
+
+    ``rules`` is the episode as a tuple of rules (:func:`~xol.rules.check_episode`);
+    the other three are the rule sets, each checked to hold rules only.
+    """
+    rules = check_episode(episode)
+    known = _rule_set(known_rules, "PRJE-3")
+    return rules, known, _rule_set(penalty_rules, "PRJE-3"), _rule_set(irrational, "PRJE-3")
+
+
 def prj_episode(
     episode: Sequence[Rule],
     known_rules: Iterable[Rule],
@@ -93,10 +109,7 @@ def prj_episode(
     >>> sorted(prj_episode(ep, known_rules={("x", "b"), *ep}))
     [('x', 'a'), ('y', 'a'), ('z', 'a')]
     """
-    rules = check_episode(episode)
-    known = _rule_set(known_rules, "PRJE-3")
-    prior = _rule_set(penalty_rules, "PRJE-3")
-    irr = _rule_set(irrational, "PRJE-3")
+    rules, known, prior, irr = episode_inputs(episode, known_rules, penalty_rules, irrational)
     last = rules[-1]
     # follows[s]: the positions i < n-1 whose following state s_{i+1} is s
     # (PRJE-2), as one int per state and a list only for repeated states.
@@ -152,9 +165,8 @@ def prj_episode_spec(
     irrational: Iterable[Rule] = frozenset(),
 ) -> frozenset:
     """Spec form of :func:`prj_episode`: iterate PRJE-1..PRJE-3 to a fixpoint."""
-    rules = check_episode(episode)
-    prior, irr = _rule_set(penalty_rules, "PRJE-3"), _rule_set(irrational, "PRJE-3")
-    known = _rule_set(known_rules, "PRJE-3") | prior | irr | set(rules)
+    rules, known, prior, irr = episode_inputs(episode, known_rules, penalty_rules, irrational)
+    known = known | prior | irr | set(rules)
     n = len(rules)
     judged: frozenset = frozenset()
     while True:

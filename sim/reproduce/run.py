@@ -114,8 +114,9 @@ def run_experiment(
     done = finished_jobs(out, exp)
     todo = [j for j in exp.jobs() if j not in done]
     bar = lambda: progress_bar(len(exp.jobs()), len(done), progress, exp.name)  # noqa: E731
-    run = run_jobs(todo, lambda job: out, executor=executor, workers=workers, ray_address=ray_address, bar=bar)
-    run["skipped"] = len(done)
+    run = run_jobs(
+        todo, lambda job: out, executor=executor, workers=workers, ray_address=ray_address, bar=bar, skipped=len(done)
+    )
     write_json_atomic(out / "run.json", run)
     if outputs:
         write_outputs(exp, out, run)
@@ -130,11 +131,12 @@ def run_jobs(
     workers: int | None = None,
     ray_address: str | None = None,
     bar: Callable[[], Any] | None = None,
+    skipped: int = 0,
 ) -> dict:
     """Run ``jobs`` on ``executor`` and write each result into ``folder_of(job)`` as it arrives (REP-10, REP-13).
 
-    Returns the ``run.json`` record (executor, workers, jobs ran, wall
-    seconds, finish time); the caller adds ``skipped``.  ``bar`` makes the
+    Returns the ``run.json`` record (executor, workers, jobs ran, the
+    ``skipped`` jobs the caller found finished, wall seconds, finish time).  ``bar`` makes the
     progress bar (or None); it is made once the executor has checked its
     arguments (a Ray address, say), so a refusal is a line of its own, and
     it is closed with the executor however the loop ends.
@@ -169,7 +171,7 @@ def run_jobs(
         "executor": executor if executor != "ray" else f"ray ({resolve_ray_address(ray_address)})",
         "workers": workers,
         "ran": ran,
-        "skipped": 0,
+        "skipped": skipped,
         "wall_s": time.perf_counter() - t0,
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     }

@@ -122,6 +122,20 @@ def key_comparison(claim: Claim) -> tuple[str, Comparison] | None:
     return desc, c
 
 
+def late_means(arm: dict | None) -> dict[str, float]:
+    """The mean over seeds of one arm's late success, TimeOut, miss and short-pass rates (nan where none).
+
+    ``arm`` maps each outcome to its per-seed, per-block rates (one row of
+    :class:`~xol.sim.reproduce.analysis.Rates`), or is None for an arm not run.
+    """
+    means = {}
+    for name in ("success", "timeout", "miss", "short_pass"):
+        v = late(arm[name]) if arm is not None else np.array([])
+        v = v[~np.isnan(v)]
+        means[name] = float(v.mean()) if len(v) else math.nan
+    return means
+
+
 def diagnostics(rates: Rates) -> dict:
     """What explains a row (STU-5), from its job files.
 
@@ -166,12 +180,7 @@ def diagnostics(rates: Rates) -> dict:
     ip = branch_counts["improved_parp"]
     out["iparp_branches"] = {b: share(ip, b) for b in ("clean", "lax_cut", "strict_cut", "no_rational")}
     arm = rates.arm("improved_parp", PAPER_GAMMA)
-    mix = {}
-    for name in ("success", "timeout", "miss", "short_pass"):
-        v = late(arm[name]) if arm is not None else np.array([])
-        v = v[~np.isnan(v)]
-        mix[name] = float(v.mean()) if len(v) else math.nan
-    out["mix"] = mix
+    out["mix"] = late_means(arm)
     out["spread"] = {}
     for key, a in (("improved_parp", ("improved_parp", PAPER_GAMMA)), ("paps", ("paps", None))):
         if a in rates.values:
@@ -322,10 +331,7 @@ def _arms_section(rows: list[Row]) -> list[str]:
             sp = seed_spread(r.rates, arm)
             if not sp.n:
                 continue
-            cells = []
-            for name in ("success", "timeout", "miss", "short_pass"):
-                v = late(arrays[name])
-                cells.append(_rate(float(np.nanmean(v))))
+            cells = [_rate(v) for v in late_means(arrays).values()]
             e = early(arrays["success"])
             cells.append(_rate(float(np.nanmean(e))))
             lines.append(

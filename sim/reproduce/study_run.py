@@ -117,8 +117,9 @@ def run_study(
         where = {job: folders[v.name] for v, job in todo}
         bar = lambda: progress_bar(len(todo) + done, done, progress, f"--study {st.name}")  # noqa: E731
         jobs = [job for _, job in todo]
-        run = run_jobs(jobs, where.__getitem__, executor=executor, workers=workers, ray_address=ray_address, bar=bar)
-        run["skipped"] = done
+        run = run_jobs(
+            jobs, where.__getitem__, executor=executor, workers=workers, ray_address=ray_address, bar=bar, skipped=done
+        )
         write_json_atomic(out / "run.json", run)
         if outputs:
             write_study_outputs(st, out)
