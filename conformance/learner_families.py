@@ -55,9 +55,10 @@ COMMON_CLAUSES = ["EPI-3", "SEL-1", "SEL-6", "SEL-7", "AG-2", "AG-4", "AG-5"]
 LEARNER_CLAUSES = {
     "ProfitSharing": ["PSL-1", "PSL-2", "PSL-3", "PS-1", "PS-4", "PS-5"],
     "RPM": ["RPM-1", "RPM-2", "RPM-3", "RAT-2", "RAT-3", "RAT-5"],
-    "PARP": ["PARP-1", "PARP-2", "PARP-3", "PARP-4", "PARP-5", "PRJ-2", "PEN-1", "PEN-2", "RAT-5"],
-    "PAPS": ["PAPS-1", "PAPS-2", "PAPS-3", "PAPS-4", "PRJE-1", "PRJE-2", "PRJE-3", "PS-5", "RAT-5"],
+    "PARP": ["PARP-1", "PARP-2", "PARP-3", "PARP-4", "PARP-5", "PRJ-2", "PEN-1", "PEN-2", "RAT-5", "KNOW-1"],
+    "PAPS": ["PAPS-1", "PAPS-2", "PAPS-3", "PAPS-4", "PRJE-1", "PRJE-2", "PRJE-3", "PS-5", "RAT-5", "KNOW-1"],
     "ImprovedPARP": [
+        "KNOW-1",
         "IPARP-1",
         "IPARP-2",
         "IPARP-3",
@@ -114,8 +115,12 @@ WORLDS: tuple[tuple[str, dict[str, Any], int, int, int], ...] = (
 RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
     "learner_profit_sharing": [("default", {}, [])],
     "learner_rpm": [("default", {}, [])],
-    "learner_parp": [("default", {}, []), ("rpm-selection", {"selection": "rpm"}, ["SEL-4"])],
-    "learner_paps": [("default", {}, [])],
+    "learner_parp": [
+        ("default", {}, []),
+        ("rpm-selection", {"selection": "rpm"}, ["SEL-4"]),
+        ("known-selected", {"known": "selected"}, ["KNOW-3"]),
+    ],
+    "learner_paps": [("default", {}, []), ("known-selected", {"known": "selected"}, ["KNOW-3"])],
     "learner_improved_parp": [
         ("default", {}, []),
         ("gamma-0", {"gamma": 0.0}, []),
@@ -123,10 +128,22 @@ RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
         ("gamma-1", {"gamma": 1.0}, []),
         ("rpm-selection", {"selection": "rpm"}, ["SEL-4"]),
         ("count-once", {"counting": "once"}, ["PL-7"]),
+        ("known-selected", {"known": "selected"}, ["KNOW-3"]),
     ],
     "learner_q_learning": [("default", {}, []), ("step-reward", {"step_reward": -0.1}, ["QL-2"])],
     "learner_random": [("default", {}, [])],
 }
+
+
+def run_clauses(name: str, extra: list[str]) -> list[str]:
+    """The clauses a run of learner ``name`` cites: the common ones, the learner's, and ``extra``.
+
+    A run under the variant ``known="selected"`` (KNOW-3) does not test the default reading, KNOW-1.
+    """
+    clauses = COMMON_CLAUSES + LEARNER_CLAUSES[name] + extra
+    if "KNOW-3" in extra:
+        clauses = [c for c in clauses if c != "KNOW-1"]
+    return list(dict.fromkeys(clauses))
 
 
 def reference_learners() -> dict[str, Callable]:
@@ -233,7 +250,7 @@ def learner_vector_files(learners: dict | None = None) -> dict[str, dict]:
                         "id": f"{family}/{run_name}-{world_name}",
                         "family": family,
                         "operation": "run",
-                        "clauses": list(dict.fromkeys(COMMON_CLAUSES + LEARNER_CLAUSES[name] + extra)),
+                        "clauses": run_clauses(name, extra),
                         "description": (
                             f"{name} ({run_name}) for {episodes} episodes on the generated world {world_name}: "
                             f"{len(steps)} steps, {ends.count('reward')} rewards, {ends.count('penalty')} penalties"

@@ -29,6 +29,7 @@ from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, SpecError
 from .fast_paths import COUNT_LIMIT, FastTables, prj_episode_rows, prj_episode_rows_fig2, walk_of
 from .kinds import check_kinds, kind_gammas, kinds_policy
+from .known import check_known, known_rules_at
 from .marks import check_mark, prj_episode_for
 from .penalty_level import NP_COUNTING, check_gamma, is_penalty_rule, np_increments, penalty_level
 from .selection import penalty_avoiding_policy
@@ -69,6 +70,10 @@ class ImprovedPARPConfig(CreditConfig):
         PRJE-3) or the literal Fig. 2 mark, ``"fig2"`` (PRJE-7,
         interpretation I-3).
         Both run on the fast path.
+    known : {"actions", "selected"}
+        The rules PRJ[episode] counts as known at the episode's states
+        (KNOW-1, KNOW-3): every action there (default), or those of
+        ``N > 0``, the earlier reading (interpretation L-9).
     """
 
     gamma: Any = PAPER_GAMMA
@@ -78,6 +83,8 @@ class ImprovedPARPConfig(CreditConfig):
     kinds: tuple | None = field(default=None, metadata={"neutral": True})
     #: The state mark of PRJ[episode], ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
     mark: str = field(default="s2.1", metadata={"neutral": True})
+    #: The rules known at a state (KNOW-1, KNOW-3); in digests, as it changed the default behaviour (L-9).
+    known: str = "actions"
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -98,6 +105,7 @@ class ImprovedPARPConfig(CreditConfig):
         if not isinstance(self.counting, str) or self.counting not in NP_COUNTING:
             raise ConfigError("PL-7", f"counting must be one of {NP_COUNTING}", self.counting)
         check_mark(self.mark, error=ConfigError)
+        check_known(self.known)
 
 
 class ImprovedPARP(FastTables, Agent):
@@ -468,16 +476,17 @@ class ImprovedPARP(FastTables, Agent):
         trace, M, walks = self._trace, self.n_actions, self._walks
         # PRJ[episode], seeing the tables at the episode's states only (PRJE-3, I-4).
         nv, cv, penalised = self._nv, self._cv, self._penalised
+        every = self.config.known == "actions"  # KNOW-1: every action at a met state is known; KNOW-3: N > 0
         live: dict[int, int] = {}  # known rules, neither irrational nor of PL > gamma
         for row in dict.fromkeys(r for r, _ in trace):
             b = row * M
             ns, cs = nv[b : b + M].tolist(), cv[b : b + M].tolist()
             if not penalised[row] & bit and IRRATIONAL not in cs:
-                live[row] = M - ns.count(0)
+                live[row] = M if every else M - ns.count(0)
             else:
                 count = 0
                 for k, p, c in zip(ns, pv[b : b + M].tolist(), cs):
-                    if k and c != IRRATIONAL and not (p and p / k > gamma):
+                    if (k or every) and c != IRRATIONAL and not (p and p / k > gamma):
                         count += 1
                 live[row] = count
         prior: set = set()
@@ -489,7 +498,7 @@ class ImprovedPARP(FastTables, Agent):
                 irrational.add(rule)
             elif k and pv[i] and pv[i] / k > gamma:
                 prior.add(rule)
-            elif not k:  # an episode's rule is known even if its N were 0
+            elif not k and not every:  # an episode's rule is known even if its N were 0
                 live[rule[0]] += 1
         judge = prj_episode_rows_fig2 if self.config.mark == "fig2" else prj_episode_rows  # PRJ-6
         judged = judge(trace, live, prior, irrational)
@@ -519,7 +528,7 @@ class ImprovedPARP(FastTables, Agent):
         levels = np.divide(self.n_penalty[rows], n, out=np.zeros(n.shape), where=n > 0)
         judged = prj_episode_for(self.config.mark)(  # PRJ-6: PRJE-3 or PRJE-7
             trace,
-            known_rules=rules_where(rows, n > 0),
+            known_rules=known_rules_at(rows, n > 0, self.config.known),  # KNOW-1, KNOW-3
             penalty_rules=rules_where(rows, levels > self.gamma),
             irrational=rules_where(rows, self.cls[rows] == IRRATIONAL),
         )
@@ -575,7 +584,7 @@ class ImprovedPARP(FastTables, Agent):
         levels = np.divide(table[rows], n, out=np.zeros(n.shape), where=n > 0)
         judged = prj_episode_for(self.config.mark)(  # PRJ-6: PRJE-3 or PRJE-7
             trace,
-            known_rules=rules_where(rows, n > 0),
+            known_rules=known_rules_at(rows, n > 0, self.config.known),  # KNOW-1, KNOW-3
             penalty_rules=rules_where(rows, levels > gamma),
             irrational=rules_where(rows, self.cls[rows] == IRRATIONAL),
         )

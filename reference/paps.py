@@ -23,6 +23,7 @@ from .agent import Agent, CreditConfig, Outcome
 from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, finite_positive
 from .fast_paths import FastTables, prj_episode_rows, prj_episode_rows_fig2, walk_of
+from .known import check_known, known_rules_at
 from .marks import check_mark, prj_episode_for
 from .selection import least, roulette
 from .tables import IRRATIONAL, rules_where
@@ -46,38 +47,46 @@ class PAPSConfig(CreditConfig):
         PRJE-3) or the literal Fig. 2 mark, ``"fig2"`` (PRJE-7,
         interpretation I-3).
         Both run on the fast path.
+    known : {"actions", "selected"}
+        The rules PRJ[episode] counts as known at the episode's states
+        (KNOW-1, KNOW-3): every action there (default), or those selected
+        (the table ``known``), the earlier reading (interpretation L-9).
     """
 
     penalty: float = 1.0
     #: The state mark of PRJ[episode], ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
     mark: str = field(default="s2.1", metadata={"neutral": True})
+    #: The rules known at a state (KNOW-1, KNOW-3); in digests, as it changed the default behaviour (L-9).
+    known: str = "actions"
 
     def __post_init__(self) -> None:
         super().__post_init__()
         finite_positive(self.penalty, "AG-9", "penalty")
         check_mark(self.mark, error=ConfigError)
+        check_known(self.known)
 
 
 class PAPS(FastTables, Agent):
     """Penalty Avoiding Profit Sharing (PAPS-1..PAPS-5).
 
-    Tables (each ``(rows, M)``): ``weights`` float64 (PS[+]),
-    ``weights_minus`` float64 (PS[-]), ``marked`` bool (penalty rule, for
-    good), ``known`` bool (selected at least once), ``cls`` int8.
+        Tables (each ``(rows, M)``): ``weights`` float64 (PS[+]),
+        ``weights_minus`` float64 (PS[-]), ``marked`` bool (penalty rule, for
+        good), ``known`` bool (selected at least once: the rules known under
+    ``config.known == "selected"``, KNOW-3), ``cls`` int8.
 
-    Examples
-    --------
-    >>> ag = PAPS(["a", "b"], seed=0)
-    >>> ag.take("x", "a"); ag.end_episode("penalty")
-    >>> ag.policy("x")  # xa is marked; xb is not
-    {'a': 0.0, 'b': 1.0}
+        Examples
+        --------
+        >>> ag = PAPS(["a", "b"], seed=0)
+        >>> ag.take("x", "a"); ag.end_episode("penalty")
+        >>> ag.policy("x")  # xa is marked; xb is not
+        {'a': 0.0, 'b': 1.0}
 
-    Notes
-    -----
-    :meth:`act` and the end of an episode run on flat views of the tables
-    (:mod:`xol.fast_paths`, L-8); :meth:`policy_spec`, :meth:`act_spec` and
-    ``_learn_spec`` are the literal forms, and an agent built inside
-    :func:`xol.fast_paths.spec_paths` uses them throughout.
+        Notes
+        -----
+        :meth:`act` and the end of an episode run on flat views of the tables
+        (:mod:`xol.fast_paths`, L-8); :meth:`policy_spec`, :meth:`act_spec` and
+        ``_learn_spec`` are the literal forms, and an agent built inside
+        :func:`xol.fast_paths.spec_paths` uses them throughout.
     """
 
     Config = PAPSConfig
@@ -226,13 +235,14 @@ class PAPS(FastTables, Agent):
                 weighted[row] = 1
             return
         kv, nv, cv = self._kv, self._nv, self._cv
+        every = self.config.known == "actions"  # KNOW-1: every action at a met state is known; KNOW-3: selected
         live: dict[int, int] = {}  # known rules, neither irrational nor marked
         for row in dict.fromkeys(r for r, _ in trace):
             b = row * M
             live[row] = sum(
                 1
                 for k, m, c in zip(nv[b : b + M].tolist(), kv[b : b + M].tolist(), cv[b : b + M].tolist())
-                if k and not m and c != IRRATIONAL
+                if (k or every) and not m and c != IRRATIONAL
             )
         prior: set = set()
         irrational: set = set()
@@ -242,7 +252,7 @@ class PAPS(FastTables, Agent):
                 irrational.add(rule)
             elif kv[i]:
                 prior.add(rule)
-            elif not nv[i]:  # an episode's rule is known even if not recorded so
+            elif not nv[i] and not every:  # an episode's rule is known even if not recorded so
                 live[rule[0]] += 1
         judge = prj_episode_rows_fig2 if self.config.mark == "fig2" else prj_episode_rows  # PRJ-6
         for row, ai in judge(trace, live, prior, irrational):  # PAPS-1
@@ -263,7 +273,7 @@ class PAPS(FastTables, Agent):
         rows = self._states_rows()
         judged = prj_episode_for(self.config.mark)(  # PAPS-1: marks are permanent penalty status; PRJ-6
             trace,
-            known_rules=rules_where(rows, self.known[rows]),
+            known_rules=known_rules_at(rows, self.known[rows], self.config.known),  # KNOW-1, KNOW-3
             penalty_rules=rules_where(rows, self.marked[rows]),
             irrational=rules_where(rows, self.cls[rows] == IRRATIONAL),
         )

@@ -42,6 +42,7 @@ import math
 from collections import defaultdict
 from collections.abc import Hashable, Iterable
 from dataclasses import dataclass, field
+from itertools import chain
 from statistics import NormalDist
 
 import numpy as np
@@ -49,6 +50,7 @@ import numpy as np
 from .agent import Agent, CreditConfig, Outcome
 from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, check_unit
+from .known import check_known, every_action
 from .marks import check_mark, prj_fig2
 from .prj import prj
 from .selection import penalty_avoiding_policy
@@ -121,12 +123,19 @@ class PARPConfig(CreditConfig):
         ``"fig2"`` (PRJ-7, interpretation I-3), judged by
         :func:`xol.marks.prj_fig2` over everything stored after every
         episode (linear in the store, not incremental).
+    known : {"actions", "selected"}
+        The rules PRJ counts as known (KNOW-1, KNOW-3): every action at
+        each state of an ended episode (default; one never selected is
+        stored with no transition), or the rules of ended episodes only,
+        the earlier reading (interpretation L-9).
     """
 
     confidence: float = 0.95
     selection: str = "ps"
     #: The state mark of PRJ, ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
     mark: str = field(default="s2.1", metadata={"neutral": True})
+    #: The rules known at a state (KNOW-1, KNOW-3); in digests, as it changed the default behaviour (L-9).
+    known: str = "actions"
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -136,6 +145,7 @@ class PARPConfig(CreditConfig):
         if not isinstance(self.selection, str) or self.selection not in ("ps", "rpm"):
             raise ConfigError("PARP-3", "selection must be 'ps' or 'rpm'", self.selection)
         check_mark(self.mark, error=ConfigError)
+        check_known(self.known)
 
 
 class PARP(Agent):
@@ -310,7 +320,10 @@ class PARP(Agent):
         # Under mark="fig2" the tables are recorded alike and judged afresh at the end (PRJ-7).
         incremental = self.config.mark == "s2.1"
         seeds = []  # penalty states that may lose their mark: a live rule appeared there
-        for r in dict.fromkeys(trace):  # rules newly known count as live (PRJ-3)
+        # Rules newly known count as live (PRJ-3): the episode's, and under known="actions" every
+        # action at its states (KNOW-1), stored with no transition.
+        known = every_action((s for s, _ in trace), self.n_actions) if self.config.known == "actions" else ()
+        for r in chain(dict.fromkeys(trace), sorted(known)):
             if r not in self.transitions:
                 self.transitions[r] = {}
                 self.live[r[0]] += 1
@@ -426,12 +439,19 @@ class PARP(Agent):
         nc, npen = self.n_consequences, self.n_penalized
         return {r for r, succ in self.transitions.items() if nc[r] > npen[r] + sum(succ.values())}
 
+    def untried_rules(self) -> set[tuple[int, int]]:
+        """The stored ``(row, ai)`` rules never selected in an ended episode (known under KNOW-1, no consequence)."""
+        nc = self.n_consequences
+        return {r for r in self.transitions if nc[r] == 0}
+
     def _recompute(self) -> None:
         """Run the full PRJ on every stored transition (PRJ-2; PRJ-7 under ``mark="fig2"``) and rebuild ``live``."""
         self.recomputations += 1
         irrational = self.irrational_rules()
         if self.config.mark == "fig2":
-            judged = prj_fig2(self.transitions, self.penalized, irrational, self.rewarded_rules())
+            # KNOW-2: a rule never selected can transit to an unmarked state, as a rewarded one can
+            open_rules = self.rewarded_rules() | self.untried_rules()
+            judged = prj_fig2(self.transitions, self.penalized, irrational, open_rules)
         else:
             judged = prj(self.transitions, self.penalized, irrational)
         self.penalty_rules = set(judged.rules)

@@ -42,6 +42,7 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
             "xol.prj",
             "xol.prj_episode",
             "xol.marks",
+            "xol.known",
             "xol.penalty_level",
             "xol.selection",
             "xol.profit_sharing",

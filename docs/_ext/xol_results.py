@@ -113,6 +113,28 @@ class Run:
         return _CLAIM_ROW.findall(report.read_text(encoding="utf-8"))
 
 
+#: Said of a committed run or study whose configuration digest is not the one the code makes today.
+STALE = (
+    "- **made under an earlier configuration**: its digest is not the one this code makes for the same "
+    "settings (`{now}`), so its job files are stale and the code no longer resumes or re-reports them (REP-3). "
+    "The learners' defaults changed since: every action at a met state is now a known rule (KNOW-1, "
+    'interpretation L-9), where these jobs knew only the rules selected (`known="selected"`). '
+    "It is shown as it was made."
+)
+
+
+def current_digest(exp: dict) -> str | None:
+    """The digest this code makes for the settings of ``exp`` (an ``experiment.json``), or None if unknown."""
+    try:
+        from xol.sim.reproduce.experiment import Experiment
+    except ImportError:  # the simulator extra is not installed: nothing to compare
+        return None
+    try:
+        return Experiment.from_dict(exp).job.digest()
+    except Exception:  # an old or foreign format: say nothing rather than guess
+        return None
+
+
 def runs(root: Path = EXAMPLES) -> list[Run]:
     """Every committed run under ``root``, the largest (most decisions) first; a study's rows are not runs here."""
     found = []
@@ -165,6 +187,9 @@ def describe(run: Run) -> list[str]:
             f"{run.run.get('workers', '?')} workers, executor `{run.run.get('executor', '?')}`"
         )
     lines.append(f"- folder: `{run.rel}/`")
+    now = current_digest(exp)
+    if now is not None and now != exp.get("digest"):
+        lines.append(STALE.format(now=now))
     return lines
 
 
@@ -318,8 +343,16 @@ def study_page(folder: Path) -> str:
         f"- {len(st.get('variants', []))} variants, {len(st.get('base', {}).get('seeds', []))} seeds per arm",
         f"- {jobs} job files; CPU time of the jobs: {_hours(cpu)} (the sum of their `timing.cpu_s`)",
         f"- folder: `{rel}/`; rerun one row with `xol reproduce --study {st.get('name', '?')} --variant NAME`",
-        "",
     ]
+    base = folder / "default" / "experiment.json"
+    if not base.exists():
+        base = next(iter(sorted(folder.glob("*/experiment.json"))), base)
+    if base.exists():
+        exp = json.loads(base.read_text(encoding="utf-8"))
+        now = current_digest(exp)
+        if now is not None and now != exp.get("digest"):
+            out.append(STALE.format(now=now))
+    out.append("")
     for fig in sorted((folder / "figures").glob("*.png")):
         caption, alt = STUDY_FIGURES.get(fig.stem, (fig.stem.replace("_", " "), fig.stem.replace("_", " ")))
         out += [f"```{{figure}} {up}{fig.relative_to(ROOT).as_posix()}", f":alt: {alt}", ":width: 100%", "", caption]

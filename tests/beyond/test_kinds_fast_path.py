@@ -45,6 +45,7 @@ def configs(draw):
         gamma=draw(gammas(n)),
         selection=draw(st.sampled_from(["ps", "rpm"])),
         counting=draw(st.sampled_from(["selections", "once"])),
+        known=draw(st.sampled_from(["actions", "selected"])),  # KNOW-1, KNOW-3
     )
 
 

@@ -58,8 +58,10 @@ class Model:
             value = c.reward if outcome == "reward" else c.penalty
             self.q[last] = self._q(last) + c.alpha * (value - self._q(last))
             return
+        every = getattr(self.cfg, "known", "actions") == "actions"  # KNOW-1; KNOW-3: the rules selected
+        at_ep = {(s, a) for s, _ in ep for a in self.A} if every else set()
         if self.kind == "PARP":  # PARP-1
-            for r in ep:
+            for r in [*ep, *at_ep]:
                 self.stored.setdefault(r, Counter())
             for r, nxt in zip(ep, ep[1:]):
                 self.stored[r][nxt[0]] += 1
@@ -76,11 +78,11 @@ class Model:
         if self.kind == "ImprovedPARP":  # IPARP-2
             g = self.cfg.gamma
             current = {r for r in self.n if spec_forms.penalty_level(self.npen[r], self.n[r]) > g}
-            judged = spec_forms.prj_episode(ep, set(self.n), current, irrational)
+            judged = spec_forms.prj_episode(ep, set(self.n) | at_ep, current, irrational)
             for r, k in xol.np_increments(ep, judged, self.cfg.counting).items():
                 self.npen[r] += k
         elif self.kind == "PAPS":  # PAPS-1, PAPS-2
-            self.marked |= spec_forms.prj_episode(ep, self.known, self.marked, irrational)
+            self.marked |= spec_forms.prj_episode(ep, self.known | at_ep, self.marked, irrational)
             self.wm = xol.reinforce(self.wm, ep, self.cfg.penalty, self.ratio)
 
     def policy(self, s) -> dict:

@@ -25,13 +25,14 @@ CONFIGS = {
     "RPM": [None],
     "RandomAgent": [None],
     "QLearning": [None, xol.QLearningConfig(epsilon=0.0, alpha=0.5, step_reward=-0.1)],
-    "PAPS": [None, xol.PAPSConfig(penalty=3.0)],
-    "PARP": [None, xol.PARPConfig(selection="rpm", confidence=0.5)],
+    "PAPS": [None, xol.PAPSConfig(penalty=3.0), xol.PAPSConfig(known="selected")],
+    "PARP": [None, xol.PARPConfig(selection="rpm", confidence=0.5), xol.PARPConfig(known="selected")],
     "ImprovedPARP": [
-        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c)
+        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c, known=k)
         for g in (0.0, 1 / 3, 0.5, 0.8, 1.0)
         for m in ("ps", "rpm")
         for c in ("selections", "once")
+        for k in ("actions", "selected")
     ],
 }
 
@@ -76,6 +77,8 @@ def check_program(cls, config, program, seed):
 
 
 @pytest.mark.spec(
+    "KNOW-1",
+    "KNOW-3",
     "PSL-1",
     "PSL-2",
     "PSL-3",

@@ -19,14 +19,16 @@ def _obs_rules(agent, mask):
     return {(agent.index.observation(r), agent.actions[a]) for r, a in zip(rows.tolist(), ais.tolist())}
 
 
-@pytest.mark.spec("PARP-2", "PRJ-2")
-@given(history)
-def test_parp_judgment_equals_full_prj_after_every_episode(hist):
-    ag = xol.PARP(S.ACTIONS, seed=0)
+@pytest.mark.spec("PARP-2", "PRJ-2", "PARP-1", "KNOW-1", "KNOW-3")
+@given(history, st.sampled_from(["actions", "selected"]))
+def test_parp_judgment_equals_full_prj_after_every_episode(hist, known):
+    ag = xol.PARP(S.ACTIONS, xol.PARPConfig(known=known), seed=0)
     stored: dict = {}
     penalized = set()
     for episode, outcome in feed(ag, hist):
-        for r in episode:
+        # KNOW-1: every action at the episode's states is known, stored with no transition if never selected
+        at_states = [(s, a) for s, _ in episode for a in S.ACTIONS] if known == "actions" else []
+        for r in [*episode, *at_states]:
             stored.setdefault(r, set())
         for r, nxt in zip(episode, episode[1:]):
             stored[r].add(nxt[0])
@@ -46,10 +48,10 @@ def test_classes_equal_classify_of_reward_episodes(hist):
         assert _obs_rules(ag, ag.cls == IRRATIONAL) == expected.irrational
 
 
-@pytest.mark.spec("IPARP-2", "IPARP-3", "PL-2", "PL-6", "PSL-2")
-@given(history, gammas, st.sampled_from(["selections", "once"]))
-def test_improved_parp_equals_a_model_of_dicts(hist, gamma, counting):
-    cfg = xol.ImprovedPARPConfig(gamma=gamma, counting=counting)
+@pytest.mark.spec("IPARP-2", "IPARP-3", "PL-2", "PL-6", "PSL-2", "KNOW-1", "KNOW-3")
+@given(history, gammas, st.sampled_from(["selections", "once"]), st.sampled_from(["actions", "selected"]))
+def test_improved_parp_equals_a_model_of_dicts(hist, gamma, counting, known):
+    cfg = xol.ImprovedPARPConfig(gamma=gamma, counting=counting, known=known)
     ag = xol.ImprovedPARP(S.ACTIONS, cfg, seed=0)
     n, npen, weights, rewarded = {}, {}, {}, []
     for episode, outcome in feed(ag, hist):
@@ -61,7 +63,8 @@ def test_improved_parp_equals_a_model_of_dicts(hist, gamma, counting):
         else:
             classes = xol.classify(rewarded)
             penalty = {r for r in n if xol.penalty_level(npen.get(r, 0), n[r]) > gamma}
-            judged = spec_forms.prj_episode(episode, set(n), penalty, classes.irrational)
+            known_rules = set(n) | ({(s, a) for s, _ in episode for a in S.ACTIONS} if known == "actions" else set())
+            judged = spec_forms.prj_episode(episode, known_rules, penalty, classes.irrational)
             for r, k in xol.np_increments(episode, judged, counting).items():
                 npen[r] = npen.get(r, 0) + k
         for r in n:

@@ -4,7 +4,10 @@ The examples are the stochastic one of interpretation I-3: the rule ``sa``
 has led to a state ``t`` whose only rule was penalised, and to a state ``u``
 that is safe.  Under §2.1 ``s`` is a penalty state (its only rule can reach
 ``t``); under Fig. 2 it is not (``sa`` can also reach the unmarked ``u``).
-Expected values are worked out by hand from the clauses.
+Expected values are worked out by hand from the clauses.  The learners
+take ``known="selected"`` (KNOW-3), under which a state knows only the rules
+selected there, so that one action per state is enough to build the
+example; ``tests/learners/test_known.py`` has the marks under the default.
 """
 
 import pytest
@@ -29,10 +32,10 @@ PARP_HISTORY = [
 ]
 
 
-@pytest.mark.spec("PARP-2", "PRJ-6", "PRJ-7", "PARP-3", "PARP-4")
+@pytest.mark.spec("PARP-2", "PRJ-6", "PRJ-7", "PARP-3", "PARP-4", "KNOW-3")
 def test_parp_under_the_two_marks():
-    s21 = _feed(xol.PARP(["a", "b"], seed=0), PARP_HISTORY)
-    fig2 = _feed(xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2"), seed=0), PARP_HISTORY)
+    s21 = _feed(xol.PARP(["a", "b"], xol.PARPConfig(known="selected"), seed=0), PARP_HISTORY)
+    fig2 = _feed(xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2", known="selected"), seed=0), PARP_HISTORY)
     xa, sa, ta = ("x", "a"), ("s", "a"), ("t", "a")
     # §2.1: t knows only the penalised ta; sa can reach t, so s is a penalty state; xa leads to s, so x is one too.
     assert s21.judgment() == (frozenset({xa, sa, ta}), frozenset({"x", "s", "t"}))
@@ -53,8 +56,8 @@ def test_parp_under_the_two_marks():
 
 @pytest.mark.spec("PARP-2", "PRJ-7")
 def test_parp_fig2_unmarks_a_state_once_its_rule_is_seen_to_reach_a_safe_one():
-    s21 = xol.PARP(["a", "b"], seed=0)
-    fig2 = xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2"), seed=0)
+    s21 = xol.PARP(["a", "b"], xol.PARPConfig(known="selected"), seed=0)
+    fig2 = xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2", known="selected"), seed=0)
     for ag in (s21, fig2):
         _feed(ag, [([("s", "a"), ("t", "a")], "penalty")])
     # sa has led only to t, whose only rule was penalised: both marks make s a penalty state.
@@ -88,7 +91,7 @@ def _both_marks(cls, config, spec):
 @pytest.mark.spec("IPARP-2", "PRJ-6", "PRJE-7", "PL-6", "IPARP-4")
 @pytest.mark.parametrize("spec", [False, True], ids=["fast", "spec"])
 def test_improved_parp_under_the_two_marks(spec):
-    s21, fig2 = _both_marks(xol.ImprovedPARP, xol.ImprovedPARPConfig(gamma=0.0), spec)
+    s21, fig2 = _both_marks(xol.ImprovedPARP, xol.ImprovedPARPConfig(gamma=0.0, known="selected"), spec)
     # §2.1 judges sa, ua and ta (core.md §7's worked example); Np grows by the selections in the episode.
     assert [int(s21.n_penalty[s21.rule(*r)]) for r in (("s", "a"), ("u", "a"), ("t", "a"))] == [2, 1, 1]
     # Fig. 2 judges sa and ta only: u waits for s and s for u.
@@ -104,7 +107,7 @@ def test_improved_parp_under_the_two_marks(spec):
 @pytest.mark.spec("PAPS-1", "PRJ-6", "PRJE-7", "PAPS-3")
 @pytest.mark.parametrize("spec", [False, True], ids=["fast", "spec"])
 def test_paps_under_the_two_marks(spec):
-    s21, fig2 = _both_marks(xol.PAPS, xol.PAPSConfig(), spec)
+    s21, fig2 = _both_marks(xol.PAPS, xol.PAPSConfig(known="selected"), spec)
     marked = lambda ag: {r for r in (("s", "a"), ("u", "a"), ("t", "a")) if ag.marked[ag.rule(*r)]}  # noqa: E731
     assert marked(s21) == {("s", "a"), ("u", "a"), ("t", "a")}
     assert marked(fig2) == {("s", "a"), ("t", "a")}

@@ -33,8 +33,15 @@ def _full(ag):
     return xol.prj({r: set(succ) for r, succ in ag.transitions.items()}, ag.penalized, irrational)
 
 
-def _drive(agents, program):
-    """Feed ``program`` to ``agents``; after each episode yield the rules seen to end one in a reward."""
+#: The two readings of the known rules (KNOW-1, KNOW-3).
+readings = st.sampled_from(["actions", "selected"])
+
+
+def _drive(agents, program, selected=None):
+    """Feed ``program`` to ``agents``; after each episode yield the rules seen to end one in a reward.
+
+    ``selected``, if given, collects the rules of the ended episodes.
+    """
     rewarded = set()
     for episode, outcome in program:
         for ag in agents:
@@ -46,17 +53,25 @@ def _drive(agents, program):
                 ag.end_episode(outcome)
         if outcome == "reward":
             rewarded.add(agents[0].rule(*episode[-1]))
+        if outcome is not None and selected is not None:
+            selected.update(agents[0].rule(*r) for r in episode)
         yield rewarded
 
 
-@pytest.mark.spec("PARP-2", "PARP-6")
+@pytest.mark.spec("PARP-2", "PARP-6", "PARP-1", "KNOW-1", "KNOW-3")
 @settings(max_examples=300, deadline=None)
-@given(programs)
-def test_incremental_judgment_equals_prj_after_every_episode(program):
-    inc = xol.PARP(ACTS, seed=0)
-    full = xol.PARP(ACTS, seed=0)
+@given(programs, readings)
+def test_incremental_judgment_equals_prj_after_every_episode(program, known):
+    inc = xol.PARP(ACTS, xol.PARPConfig(known=known), seed=0)
+    full = xol.PARP(ACTS, xol.PARPConfig(known=known), seed=0)
     full._full_recompute = True
-    for _ in _drive([inc, full], program):
+    selected: set = set()
+    for _ in _drive([inc, full], program, selected):
+        # the known rules (PRJ-3): every action at the ended episodes' states, or their rules only
+        states = {r[0] for r in selected}
+        assert set(inc.transitions) == (
+            {(s, a) for s in states for a in range(len(ACTS))} if known == "actions" else selected
+        )
         expected = _full(inc)
         assert inc.penalty_rules == set(expected.rules) and inc.penalty_states == set(expected.states)
         assert (inc.penalty_rules, inc.penalty_states) == (full.penalty_rules, full.penalty_states)
@@ -70,7 +85,12 @@ def test_incremental_judgment_equals_prj_after_every_episode(program):
 
 @pytest.mark.spec("PARP-3", "PARP-4")
 @settings(max_examples=200, deadline=None)
-@given(programs, st.sampled_from([xol.PARPConfig(), xol.PARPConfig(selection="rpm", confidence=0.5)]))
+@given(
+    programs,
+    st.sampled_from(
+        [xol.PARPConfig(), xol.PARPConfig(selection="rpm", confidence=0.5), xol.PARPConfig(known="selected")]
+    ),
+)
 def test_fast_policy_equals_spec_form_bit_for_bit(program, config):
     ag = xol.PARP(ACTS, config, seed=0)
     for _ in _drive([ag], program):
@@ -80,11 +100,11 @@ def test_fast_policy_equals_spec_form_bit_for_bit(program, config):
 
 @pytest.mark.spec("PARP-4")
 @settings(max_examples=200, deadline=None)
-@given(programs)
-def test_a_rule_is_a_penalty_rule_iff_its_level_is_positive(program):
+@given(programs, readings)
+def test_a_rule_is_a_penalty_rule_iff_its_level_is_positive(program, known):
     # k counts penalties and moves into current penalty states, so k > 0 exactly
     # for the penalty rules (PEN-1), and the Wilson lower bound is 0 iff k = 0.
-    ag = xol.PARP(ACTS, seed=0)
+    ag = xol.PARP(ACTS, xol.PARPConfig(known=known), seed=0)
     for _ in _drive([ag], program):
         for r in ag.transitions:
             assert (ag.penalty_level(*r) > 0) == (r in ag.penalty_rules)
@@ -114,18 +134,21 @@ def test_incremental_judgment_equals_full_recomputation_on_a_generated_world(n_o
 # --- the Fig. 2 mark (PRJ-6, PRJ-7) ----------------------------------------------------
 
 
-@pytest.mark.spec("PARP-2", "PRJ-6", "PRJ-7")
+@pytest.mark.spec("PARP-2", "PRJ-6", "PRJ-7", "KNOW-2")
 @settings(max_examples=300, deadline=None)
-@given(programs)
-def test_fig2_judgment_equals_the_spec_form_after_every_episode(program):
+@given(programs, readings)
+def test_fig2_judgment_equals_the_spec_form_after_every_episode(program, known):
     from xol import spec_forms
 
-    ag = xol.PARP(ACTS, xol.PARPConfig(mark="fig2"), seed=0)
-    for rewarded in _drive([ag], program):
+    ag = xol.PARP(ACTS, xol.PARPConfig(mark="fig2", known=known), seed=0)
+    selected: set = set()
+    for rewarded in _drive([ag], program, selected):
         assert ag.rewarded_rules() == rewarded
         irrational = {r for r in ag.transitions if ag.cls[r] == IRRATIONAL}
+        # KNOW-2: a known rule never selected can transit to an unmarked state, as a rewarded one can
+        untried = set(ag.transitions) - selected
         expected = spec_forms.prj_fig2(
-            {r: set(succ) for r, succ in ag.transitions.items()}, ag.penalized, irrational, rewarded
+            {r: set(succ) for r, succ in ag.transitions.items()}, ag.penalized, irrational, rewarded | untried
         )
         assert ag.penalty_rules == set(expected.rules) and ag.penalty_states == set(expected.states)
         for s in {r[0] for r in ag.transitions}:
@@ -146,10 +169,12 @@ class _SpecFig2PARP(xol.PARP):
 
     def __init__(self, *args, **kwargs):
         self.won = set()
+        self.tried = set()  # the rules of ended episodes
         super().__init__(*args, **kwargs)
 
     def end_episode(self, outcome, kind=None):
         last = self._trace[-1] if self._trace else None
+        self.tried.update(self._trace)
         super().end_episode(outcome, kind)
         if outcome == "reward":
             self.won.add(last)
@@ -160,7 +185,8 @@ class _SpecFig2PARP(xol.PARP):
 
         irrational = self.irrational_rules()
         T = {r: set(succ) for r, succ in self.transitions.items()}
-        judged = spec_forms.prj_fig2(T, self.penalized, irrational, self.won)
+        untried = set(T) - self.tried  # KNOW-2: known, never selected, can transit to an unmarked state
+        judged = spec_forms.prj_fig2(T, self.penalized, irrational, self.won | untried)
         self.penalty_rules, self.penalty_states = set(judged.rules), set(judged.states)
         self.live = defaultdict(int)
         for r in self.transitions:
@@ -172,7 +198,7 @@ class _SpecFig2PARP(xol.PARP):
         return self.policy_spec(self.index.observation(row))
 
 
-@pytest.mark.spec("PARP-2", "PRJ-7", "AG-3", "AG-7")
+@pytest.mark.spec("PARP-2", "PRJ-7", "AG-3", "AG-7", "KNOW-2")
 @pytest.mark.parametrize("n_observations", [None, 12])
 def test_fig2_parp_equals_its_spec_form_bit_for_bit_on_a_generated_world(n_observations):
     import numpy as np

@@ -52,9 +52,15 @@ def test_full_prj_finds_at_once_what_prj_episode_needs_another_episode_for():
     assert ip.penalty_level("x", "a") == 0.5  # judged now: Np 1 of N 2
 
 
-@pytest.mark.spec("PARP-2", "PARP-6")
+@pytest.mark.spec("PARP-2", "PARP-6", "KNOW-3")
 def test_parp_revisits_upstream_when_a_penalty_state_gains_a_live_rule():
-    ag = episodes(xol.PARP(["a", "b"], seed=0), ([("x", "a"), ("y", "a")], "reward"), ([("y", "a")], "penalty"))
+    # known="selected": y knows y.a only until y.b is selected (under the default,
+    # KNOW-1, y.b is known from the start and y is never a penalty state here)
+    ag = episodes(
+        xol.PARP(["a", "b"], xol.PARPConfig(known="selected"), seed=0),
+        ([("x", "a"), ("y", "a")], "reward"),
+        ([("y", "a")], "penalty"),
+    )
     assert ag.judgment()[1] == {"x", "y"}
     episodes(ag, ([("y", "b"), ("w", "a")], "reward"))  # y now knows a live rule
     rules, states = ag.judgment()
@@ -82,14 +88,15 @@ def test_parp_candidates_rational_non_penalty_roulette():
     assert rpm.policy("x") == {"a": 0.5, "b": 0.5, "c": 0.0}
 
 
-@pytest.mark.spec("PARP-4")
+@pytest.mark.spec("PARP-4", "KNOW-3")
 def test_parp_least_penalty_estimate_when_no_candidate():
     # x.a: one selection, a penalty: level 1/1.  x.b: penalised once, then
     # nine times to a safe y: level 1/10.  Both are penalty rules, so there is
     # no candidate and b, the lesser level, is taken.
     eps = [([("x", "a")], "penalty"), ([("x", "b")], "penalty")]
     eps += [([("x", "b"), ("y", "a")], "reward")] * 9
-    ag = episodes(xol.PARP(["a", "b"], seed=0), *eps)
+    # known="selected", so that one penalty of y.a makes y, which knows no other rule, a penalty state
+    ag = episodes(xol.PARP(["a", "b"], xol.PARPConfig(known="selected"), seed=0), *eps)
     row_x = ag.rule("x", "a")[0]
     assert ag.penalty_counts(row_x, 1) == (1, 10) and ag.penalty_level(row_x, 1) == 0.1
     assert ag.policy("x") == {"a": 0.0, "b": 1.0}
@@ -137,10 +144,13 @@ def test_parp_weights_from_rewards_only():
 # --- PAPS --------------------------------------------------------------------
 
 
-@pytest.mark.spec("PAPS-1", "PRJE-3")
+@pytest.mark.spec("PAPS-1", "PRJE-3", "KNOW-3")
 def test_paps_marks_what_prj_episode_judges_for_good():
+    # known="selected": the core's worked example, where y and z know one rule each
     ep = [("w", "a"), ("x", "a"), ("y", "a"), ("z", "a")]
-    ag = episodes(xol.PAPS(["a", "b"], seed=0), ([("x", "b")], "reward"), (ep, "penalty"))
+    ag = episodes(
+        xol.PAPS(["a", "b"], xol.PAPSConfig(known="selected"), seed=0), ([("x", "b")], "reward"), (ep, "penalty")
+    )
     marked = {(ag.index.observation(r), ag.actions[a]) for r, a in zip(*np.nonzero(ag.marked))}
     assert marked == {("x", "a"), ("y", "a"), ("z", "a")}  # core PRJE worked example
     episodes(ag, (ep, "reward"), (ep, "reward"))
@@ -201,11 +211,12 @@ def test_improved_parp_counts_selections_at_once():
     assert ag.n[ag.rule("x", "a")] == 2 and ag.policy("x") == {"a": 1.0, "b": 0.0}
 
 
-@pytest.mark.spec("IPARP-2", "PL-6", "PL-7", "PRJE-3")
+@pytest.mark.spec("IPARP-2", "PL-6", "PL-7", "PRJE-3", "KNOW-3")
 def test_improved_parp_np_from_prj_episode_with_its_tables():
+    # known="selected": y and z know one rule each, so the penalty spreads back to x.a
     ep = [("w", "a"), ("x", "a"), ("y", "a"), ("y", "a"), ("z", "a")]
     ag = episodes(
-        xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.5), seed=0),
+        xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.5, known="selected"), seed=0),
         ([("x", "b")], "reward"),
         (ep, "penalty"),
     )
@@ -214,7 +225,7 @@ def test_improved_parp_np_from_prj_episode_with_its_tables():
     episodes(ag, ([("x", "b")], "penalty"), ([("x", "b")], "penalty"), (ep, "penalty"))
     assert ag.penalty_level("x", "b") == 2 / 3 and int(ag.n_penalty[ag.rule("w", "a")]) == 1
     once = episodes(
-        xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(counting="once"), seed=0),
+        xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(counting="once", known="selected"), seed=0),
         ([("x", "b")], "reward"),
         (ep, "penalty"),
     )
@@ -259,18 +270,19 @@ def paper_world(agent, rng):
     return outcome
 
 
-@pytest.mark.spec("PAPS-4", "IPARP-4", "SEL-5")
+@pytest.mark.spec("PAPS-4", "IPARP-4", "SEL-5", "KNOW-3")
 def test_paps_prefers_the_penalty_prone_rule_and_improved_parp_does_not_scripted():
     # One penalty in 10 for x.a, nine in 10 for x.b: PRJ[episode] judges the whole chain
-    # (each chain state knows one rule), so both x rules are penalty rules for both.
+    # (known="selected": each chain state knows one rule), so both x rules are penalty rules
+    # for both.  (The long run below, where every chain action gets tried, holds by default.)
     chain = [(f"y{i}", "a") for i in range(CHAIN)]
     eps = [([("x", "a")], "penalty")] + [([("x", "a")], "reward")] * 9
     eps += [([("x", "b"), *chain], "penalty")] * 9 + [([("x", "b"), *chain], "reward")]
-    paps = episodes(xol.PAPS(["a", "b"], seed=0), *eps)
+    paps = episodes(xol.PAPS(["a", "b"], xol.PAPSConfig(known="selected"), seed=0), *eps)
     # PS[-]: x.a 1 (one penalty, 1 step); x.b 9 * (1/2)**6 = 0.14: the least, and 9x as risky
     assert paps.weights_minus[paps.rule("x", "b")] == 9 / 64
     assert paps.policy("x") == {"a": 0.0, "b": 1.0}
-    ip = episodes(xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.05), seed=0), *eps)
+    ip = episodes(xol.ImprovedPARP(["a", "b"], xol.ImprovedPARPConfig(gamma=0.05, known="selected"), seed=0), *eps)
     assert ip.penalty_level("x", "a") == 0.1 and ip.penalty_level("x", "b") == 0.9
     assert ip.policy("x") == {"a": 1.0, "b": 0.0}
 

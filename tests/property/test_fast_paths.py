@@ -36,22 +36,28 @@ programs = st.lists(op, min_size=20, max_size=150)
 
 CONFIGS = {
     xol.ImprovedPARP: [
-        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c)
+        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c, known=k)
         for g in (0.0, 1 / 3, 0.5, 0.8, 1.0)
         for m in ("ps", "rpm")
         for c in ("selections", "once")
+        for k in ("actions", "selected")  # KNOW-1, KNOW-3
     ],
-    xol.PAPS: [None, xol.PAPSConfig(penalty=3.0, ratio=0.5)],
+    xol.PAPS: [None, xol.PAPSConfig(penalty=3.0, ratio=0.5), xol.PAPSConfig(known="selected")],
 }
 #: The same learners under the literal Fig. 2 mark (PRJ-6, PRJE-7).
 FIG2_CONFIGS = {
     xol.ImprovedPARP: [
-        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c, mark="fig2")
+        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c, mark="fig2", known=k)
         for g in (0.0, 1 / 3, 0.8, 1.0)
         for m in ("ps", "rpm")
         for c in ("selections", "once")
+        for k in ("actions", "selected")
     ],
-    xol.PAPS: [xol.PAPSConfig(mark="fig2"), xol.PAPSConfig(penalty=3.0, ratio=0.5, mark="fig2")],
+    xol.PAPS: [
+        xol.PAPSConfig(mark="fig2"),
+        xol.PAPSConfig(penalty=3.0, ratio=0.5, mark="fig2"),
+        xol.PAPSConfig(mark="fig2", known="selected"),
+    ],
 }
 
 

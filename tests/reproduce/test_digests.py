@@ -8,9 +8,11 @@ from xol.sim.reproduce.experiment import PRESETS, JobConfig, learner_configs
 @pytest.mark.spec("REP-3")
 def test_the_presets_digests_do_not_move():
     assert {name: exp.job.digest() for name, exp in PRESETS.items()} == {
-        "full": "7813529d102d9423",
-        "quick": "ae05099b1ff59fe9",
-        "test": "84df6acc8dbf06af",
+        # re-pinned when the learners' `known` (KNOW-1, L-9) changed the default behaviour; before:
+        # full 7813529d102d9423, quick ae05099b1ff59fe9, test 84df6acc8dbf06af
+        "full": "a24acd9ccb491e63",
+        "quick": "120ef7a98caffbe9",
+        "test": "dff3f1ef19214d35",
     }
 
 
@@ -59,7 +61,7 @@ def test_every_field_added_after_the_pinned_digests_is_marked_neutral():
     from xol.registry import LEARNERS
     from xol.sim.soccer import SoccerConfig
 
-    pinned = {"improved_parp": {"reward", "ratio", "competing", "gamma", "selection", "counting"}}
+    pinned = {"improved_parp": {"reward", "ratio", "competing", "gamma", "selection", "counting", "known"}}
     for key, fields in pinned.items():
         for f in dataclasses.fields(LEARNERS[key].config):
             assert f.name in fields or f.metadata.get("neutral"), (key, f.name)

@@ -60,7 +60,7 @@ def test_learners_solve_deterministic_frozen_lake():
     env.close()
 
 
-# --- The wall trap of non-slippery FrozenLake: a consequence of the spec -----------
+# --- The wall trap of non-slippery FrozenLake: under known="selected" only (L-9) ----
 #
 # 4x4 map SFFF/FHFH/FFFH/HFFG, actions 0 left, 1 down, 2 right, 3 up.  From the
 # start 0, left and up bump into the wall (0 -> 0); right leads to 1, down to 4;
@@ -83,14 +83,29 @@ def _bump(agent, steps=100):
         assert agent.act(0) in (LEFT, UP)
 
 
-@pytest.mark.spec("PRJE-3", "PEN-2", "SEL-5", "PL-1", "PL-6", "WLD-10")
-def test_frozen_lake_wall_trap_is_the_spec_under_either_timeout_mapping():
-    # 1 and 4 each know one rule, which fell into the hole, so each is a penalty
-    # state (PEN-2 over known rules, PRJE-3) and both ways out of 0 are judged:
-    # PL(0.right) = PL(0.down) = 1/1.  0.left leads back to 0 only, and 0 is no
-    # penalty state while 0.left itself is not a penalty rule (least fixpoint),
-    # so it is never judged by a hole; 0.up was never selected (PL 0, PL-1).
-    ag = xol.ImprovedPARP(4, seed=0, observations=16)
+@pytest.mark.spec("KNOW-1", "PEN-4", "PRJE-3", "SEL-5", "PAPS-1", "IPARP-2", "PARP-1")
+@pytest.mark.parametrize("learner", [xol.ImprovedPARP, xol.PAPS, xol.PARP])
+def test_an_untried_way_out_keeps_its_state_safe_so_the_wall_trap_does_not_form(learner):
+    # By default every action at a met state is known (KNOW-1).  1 and 4 each
+    # have three untried actions, which are neither penalty rules nor
+    # irrational (PEN-4): neither is a penalty state, so only the rules that
+    # fell into the hole are judged, and nothing at 0 is.
+    ag = learner(4, seed=0, observations=16)
+    _two_holes(ag)
+    assert ag.policy(0) == {LEFT: 0.25, DOWN: 0.25, RIGHT: 0.25, UP: 0.25}  # no candidate, every level 0
+    assert ag.policy(1)[DOWN] == 0.0 and ag.policy(4)[RIGHT] == 0.0  # the two holes' rules are avoided
+    assert ag.policy(1)[LEFT] == ag.policy(1)[RIGHT] == ag.policy(1)[UP] == pytest.approx(1 / 3)
+
+
+@pytest.mark.spec("KNOW-3", "PRJE-3", "PEN-2", "SEL-5", "PL-1", "PL-6", "WLD-10")
+def test_frozen_lake_wall_trap_under_the_selected_reading_and_either_timeout_mapping():
+    # known="selected": 1 and 4 each know one rule, which fell into the hole, so
+    # each is a penalty state (PEN-2 over known rules, PRJE-3) and both ways out
+    # of 0 are judged: PL(0.right) = PL(0.down) = 1/1.  0.left leads back to 0
+    # only, and 0 is no penalty state while 0.left itself is not a penalty rule
+    # (least fixpoint), so it is never judged by a hole; 0.up was never
+    # selected (PL 0, PL-1).
+    ag = xol.ImprovedPARP(4, xol.ImprovedPARPConfig(known="selected"), seed=0, observations=16)
     _two_holes(ag)
     levels = lambda: [ag.penalty_level(0, a) for a in range(4)]  # noqa: E731
     assert levels() == [0.0, 1.0, 1.0, 0.0]
@@ -114,12 +129,13 @@ def test_frozen_lake_wall_trap_is_the_spec_under_either_timeout_mapping():
         assert ag.policy(0)[DOWN] == ag.policy(0)[RIGHT] == 0.0
 
 
-@pytest.mark.spec("WLD-10", "PAPS-4")
+@pytest.mark.spec("WLD-10", "PAPS-4", "KNOW-3")
 def test_frozen_lake_timeouts_as_penalties_free_paps_from_the_wall():
-    # PAPS marks for good and, once every rule at 0 is marked, takes the least
-    # PS[-]: a timeout gives its last wall rule the whole penalty (credit 1),
-    # while the exits got only ratio**k from holes k steps later.
-    ag = xol.PAPS(4, seed=0, observations=16)
+    # known="selected".  PAPS marks for good and, once every rule at 0 is
+    # marked, takes the least PS[-]: a timeout gives its last wall rule the
+    # whole penalty (credit 1), while the exits got only ratio**k from holes k
+    # steps later.
+    ag = xol.PAPS(4, xol.PAPSConfig(known="selected"), seed=0, observations=16)
     _two_holes(ag)
     assert ag.policy(0) == {LEFT: 0.5, DOWN: 0.0, RIGHT: 0.0, UP: 0.5}
     for _ in range(4):

@@ -30,6 +30,20 @@ class Agent {
     return this.actions.map((a) => key([observation, a]));
   }
 
+  // KNOW-1, KNOW-3: the rules known at the states of `ep`, a Map rule key
+  // -> rule.  "actions" (the default): every action at each of them;
+  // "selected": the rules of `selectedRules` (a Map) there.
+  knownAt(ep, reading, selectedRules) {
+    const known = new Map();
+    for (const [s] of ep) {
+      for (const a of this.actions) {
+        const k = key([s, a]);
+        if (reading === "actions" || selectedRules.has(k)) known.set(k, [s, a]);
+      }
+    }
+    return known;
+  }
+
   // AG-2: the distribution at `observation`; never changes the agent.
   policy(observation) {
     return this.distribution(atom(observation, "$.observation"));
@@ -92,4 +106,12 @@ function configure(fields, given, learner) {
   return Object.freeze(config);
 }
 
-module.exports = { Agent, configure };
+// KNOW-3: the reading of the known rules, "actions" (KNOW-1) or "selected".
+function checkKnown(value) {
+  if (value !== "actions" && value !== "selected") {
+    throw new SpecError("KNOW-3", `$.config.known: must be "actions" or "selected", not ${show(value)}`);
+  }
+  return value;
+}
+
+module.exports = { Agent, configure, checkKnown };

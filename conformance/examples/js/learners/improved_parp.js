@@ -15,7 +15,7 @@ const { prjEpisode } = require("../prj");
 const { checkGamma, checkCounting, episodeCounts, isPenaltyRule, penaltyLevel } = require("../penalty_level");
 const { checkMode, penaltyAvoidingPolicy } = require("../selection");
 const { isMapping, checkKinds, kindCuts, lexicographicLeast } = require("../kinds");
-const { Agent, configure } = require("./agent");
+const { Agent, configure, checkKnown } = require("./agent");
 const { PS_FIELDS, ratioOf, Weights } = require("./weights");
 
 class ImprovedPARP extends Agent {
@@ -28,6 +28,7 @@ class ImprovedPARP extends Agent {
         selection: ["ps", (x) => checkMode(x, "IPARP-4", "$.config.selection")],
         counting: ["selections", checkCounting],
         kinds: [null, checkKinds], // KIND-2
+        known: ["actions", checkKnown], // KNOW-1, KNOW-3
       },
       given,
       "ImprovedPARP",
@@ -97,7 +98,7 @@ class ImprovedPARP extends Agent {
     const j = this.kinds === null ? 0 : this.kinds.indexOf(kind);
     const prior = new Map();
     for (const [k, r] of this.rules) if (isPenaltyRule(this.level(k, j), this.cuts[j])) prior.set(k, r);
-    const judged = prjEpisode(ep, this.rules, prior, this.classes.irrational());
+    const judged = prjEpisode(ep, this.knownAt(ep, this.config.known, this.rules), prior, this.classes.irrational());
     const np = this.np[j];
     for (const [k, [, increment]] of episodeCounts(ep, judged, this.config.counting).np) {
       np.set(k, (np.get(k) || 0) + increment);

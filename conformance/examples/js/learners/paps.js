@@ -7,18 +7,22 @@ const { key } = require("../encoding");
 const { Classes } = require("../classes");
 const { prjEpisode } = require("../prj");
 const { roulette, uniformOverLeast } = require("../selection");
-const { Agent, configure } = require("./agent");
+const { Agent, configure, checkKnown } = require("./agent");
 const { PS_FIELDS, ratioOf, Weights, positive } = require("./weights");
 
 class PAPS extends Agent {
   constructor(actions, given) {
     super(actions);
-    this.config = configure({ ...PS_FIELDS, penalty: [1.0, positive("penalty")] }, given, "PAPS");
+    this.config = configure(
+      { ...PS_FIELDS, penalty: [1.0, positive("penalty")], known: ["actions", checkKnown] }, // KNOW-1, KNOW-3
+      given,
+      "PAPS",
+    );
     const ratio = ratioOf(this.config, this.M); // L-4: PS[-] uses PS[+]'s ratio
     this.plus = new Weights(ratio);
     this.minus = new Weights(ratio);
     this.classes = new Classes(); // for PRJE-3's irrational flags
-    this.known = new Map(); // rule key -> rule, every rule it has selected (PAPS-1)
+    this.known = new Map(); // rule key -> rule, every rule it has selected (known under KNOW-3)
     this.marked = new Map(); // rule key -> rule, judged once, marked for good
   }
 
@@ -35,7 +39,8 @@ class PAPS extends Agent {
   // PAPS-1, PAPS-2: PRJ[episode] with the marks as prior penalty rules;
   // PS[-] with the penalty magnitude.
   learnPenalty(ep) {
-    for (const [k, r] of prjEpisode(ep, this.known, this.marked, this.classes.irrational())) this.marked.set(k, r);
+    const known = this.knownAt(ep, this.config.known, this.known); // KNOW-1, KNOW-3
+    for (const [k, r] of prjEpisode(ep, known, this.marked, this.classes.irrational())) this.marked.set(k, r);
     this.minus.reinforce(ep, this.config.penalty);
   }
 

@@ -9,7 +9,7 @@ const { Classes } = require("../classes");
 const { prj } = require("../prj");
 const { checkMode, penaltyAvoidingPolicy } = require("../selection");
 const { checkConfidence, wilsonInterval } = require("../wilson");
-const { Agent, configure } = require("./agent");
+const { Agent, configure, checkKnown } = require("./agent");
 const { PS_FIELDS, ratioOf, Weights } = require("./weights");
 
 // PARP-4, L-3: the penalty level of a rule with `penalties` of its `trials`
@@ -26,13 +26,21 @@ class PARP extends Agent {
   constructor(actions, given) {
     super(actions);
     this.config = configure(
-      { ...PS_FIELDS, confidence: [0.95, checkConfidence], selection: ["ps", (x) => checkMode(x, "PARP-3", "$.config.selection")] },
+      {
+        ...PS_FIELDS,
+        confidence: [0.95, checkConfidence],
+        selection: ["ps", (x) => checkMode(x, "PARP-3", "$.config.selection")],
+        known: ["actions", checkKnown], // KNOW-1, KNOW-3
+      },
       given,
       "PARP",
     );
     this.weights = new Weights(ratioOf(this.config, this.M));
     this.classes = new Classes();
-    this.known = new Map(); // rule key -> rule, the rules of ended episodes (PARP-1)
+    // rule key -> rule: the rules of ended episodes (PARP-1) and, under
+    // known="actions", every action at their states (KNOW-1), an untried
+    // one with no successor
+    this.known = new Map();
     this.next = new Map(); // rule key -> Map state key -> count (PARP-1)
     this.outcomes = new Map(); // rule key -> {reward, penalty} counts (PARP-1)
     this.penalized = new Map(); // the last rules of penalty-ended episodes (PARP-2)
@@ -41,6 +49,7 @@ class PARP extends Agent {
 
   // PARP-1: store the episode's transitions and its outcome.
   store(ep, outcome) {
+    if (this.config.known === "actions") for (const [k, r] of this.knownAt(ep, "actions")) this.known.set(k, r);
     ep.forEach((r, i) => {
       const k = key(r);
       this.known.set(k, r);
