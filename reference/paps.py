@@ -69,24 +69,24 @@ class PAPSConfig(CreditConfig):
 class PAPS(FastTables, Agent):
     """Penalty Avoiding Profit Sharing (PAPS-1..PAPS-5).
 
-        Tables (each ``(rows, M)``): ``weights`` float64 (PS[+]),
-        ``weights_minus`` float64 (PS[-]), ``marked`` bool (penalty rule, for
-        good), ``known`` bool (selected at least once: the rules known under
-    ``config.known == "selected"``, KNOW-3), ``cls`` int8.
+    Tables (each ``(rows, M)``): ``weights`` float64 (PS[+]),
+    ``weights_minus`` float64 (PS[-]), ``marked`` bool (penalty rule, for
+    good), ``known`` bool (selected at least once: the rules known when the
+    configuration's ``known`` is ``"selected"``, KNOW-3), ``cls`` int8.
 
-        Examples
-        --------
-        >>> ag = PAPS(["a", "b"], seed=0)
-        >>> ag.take("x", "a"); ag.end_episode("penalty")
-        >>> ag.policy("x")  # xa is marked; xb is not
-        {'a': 0.0, 'b': 1.0}
+    Examples
+    --------
+    >>> ag = PAPS(["a", "b"], seed=0)
+    >>> ag.take("x", "a"); ag.end_episode("penalty")
+    >>> ag.policy("x")  # xa is marked; xb is not
+    {'a': 0.0, 'b': 1.0}
 
-        Notes
-        -----
-        :meth:`act` and the end of an episode run on flat views of the tables
-        (:mod:`xol.fast_paths`, L-8); :meth:`policy_spec`, :meth:`act_spec` and
-        ``_learn_spec`` are the literal forms, and an agent built inside
-        :func:`xol.fast_paths.spec_paths` uses them throughout.
+    Notes
+    -----
+    :meth:`act` and the end of an episode run on flat views of the tables
+    (:mod:`xol.fast_paths`, L-8); :meth:`policy_spec`, :meth:`act_spec` and
+    ``_learn_spec`` are the literal forms, and an agent built inside
+    :func:`xol.fast_paths.spec_paths` uses them throughout.
     """
 
     Config = PAPSConfig
