@@ -163,22 +163,29 @@ def dense_world(n: int, seed: int) -> World:
     return generate_world(n_states=n, n_actions=2, branching=n, n_reward=1, n_penalty=1, seed=seed)
 
 
-def traced_bytes(agent: xol.Agent) -> int:
-    """Bytes :mod:`tracemalloc` sees allocated while unpickling a copy of ``agent``.
+def traced_bytes(agent: xol.Agent, repeats: int = 5) -> int:
+    """Bytes :mod:`tracemalloc` sees allocated while unpickling a copy of ``agent``: the least of ``repeats``.
 
     One untraced unpickling goes first, so that caches the first one fills
-    (of classes, reducers) are not counted.
+    (of classes, reducers) are not counted.  A single reading varies by a
+    few hundred bytes from call to call (the interpreter's own allocations
+    during the unpickling), which at a few kilobytes of tables moves a
+    fitted exponent by a tenth; the least of several readings is the
+    copy's own size plus the least of that noise.
     """
     blob = pickle.dumps(agent, protocol=pickle.HIGHEST_PROTOCOL)
     pickle.loads(blob)
-    tracemalloc.start()
-    try:
-        clone = pickle.loads(blob)
-        size, _ = tracemalloc.get_traced_memory()
-    finally:
-        tracemalloc.stop()
-    del clone
-    return size
+    sizes = []
+    for _ in range(repeats):
+        tracemalloc.start()
+        try:
+            clone = pickle.loads(blob)
+            size, _ = tracemalloc.get_traced_memory()
+        finally:
+            tracemalloc.stop()
+        del clone
+        sizes.append(size)
+    return min(sizes)
 
 
 def fixed_overhead(agent: xol.Agent) -> int:

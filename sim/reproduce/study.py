@@ -351,6 +351,11 @@ def _sensitivity() -> Study:
             "Improved PARP and PAPS mark penalty states by Fig. 2 word for word (PRJ-6; the default is §2.1's, I-3)",
             learner=(("improved_parp", "mark", "fig2"), ("paps", "mark", "fig2")),
         ),
+        Variant(
+            "known-selected",
+            "Improved PARP and PAPS know only the rules selected at a state (KNOW-3; the default, every action, L-9)",
+            learner=(("improved_parp", "known", "selected"), ("paps", "known", "selected")),
+        ),
         _sim(
             "opponent-fast+reaction-fast",
             "opponent top speed 0.5 m/s and gain 20 /s",
