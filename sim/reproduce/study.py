@@ -278,7 +278,7 @@ def _sim(name: str, label: str, parameter: str = "", value: float | None = None,
 
 
 def _sensitivity() -> Study:
-    """The sensitivity study of the paper's claims (spec/reproduce.md STU-7, RI-13)."""
+    """The sensitivity study of the paper's claims (spec/reproduce.md STU-7, RI-14)."""
     base = Experiment(
         "sensitivity",
         _PAPER_SIDE,
@@ -376,7 +376,7 @@ def _sensitivity() -> Study:
         purpose=(
             "Which conditions make the paper's claims hold (issue: the sensitivity study). One setting changed at a "
             "time from the baseline, plus two combinations that make the opponent harder. 20 seeds per arm, 500 "
-            "trials in blocks of 50 (RI-13 says why)."
+            "trials in blocks of 50 (RI-14 says why)."
         ),
         defaults={
             "opponent_speed": 0.3,
