@@ -66,7 +66,7 @@ def known_rules_at(rows: Sequence[int], selected: np.ndarray, known: str) -> set
     [(3, 0), (3, 1), (5, 0), (5, 1)]
     """
     if known == "actions":
-        return rules_where(rows, np.ones(selected.shape, bool))
+        return every_action(rows, selected.shape[1])
     return rules_where(rows, selected)
 
 

@@ -135,6 +135,12 @@ def current_digest(exp: dict) -> str | None:
         return None
 
 
+def stale_lines(exp: dict) -> list[str]:
+    """:data:`STALE`, as a one-item list, if ``exp``'s digest is not the one this code makes; else nothing."""
+    now = current_digest(exp)
+    return [STALE.format(now=now)] if now is not None and now != exp.get("digest") else []
+
+
 def runs(root: Path = EXAMPLES) -> list[Run]:
     """Every committed run under ``root``, the largest (most decisions) first; a study's rows are not runs here."""
     found = []
@@ -187,9 +193,7 @@ def describe(run: Run) -> list[str]:
             f"{run.run.get('workers', '?')} workers, executor `{run.run.get('executor', '?')}`"
         )
     lines.append(f"- folder: `{run.rel}/`")
-    now = current_digest(exp)
-    if now is not None and now != exp.get("digest"):
-        lines.append(STALE.format(now=now))
+    lines += stale_lines(exp)
     return lines
 
 
@@ -348,10 +352,7 @@ def study_page(folder: Path) -> str:
     if not base.exists():
         base = next(iter(sorted(folder.glob("*/experiment.json"))), base)
     if base.exists():
-        exp = json.loads(base.read_text(encoding="utf-8"))
-        now = current_digest(exp)
-        if now is not None and now != exp.get("digest"):
-            out.append(STALE.format(now=now))
+        out += stale_lines(json.loads(base.read_text(encoding="utf-8")))
     out.append("")
     for fig in sorted((folder / "figures").glob("*.png")):
         caption, alt = STUDY_FIGURES.get(fig.stem, (fig.stem.replace("_", " "), fig.stem.replace("_", " ")))
