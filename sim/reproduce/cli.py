@@ -35,7 +35,7 @@ from .diagnose import diagnose_folder
 from .experiment import METHODS, PRESETS, Experiment, camera_sweep, preset
 from .report import write_comparison
 from .run import load_experiment, run_experiment, write_outputs
-from .store import FolderLock, claim_folder, describe, finished_jobs, invalid_jobs
+from .store import FolderLock, check_digest, claim_folder, describe, finished_jobs, invalid_jobs
 from .study import STUDIES, read_study, study
 from .study_report import VERDICT_MARKS
 from .study_run import claim_study, run_study, write_study_outputs
@@ -255,6 +255,7 @@ def _main(args: argparse.Namespace) -> int:
                     None,
                     has_value=False,
                 )
+            check_digest(args.out, exp)  # REP-19: another digest's files are neither resumed nor re-reported
     else:
         exp = experiment_from_args(args)
     out = args.out or DEFAULT_ROOT / (exp.name + ("-camera" if exp.job.camera else ""))

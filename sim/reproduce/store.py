@@ -45,6 +45,7 @@ __all__ = [
     "TMP_PREFIX",
     "FolderLock",
     "FolderInUse",
+    "check_digest",
     "claim_folder",
     "read_experiment",
     "set_aside",
@@ -313,6 +314,43 @@ def read_experiment(out: Path | str) -> Experiment | None:
         ) from None
 
 
+def recorded_digest(out: Path | str) -> str | None:
+    """The configuration digest ``out/experiment.json`` records, or None if it records none (REP-19)."""
+    try:
+        data = json.loads((Path(out) / "experiment.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError):
+        return None  # no file, or a corrupt one: read_experiment names it
+    digest = data.get("digest") if isinstance(data, dict) else None
+    return digest if isinstance(digest, str) else None
+
+
+def check_digest(out: Path | str, exp: Experiment) -> None:
+    """Refuse a folder whose sweep was recorded under another configuration digest (REP-19).
+
+    The job configuration's fields can be equal while the digest is not:
+    a learner's or the simulator's defaults changed since the folder was
+    made (REP-3a).  Its job files are then another configuration's
+    results; resuming would run every job again over them and a report
+    would count none, so the folder is refused and left as it is.
+
+    Raises
+    ------
+    ConfigError
+        REP-19, naming both digests.
+    """
+    digest = recorded_digest(out)
+    if digest is not None and digest != exp.job.digest():
+        raise ConfigError(
+            "REP-19",
+            f"{out} holds a sweep made under configuration digest {digest}, and this code's is "
+            f"{exp.job.digest()} (a learner's or the simulator's defaults changed): its job files are "
+            "another configuration's results; keep the folder as it is and choose another --out, "
+            "or use --new to set its files aside and rerun",
+            None,
+            has_value=False,
+        )
+
+
 def set_aside(out: Path | str) -> Path | None:
     """Move an earlier sweep's files into ``out/replaced/<UTC time>/``; return that folder (REP-19).
 
@@ -349,7 +387,10 @@ def claim_folder(out: Path | str, exp: Experiment, *, new: bool = False) -> Path
     if new:
         return set_aside(out)
     recorded = read_experiment(out)
-    if recorded is None or recorded.job == exp.job:
+    if recorded is None:
+        return None
+    if recorded.job == exp.job:
+        check_digest(out, exp)
         return None
     raise ConfigError(
         "REP-19",

@@ -157,6 +157,49 @@ def test_resume_and_report_only_refuse_contradicting_flags(tmp_path, capsys, mod
     assert main([mode, "--out", str(tmp_path), "--trials", "6", "--no-progress"]) == 0
 
 
+def _made_by_other_defaults(out: Path) -> None:
+    """Rewrite ``out`` as code with other learner defaults would have made it: every digest another."""
+    for path in [out / "experiment.json", *(out / "jobs").glob("*.json")]:
+        data = json.loads(path.read_text())
+        data["digest"] = "0123456789abcdef"
+        path.write_text(json.dumps(data))
+
+
+def _files(out: Path) -> dict[str, bytes]:
+    """The folder's files and job files by name, without the lock (it records its holder)."""
+    return {
+        p.name: p.read_bytes() for p in [*out.iterdir(), *(out / "jobs").iterdir()] if p.is_file() and p.name != ".lock"
+    }
+
+
+@pytest.mark.spec("REP-19")
+@pytest.mark.parametrize("mode", [[], ["--resume"], ["--report-only"]])
+def test_a_folder_of_another_digest_is_refused_and_left_as_it_is(tmp_path, capsys, mode):
+    # Same job fields, other digest: what a change of a learner's defaults leaves behind.
+    # Resuming would rerun every job over the old files; a report would count 0 of them.
+    from xol.sim.reproduce.cli import main
+
+    exp = Experiment("test", ("random",), (), (0,), TINY_JOB)
+    run_experiment(exp, tmp_path, executor="serial", progress=False)
+    _made_by_other_defaults(tmp_path)
+    before = _files(tmp_path)
+    flags = mode or ["--preset", "test", "--trials", "6", "--block", "3", "--decision-period", "40"]
+    flags = flags if mode else [*flags, "--methods", "random", "--seeds", "1"]
+    if not mode:
+        with pytest.raises(SpecError, match="REP-19") as err:
+            run_experiment(exp, tmp_path, executor="serial", progress=False)
+        assert "0123456789abcdef" in str(err.value) and exp.job.digest() in str(err.value)
+    assert main([*flags, "--out", str(tmp_path), "--no-progress"]) == 2
+    line = one_line(capsys.readouterr().err)
+    assert "REP-19" in line and "0123456789abcdef" in line and "--new" in line
+    after = _files(tmp_path)
+    assert after == before
+    if not mode:  # --new sets the old files aside and runs afresh
+        assert run_experiment(exp, tmp_path, executor="serial", progress=False, new=True)["ran"] == 1
+        (aside,) = (tmp_path / "replaced").iterdir()
+        assert (aside / "jobs" / "random-s0000.json").read_bytes() == before["random-s0000.json"]
+
+
 @pytest.mark.spec("REP-19", "CLI-1")
 def test_resume_on_a_corrupt_experiment_json(tmp_path, capsys):
     from xol.sim.reproduce.cli import main
