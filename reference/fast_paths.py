@@ -50,6 +50,7 @@ __all__ = [
     "prj_episode_rows",
     "prj_episode_rows_fig2",
     "spec_paths",
+    "is_plain",
     "FastTables",
     "COUNT_LIMIT",
 ]
@@ -221,7 +222,7 @@ _SPEC_PATHS = [False]
 
 @contextmanager
 def spec_paths() -> Iterator[None]:
-    """Within this block, new Improved PARP and PAPS agents use their spec forms only.
+    """Within this block, new agents use their spec forms only (Improved PARP, PAPS, Q-learning, random).
 
     An agent reads the setting when it is built and keeps it.  The fast and
     the spec paths give the same actions, tables and generator states, bit
@@ -233,6 +234,16 @@ def spec_paths() -> Iterator[None]:
         yield
     finally:
         _SPEC_PATHS[0] = previous
+
+
+def is_plain(agent: Any, owner: type, hooks: tuple[str, ...]) -> bool:
+    """Whether ``agent`` must take :meth:`xol.Agent.act` instead of ``owner``'s fast ``act``.
+
+    True inside :func:`spec_paths`, or when the agent's class overrides one
+    of ``owner``'s ``hooks``, the methods that the fast ``act`` writes out
+    (a subclass's own ``_distribution`` or ``_record`` must be used).
+    """
+    return _SPEC_PATHS[0] or any(getattr(type(agent), h) is not getattr(owner, h) for h in hooks)
 
 
 class FastTables:

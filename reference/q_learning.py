@@ -13,11 +13,13 @@ from __future__ import annotations
 
 from collections.abc import Hashable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .agent import Agent, AgentConfig, Outcome
 from .errors import ConfigError, check_magnitude, check_real, check_unit
+from .fast_paths import is_plain
 
 __all__ = ["QLearning", "QLearningConfig"]
 
@@ -91,6 +93,49 @@ class QLearning(Agent):
         share = (1.0 - eps) / sum(greedy)
         base = eps / self.n_actions
         return {a: base + (share if g else 0.0) for a, g in zip(self.actions, greedy)}
+
+    #: The methods the fast :meth:`act` writes out: a subclass that overrides one takes ``Agent.act``.
+    FAST_HOOKS = ("_distribution", "_record", "_take", "_row")
+
+    def __init__(self, actions: Any, config: AgentConfig | None = None, seed: Any = None, *, observations: Any = None):
+        super().__init__(actions, config, seed, observations=observations)
+        self._plain = is_plain(self, QLearning, self.FAST_HOOKS)  # inside spec_paths() too
+
+    def act(self, observation: Hashable) -> Hashable:
+        """Fast form of :meth:`~xol.agent.Agent.act_spec` (AG-3, QL-2, QL-4), bit for bit.
+
+        One list of the row gives both the epsilon-greedy probabilities of
+        :meth:`_distribution`, walked as :meth:`Agent.act` walks them, and the
+        ``max Q(s', .)`` of QL-2's update of the previous rule (read before
+        that update, as :meth:`_record` reads it).  The tests check it
+        against ``act_spec`` and :meth:`Agent.act`.
+        """
+        if self._plain:
+            return Agent.act(self, observation)
+        row = self._row(observation)
+        q = self.q[row].tolist()
+        best = max(q)
+        cfg = self.config
+        eps = cfg.epsilon
+        base = eps / self.n_actions
+        greedy = base + (1.0 - eps) / q.count(best)  # the greedy actions compared exactly, as in _distribution
+        u = self.rng.random()
+        cumulative, ai = 0.0, 0
+        for i, v in enumerate(q):
+            p = greedy if v == best else base + 0.0
+            if p > 0.0:
+                cumulative += p
+                ai = i
+                if u < cumulative:
+                    break
+        trace = self._trace
+        trace.append((row, ai))
+        if len(trace) >= 2:  # QL-2, as in _record
+            prev = trace[-2]
+            target = cfg.step_reward + cfg.discount * best
+            value = self.q.item(prev)  # a Python float: the same IEEE arithmetic as numpy's float64
+            self.q[prev] = value + cfg.alpha * (target - value)
+        return self.actions[ai]
 
     def _record(self, row: int, ai: int) -> None:
         if len(self._trace) >= 2:  # QL-2: the previous step's update, now that s' is known

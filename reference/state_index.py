@@ -14,9 +14,16 @@ import numbers
 from collections.abc import Hashable, Sequence
 from typing import Any, Literal, overload
 
+import numpy as np
+
 from .errors import ConfigError, ObservationError, check_whole, is_whole
 
 __all__ = ["StateIndex"]
+
+#: numpy's integer scalar types (``numpy.int64`` and the rest): the observations
+#: of most envs (Gymnasium's ``Discrete``, the soccer env), told apart by type
+#: at every act without the slow ``numbers.Integral`` check.
+_NUMPY_INTEGERS = frozenset(np.dtype(c).type for c in np.typecodes["AllInteger"])
 
 
 class StateIndex:
@@ -77,6 +84,8 @@ class StateIndex:
         if self._identity:
             if type(s) is int and 0 <= s < self._identity:  # the common case, fast
                 return s
+            if type(s) in _NUMPY_INTEGERS and 0 <= (v := int(s)) < self._identity:  # type: ignore[call-overload]
+                return v  # the next most common, told by type
             # a numpy integer: is_whole written out, as this runs at every act
             if isinstance(s, numbers.Integral) and not isinstance(s, bool) and 0 <= s < self._identity:
                 return int(s)

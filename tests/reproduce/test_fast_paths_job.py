@@ -26,7 +26,10 @@ def _bytes(result: dict) -> str:
 
 
 @pytest.mark.spec("REP-1", "AG-3", "IPARP-4", "PAPS-3")
-@pytest.mark.parametrize("method, gamma", [("improved_parp", 0.5), ("improved_parp", 1.0), ("paps", None)])
+@pytest.mark.parametrize(
+    "method, gamma",
+    [("improved_parp", 0.5), ("improved_parp", 1.0), ("paps", None), ("q_learning", None), ("random", None)],
+)
 def test_a_job_is_the_same_bytes_with_the_fast_and_the_spec_paths(method, gamma):
     job = Job(method, gamma, 1, JobConfig(trials=12, block=4, soccer=TINY_JOB.soccer))
     fast = run_job(job)
@@ -51,7 +54,9 @@ def test_the_first_block_of_a_committed_example_job_is_reproduced(name):
 
 
 @pytest.mark.spec("REP-1", "REP-3a")
-@pytest.mark.parametrize("name", ["paps-s0000.json", "improved_parp-g1-s0000.json"])
+@pytest.mark.parametrize(
+    "name", ["paps-s0000.json", "improved_parp-g1-s0000.json", "q_learning-s0001.json", "random-s0002.json"]
+)
 def test_a_whole_committed_example_job_is_rerun_to_the_same_bytes(name):
     # The refactorings (registry, agent split, one trial loop, fast simulator) change no result: the
     # committed job file is reproduced field for field, timing aside (issue 12's "behaviour must not change").

@@ -1,0 +1,151 @@
+"""The fast ``act`` of Q-learning and of the random agent equals their spec forms, bit for bit (AG-3, QL-2, RND-1).
+
+Two agents with the same seed, one built inside :func:`xol.fast_paths.spec_paths`
+(so that its ``act`` is :meth:`xol.Agent.act` over ``_distribution`` and
+``_record``), are driven by the same random program; after every step their
+actions, tables (bytes, so a signed zero counts), episodes and generator
+states must be identical, and ``act`` must return what ``act_spec`` returns.
+"""
+
+import pickle
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import xol
+from tests.learners.strategies_learners import state_of
+from xol.fast_paths import spec_paths
+
+ACTS = ["a", "b", "c", "d"]
+FEW = ["x", "y", 0, np.int64(0), 5]
+
+CONFIGS = {
+    xol.QLearning: [
+        None,
+        xol.QLearningConfig(epsilon=0.0),
+        xol.QLearningConfig(epsilon=1.0),
+        xol.QLearningConfig(epsilon=0.37, alpha=1.0, discount=1.0),
+        xol.QLearningConfig(step_reward=-0.01, discount=0.0, initial_q=0.5),
+        xol.QLearningConfig(initial_q=-0.0, step_reward=-0.0, reward=0.0, penalty=-0.0),
+        xol.QLearningConfig(alpha=0.3, reward=2.5, penalty=-7.0, epsilon=0.05),
+    ],
+    xol.RandomAgent: [None],
+}
+
+op = st.one_of(
+    st.tuples(st.just("act"), st.sampled_from(FEW)),
+    st.tuples(st.just("act"), st.sampled_from(FEW)),
+    st.tuples(st.just("act"), st.sampled_from(FEW)),
+    st.tuples(st.just("take"), st.sampled_from(FEW), st.sampled_from(ACTS)),
+    st.tuples(st.just("end"), st.sampled_from(["reward", "penalty"])),
+    st.tuples(st.just("reset")),
+    st.tuples(st.just("pickle")),
+)
+
+
+def _pair(cls, config, seed, observations=None):
+    fast = cls(ACTS, config, seed=seed, observations=observations)
+    with spec_paths():
+        spec = cls(ACTS, config, seed=seed, observations=observations)
+    assert not fast._plain and spec._plain
+    return fast, spec
+
+
+def _drive(fast, spec, program, states):
+    for o in program:
+        if o[0] == "act":
+            assert fast.act(o[1]) == spec.act(o[1])
+        elif o[0] == "take":
+            fast.take(o[1], o[2])
+            spec.take(o[1], o[2])
+        elif o[0] == "end":
+            if not fast.episode:
+                continue
+            fast.end_episode(o[1])
+            spec.end_episode(o[1])
+        elif o[0] == "pickle":
+            fast = pickle.loads(pickle.dumps(fast))
+        else:
+            fast.reset_episode()
+            spec.reset_episode()
+        assert state_of(fast) == state_of(spec)
+        for s in states:
+            assert fast.policy(s) == spec.policy(s)
+    return fast, spec
+
+
+@pytest.mark.spec("AG-3", "AG-4", "QL-2", "QL-3", "QL-4", "RND-1", "SEL-7")
+@pytest.mark.parametrize("cls", [xol.QLearning, xol.RandomAgent], ids=lambda c: c.__name__)
+@settings(max_examples=80)
+@given(data=st.data(), program=st.lists(op, min_size=20, max_size=200), seed=st.integers(0, 2**16))
+def test_fast_act_and_the_spec_path_agree_after_every_step(cls, data, program, seed):
+    fast, spec = _pair(cls, data.draw(st.sampled_from(CONFIGS[cls])), seed)
+    _drive(fast, spec, program, FEW)
+
+
+@pytest.mark.spec("AG-3", "AG-8", "QL-2", "QL-4", "RND-1")
+@pytest.mark.parametrize("cls", [xol.QLearning, xol.RandomAgent], ids=lambda c: c.__name__)
+@settings(max_examples=30)
+@given(
+    program=st.lists(
+        st.one_of(
+            st.tuples(st.just("act"), st.sampled_from([0, 1, 2, np.int64(1), np.uint8(2), np.int32(0)])),
+            st.tuples(st.just("take"), st.integers(0, 2), st.sampled_from(ACTS)),
+            st.tuples(st.just("end"), st.sampled_from(["reward", "penalty"])),
+        ),
+        min_size=20,
+        max_size=150,
+    ),
+    seed=st.integers(0, 2**16),
+)
+def test_fast_act_on_a_declared_count_space_with_numpy_observations(cls, program, seed):
+    # Gymnasium's Discrete and the soccer env give numpy integers: the same rows as the ints.
+    fast, spec = _pair(cls, None, seed, observations=3)
+    _drive(fast, spec, program, [0, 1, 2])
+
+
+@pytest.mark.spec("AG-3")
+@pytest.mark.parametrize("cls", [xol.QLearning, xol.RandomAgent], ids=lambda c: c.__name__)
+@settings(max_examples=40)
+@given(program=st.lists(op, min_size=5, max_size=80), seed=st.integers(0, 2**16))
+def test_act_returns_what_act_spec_returns(cls, program, seed):
+    # act_spec is literally sample(policy(observation), rng), then take.
+    a, b = cls(ACTS, seed=seed), cls(ACTS, seed=seed)
+    for o in program:
+        if o[0] == "act":
+            assert a.act(o[1]) == b.act_spec(o[1])
+        elif o[0] == "end" and a.episode:
+            a.end_episode(o[1])
+            b.end_episode(o[1])
+        assert state_of(a) == state_of(b)
+
+
+@pytest.mark.spec("AG-3", "QL-2")
+@pytest.mark.parametrize("cls", [xol.QLearning, xol.RandomAgent], ids=lambda c: c.__name__)
+@pytest.mark.parametrize("hook", ["_distribution", "_record"])
+def test_a_subclass_that_overrides_a_hook_takes_the_plain_path(cls, hook):
+    calls = []
+
+    def wrapped(self, *args):
+        calls.append(hook)
+        return getattr(cls, hook)(self, *args)
+
+    sub = type("Sub", (cls,), {hook: wrapped})
+    ag = sub(ACTS, seed=0)
+    assert ag._plain
+    ag.act("x")
+    assert calls == [hook]
+
+
+@pytest.mark.spec("QL-4")
+def test_the_fast_walk_follows_the_greedy_actions_at_epsilon_zero():
+    # epsilon 0: only the actions of greatest Q have probability, shared equally (QL-4).
+    ql = xol.QLearning(ACTS, xol.QLearningConfig(epsilon=0.0, alpha=1.0), seed=1)
+    ql.q[ql._row("s")] = [0.0, 2.0, 2.0, 1.0]
+    picks = set()
+    for _ in range(200):
+        ql.reset_episode()  # one rule an episode: no QL-2 update moves the row
+        picks.add(ql.act("s"))
+    assert picks == {"b", "c"}
