@@ -7,8 +7,6 @@ actions, tables (bytes, so a signed zero counts), episodes and generator
 states must be identical, and ``act`` must return what ``act_spec`` returns.
 """
 
-import pickle
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -16,6 +14,7 @@ from hypothesis import strategies as st
 
 import xol
 from tests.learners.strategies_learners import state_of
+from tests.property.test_fast_paths import _drive as drive
 from xol.fast_paths import spec_paths
 
 ACTS = ["a", "b", "c", "d"]
@@ -54,26 +53,7 @@ def _pair(cls, config, seed, observations=None):
 
 
 def _drive(fast, spec, program, states):
-    for o in program:
-        if o[0] == "act":
-            assert fast.act(o[1]) == spec.act(o[1])
-        elif o[0] == "take":
-            fast.take(o[1], o[2])
-            spec.take(o[1], o[2])
-        elif o[0] == "end":
-            if not fast.episode:
-                continue
-            fast.end_episode(o[1])
-            spec.end_episode(o[1])
-        elif o[0] == "pickle":
-            fast = pickle.loads(pickle.dumps(fast))
-        else:
-            fast.reset_episode()
-            spec.reset_episode()
-        assert state_of(fast) == state_of(spec)
-        for s in states:
-            assert fast.policy(s) == spec.policy(s)
-    return fast, spec
+    return drive(fast, spec, program, states, policy_spec=False)  # the baselines' policy is their spec form
 
 
 @pytest.mark.spec("AG-3", "AG-4", "QL-2", "QL-3", "QL-4", "RND-1", "SEL-7")

@@ -69,7 +69,8 @@ def _pair(cls, config, seed, observations=None):
     return fast, spec
 
 
-def _drive(fast, spec, program, states=FEW):
+def _drive(fast, spec, program, states=FEW, *, policy_spec=True):
+    """Run ``program`` on both agents; after every step their state and policies must be the same."""
     for o in program:
         if o[0] == "act":
             assert fast.act(o[1]) == spec.act(o[1])
@@ -88,7 +89,9 @@ def _drive(fast, spec, program, states=FEW):
             spec.reset_episode()
         assert state_of(fast) == state_of(spec)
         for s in states:
-            assert fast.policy(s) == spec.policy(s) == spec.policy_spec(s)
+            assert fast.policy(s) == spec.policy(s)
+            if policy_spec:
+                assert fast.policy(s) == spec.policy_spec(s)
     return fast, spec
 
 
