@@ -102,6 +102,11 @@ class Run:
         return sum(float((j.get("timing") or {}).get("cpu_s", 0.0)) for j in self.jobs)
 
     @property
+    def wall_s(self) -> float:
+        """The jobs' wall times summed (``timing.wall_s``): the elapsed time times the workers, across sessions."""
+        return sum(float((j.get("timing") or {}).get("wall_s", 0.0)) for j in self.jobs)
+
+    @property
     def decision_period(self) -> int:
         return int(self.experiment.get("job", {}).get("soccer", {}).get("decision_period", 1))
 
@@ -185,7 +190,8 @@ def describe(run: Run) -> list[str]:
         f"- {len(seeds)} seeds, {exp.get('job', {}).get('trials', '?')} trials each, "
         f"a decision every {run.decision_period} physics step(s) ({3 * run.decision_period} ms)",
         f"- jobs finished: **{len(run.jobs)} of {run.expected}**; {run.decisions:,} decisions in all",
-        f"- CPU time of the jobs: {_hours(run.cpu_s)} (the sum of the job files' `timing.cpu_s`)",
+        f"- CPU time of the jobs: {_hours(run.cpu_s)} (the sum of the job files' `timing.cpu_s`); "
+        f"their wall times summed: {_hours(run.wall_s)}",
     ]
     if run.run.get("wall_s"):
         lines.append(
@@ -195,6 +201,27 @@ def describe(run: Run) -> list[str]:
     lines.append(f"- folder: `{run.rel}/`")
     lines += stale_lines(exp)
     return lines
+
+
+def verdict_sentence(claims: list[tuple[str, str, str, str]]) -> str:
+    """The verdicts in one plain sentence: which claims the run confirms, does not support, leaves inconclusive."""
+
+    def ids(verdict: str) -> list[str]:
+        return [cid for cid, _, _, v in claims if v == verdict]
+
+    def names(found: list[str]) -> str:
+        return found[0] if len(found) == 1 else f"{', '.join(found[:-1])} and {found[-1]}"
+
+    parts = []
+    if ids("confirmed"):
+        parts.append(f"it confirms {names(ids('confirmed'))}")
+    if ids("not supported"):
+        parts.append(f"it does not support {names(ids('not supported'))}")
+    if ids("inconclusive"):
+        parts.append(
+            f"{names(ids('inconclusive'))} {'stays' if len(ids('inconclusive')) == 1 else 'stay'} inconclusive"
+        )
+    return f"In short: {'; '.join(parts)}." if parts else ""
 
 
 def page(run: Run) -> str:
@@ -220,7 +247,7 @@ def page(run: Run) -> str:
             "|---|---|---|",
         ]
         out += [f"| {cid}. {text} | {paper} | **{verdict}** |" for cid, text, paper, verdict in claims]
-        out += [""]
+        out += ["", verdict_sentence(claims), ""]
     figures = sorted(
         (run.path / "figures").glob("*.png"),
         key=lambda p: (list(FIGURES).index(p.stem) if p.stem in FIGURES else 99, p.name),

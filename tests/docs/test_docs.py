@@ -111,6 +111,22 @@ def test_results_pages_are_read_from_the_committed_runs():
     assert [r.slug for r in runs] == [re.search(r"<runs/([^>]+)>", line).group(1) for line in rows]
 
 
+def test_a_run_page_says_its_verdicts_in_one_plain_sentence():
+    results = _results_module()
+    claims = [
+        ("C1", "t", "p", "not supported"),
+        ("C2", "t", "p", "inconclusive"),
+        ("C3", "t", "p", "not supported"),
+        ("C4", "t", "p", "confirmed"),
+    ]
+    assert results.verdict_sentence(claims) == (
+        "In short: it confirms C4; it does not support C1 and C3; C2 stays inconclusive."
+    )
+    assert results.verdict_sentence([("C5", "t", "p", "inconclusive"), ("C6", "t", "p", "inconclusive")]) == (
+        "In short: C5 and C6 stay inconclusive."
+    )
+
+
 def test_a_committed_study_has_a_page_and_its_rows_are_not_runs():
     """Each committed study (a folder with study.json) gets a page of its own; its rows stay off the runs table."""
     results = _results_module()
