@@ -50,6 +50,7 @@ import numpy as np
 from .agent import Agent, CreditConfig, Outcome
 from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, check_unit
+from .fast_paths import is_plain, walk_of
 from .known import check_known, every_action
 from .marks import check_mark, prj_fig2
 from .prj import prj
@@ -196,7 +197,17 @@ class PARP(Agent):
     #: How many of each rule's recorded consequences were a penalty, ``(rows, M)`` int64.
     n_penalized: np.ndarray
 
+    #: The methods the fast :meth:`act` stands beside: a subclass that overrides one takes ``Agent.act``.
+    FAST_HOOKS = ("_distribution", "_record", "_take", "_row", "_learn")
+    #: What the policy reads: assigning one of them empties the kept walks.
+    POLICY_INPUTS = frozenset(
+        {*TABLES, "transitions", "leads_to", "penalized", "penalty_rules", "penalty_states", "live"}
+    )
+
     def __init__(self, actions, config=None, seed=None, *, observations=None):
+        #: Each row's sampling walk (:func:`xol.fast_paths.walk_of` of the policy), kept until the
+        #: episode ends: the policy reads tables that only the end of an episode changes (L-8).
+        self._policy_walks: dict[int, tuple] = {}
         self.transitions: dict[tuple[int, int], dict[int, int]] = {}
         self.leads_to: dict[int, list[tuple[int, int]]] = defaultdict(list)
         self.penalized: set[tuple[int, int]] = set()
@@ -207,6 +218,40 @@ class PARP(Agent):
         self.revisited = 0  # states unmarked and judged again, over all episodes
         super().__init__(actions, config, seed, observations=observations)
         self.z = NormalDist().inv_cdf(0.5 + self.config.confidence / 2)
+        self._plain = is_plain(self, PARP, self.FAST_HOOKS)  # inside spec_paths() too
+
+    def __setattr__(self, name: str, value) -> None:
+        object.__setattr__(self, name, value)
+        if name in self.POLICY_INPUTS:  # a table replaced: the walks kept are stale
+            object.__setattr__(self, "_policy_walks", {})
+
+    def __getstate__(self) -> dict:
+        return {**self.__dict__, "_policy_walks": {}}  # derived data, remade on use
+
+    def tables_changed(self) -> None:
+        """Empty the kept walks: call it after writing a table or the judgment in place (L-8)."""
+        self._policy_walks = {}
+
+    def act(self, observation: Hashable) -> Hashable:
+        """Sample from :meth:`policy` and record the selection, as :meth:`act_spec` does (AG-3, SEL-7).
+
+        The fast form of :meth:`xol.Agent.act`: the row's sampling walk is
+        kept from its first draw until the episode ends, since the policy
+        reads only tables that :meth:`end_episode` changes, and the same
+        ``rng.random()`` is walked over it (L-8).
+        """
+        if self._plain:
+            return Agent.act(self, observation)
+        row = self._row(observation)
+        walk = self._policy_walks.get(row)
+        if walk is None:
+            walk = self._policy_walks[row] = walk_of(list(self._distribution(row).values()))
+        u = self.rng.random()
+        for cumulative, ai in walk:  # noqa: B007 - ai, the step selected, is read after the loop
+            if u < cumulative:
+                break
+        self._trace.append((row, ai))  # _take: PARP records nothing until the episode ends
+        return self.actions[ai]
 
     def _tables(self):
         return [
@@ -315,6 +360,7 @@ class PARP(Agent):
     # --- learning (PARP-2, PARP-5, PARP-6) ----------------------------------------
 
     def _learn(self, outcome: Outcome, kind: Hashable | None) -> None:
+        self._policy_walks = {}  # the tables change: every kept walk is stale
         trace = self._trace
         S = self.penalty_states
         # Under mark="fig2" the tables are recorded alike and judged afresh at the end (PRJ-7).

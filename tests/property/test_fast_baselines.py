@@ -1,4 +1,4 @@
-"""The fast ``act`` of Q-learning and of the random agent equals their spec forms, bit for bit (AG-3, QL-2, RND-1).
+"""The fast ``act`` of Q-learning, the random agent and PARP equals their spec forms, bit for bit (AG-3, QL-2, PARP-3).
 
 Two agents with the same seed, one built inside :func:`xol.fast_paths.spec_paths`
 (so that its ``act`` is :meth:`xol.Agent.act` over ``_distribution`` and
@@ -31,7 +31,15 @@ CONFIGS = {
         xol.QLearningConfig(alpha=0.3, reward=2.5, penalty=-7.0, epsilon=0.05),
     ],
     xol.RandomAgent: [None],
+    xol.PARP: [
+        None,
+        xol.PARPConfig(selection="rpm"),
+        xol.PARPConfig(mark="fig2"),
+        xol.PARPConfig(known="selected"),
+        xol.PARPConfig(mark="fig2", known="selected", selection="rpm"),
+    ],
 }
+LEARNERS = list(CONFIGS)
 
 op = st.one_of(
     st.tuples(st.just("act"), st.sampled_from(FEW)),
@@ -56,8 +64,8 @@ def _drive(fast, spec, program, states):
     return drive(fast, spec, program, states, policy_spec=False)  # the baselines' policy is their spec form
 
 
-@pytest.mark.spec("AG-3", "AG-4", "QL-2", "QL-3", "QL-4", "RND-1", "SEL-7")
-@pytest.mark.parametrize("cls", [xol.QLearning, xol.RandomAgent], ids=lambda c: c.__name__)
+@pytest.mark.spec("AG-3", "AG-4", "QL-2", "QL-3", "QL-4", "RND-1", "PARP-3", "PARP-4", "SEL-7")
+@pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 @settings(max_examples=80)
 @given(data=st.data(), program=st.lists(op, min_size=20, max_size=200), seed=st.integers(0, 2**16))
 def test_fast_act_and_the_spec_path_agree_after_every_step(cls, data, program, seed):
@@ -65,8 +73,8 @@ def test_fast_act_and_the_spec_path_agree_after_every_step(cls, data, program, s
     _drive(fast, spec, program, FEW)
 
 
-@pytest.mark.spec("AG-3", "AG-8", "QL-2", "QL-4", "RND-1")
-@pytest.mark.parametrize("cls", [xol.QLearning, xol.RandomAgent], ids=lambda c: c.__name__)
+@pytest.mark.spec("AG-3", "AG-8", "QL-2", "QL-4", "RND-1", "PARP-3")
+@pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 @settings(max_examples=30)
 @given(
     program=st.lists(
@@ -87,7 +95,7 @@ def test_fast_act_on_a_declared_count_space_with_numpy_observations(cls, program
 
 
 @pytest.mark.spec("AG-3")
-@pytest.mark.parametrize("cls", [xol.QLearning, xol.RandomAgent], ids=lambda c: c.__name__)
+@pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 @settings(max_examples=40)
 @given(program=st.lists(op, min_size=5, max_size=80), seed=st.integers(0, 2**16))
 def test_act_returns_what_act_spec_returns(cls, program, seed):
@@ -102,8 +110,8 @@ def test_act_returns_what_act_spec_returns(cls, program, seed):
         assert state_of(a) == state_of(b)
 
 
-@pytest.mark.spec("AG-3", "QL-2")
-@pytest.mark.parametrize("cls", [xol.QLearning, xol.RandomAgent], ids=lambda c: c.__name__)
+@pytest.mark.spec("AG-3", "QL-2", "PARP-3")
+@pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 @pytest.mark.parametrize("hook", ["_distribution", "_record"])
 def test_a_subclass_that_overrides_a_hook_takes_the_plain_path(cls, hook):
     calls = []
@@ -129,3 +137,21 @@ def test_the_fast_walk_follows_the_greedy_actions_at_epsilon_zero():
         ql.reset_episode()  # one rule an episode: no QL-2 update moves the row
         picks.add(ql.act("s"))
     assert picks == {"b", "c"}
+
+
+@pytest.mark.spec("AG-3", "PARP-3")
+def test_parp_tables_written_in_place_are_seen_after_tables_changed():
+    # The walks PARP keeps within an episode are derived data: an in-place write and
+    # tables_changed(), or an assignment, must reach the next act (L-8).
+    fast, spec = _pair(xol.PARP, None, 5)
+    # xa and ya rational, so the policy at x is "a" alone; then xa is judged a penalty rule by hand.
+    program = [("take", "x", "a"), ("take", "y", "a"), ("end", "reward"), ("act", "x")]
+    fast, spec = _drive(fast, spec, program, ["x", "y"])
+    assert fast.policy("x")["a"] == 1.0
+    for ag in (fast, spec):
+        ag.penalty_rules.add(ag.rule("x", "a"))  # in place
+        ag.tables_changed()
+    fast, spec = _drive(fast, spec, [("act", "x")] * 20, ["x"])
+    for ag in (fast, spec):
+        ag.penalty_rules = set()  # assigned
+    _drive(fast, spec, [("act", "x")] * 20 + [("end", "penalty"), ("act", "x")], ["x"])

@@ -28,7 +28,14 @@ def _bytes(result: dict) -> str:
 @pytest.mark.spec("REP-1", "AG-3", "IPARP-4", "PAPS-3")
 @pytest.mark.parametrize(
     "method, gamma",
-    [("improved_parp", 0.5), ("improved_parp", 1.0), ("paps", None), ("q_learning", None), ("random", None)],
+    [
+        ("improved_parp", 0.5),
+        ("improved_parp", 1.0),
+        ("paps", None),
+        ("parp", None),
+        ("q_learning", None),
+        ("random", None),
+    ],
 )
 def test_a_job_is_the_same_bytes_with_the_fast_and_the_spec_paths(method, gamma):
     job = Job(method, gamma, 1, JobConfig(trials=12, block=4, soccer=TINY_JOB.soccer))
