@@ -228,6 +228,11 @@ class PARP(Agent):
     def __getstate__(self) -> dict:
         return {**self.__dict__, "_policy_walks": {}}  # derived data, remade on use
 
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update({"_policy_walks": {}, **state})
+        if "_plain" not in state:  # pickled before the fast act existed
+            self.__dict__["_plain"] = is_plain(self, PARP, self.FAST_HOOKS)
+
     def tables_changed(self) -> None:
         """Empty the kept walks: call it after writing a table or the judgment in place (L-8)."""
         self._policy_walks = {}

@@ -101,6 +101,11 @@ class QLearning(Agent):
         super().__init__(actions, config, seed, observations=observations)
         self._plain = is_plain(self, QLearning, self.FAST_HOOKS)  # inside spec_paths() too
 
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        if "_plain" not in state:  # pickled before the fast act existed
+            self._plain = is_plain(self, QLearning, self.FAST_HOOKS)
+
     def act(self, observation: Hashable) -> Hashable:
         """Fast form of :meth:`~xol.agent.Agent.act_spec` (AG-3, QL-2, QL-4), bit for bit.
 

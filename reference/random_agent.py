@@ -43,6 +43,12 @@ class RandomAgent(Agent):
         #: The walk's running sums over the uniform policy, in action order (SEL-7).
         self._cumulative = list(accumulate(self._uniform.values()))
 
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        if "_cumulative" not in state:  # pickled before the fast act existed
+            self._plain = is_plain(self, RandomAgent, self.FAST_HOOKS)
+            self._cumulative = list(accumulate(self._uniform.values()))
+
     def act(self, observation: Hashable) -> Hashable:
         """Fast form of :meth:`~xol.agent.Agent.act_spec` (AG-3): the same draw and action, by bisection.
 

@@ -155,3 +155,15 @@ def test_parp_tables_written_in_place_are_seen_after_tables_changed():
     for ag in (fast, spec):
         ag.penalty_rules = set()  # assigned
     _drive(fast, spec, [("act", "x")] * 20 + [("end", "penalty"), ("act", "x")], ["x"])
+
+
+@pytest.mark.spec("AG-3")
+@pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
+def test_an_agent_pickled_before_the_fast_act_existed_still_acts_the_same(cls):
+    # Its state has none of the fast path's attributes: they are made again on loading.
+    fast, spec = _pair(cls, None, 2)
+    fast, spec = _drive(fast, spec, [("act", "x"), ("act", "y"), ("end", "penalty"), ("act", "x")], ["x"])
+    state = {k: v for k, v in fast.__dict__.items() if k not in ("_plain", "_cumulative", "_policy_walks")}
+    old = cls.__new__(cls)
+    old.__setstate__(state)
+    _drive(old, spec, [("act", "x"), ("act", "y"), ("end", "reward"), ("act", "y")] * 5, ["x", "y"])
