@@ -110,9 +110,9 @@ class QLearning(Agent):
         """Fast form of :meth:`~xol.agent.Agent.act_spec` (AG-3, QL-2, QL-4), bit for bit.
 
         One list of the row gives both the epsilon-greedy probabilities of
-        :meth:`_distribution`, walked as :meth:`Agent.act` walks them, and the
+        ``_distribution``, walked as :meth:`Agent.act` walks them, and the
         ``max Q(s', .)`` of QL-2's update of the previous rule (read before
-        that update, as :meth:`_record` reads it).  The tests check it
+        that update, as ``_record`` reads it).  The tests check it
         against ``act_spec`` and :meth:`Agent.act`.
         """
         if self._plain:
