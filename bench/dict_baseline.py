@@ -73,8 +73,8 @@ class DictImprovedPARP:
                 elif cls[r[1]] == 0:
                     cls[r[1]] = 1
             return
-        # PRJ[episode] with a worklist: live rules per state, states that lead on
-        rules = set(trace)
+        # PRJ[episode] with a worklist: live rules per state, states that lead on.  Every action
+        # at a met state is known (KNOW-1): one neither irrational nor of PL > gamma is live.
         live, settled = {}, set()
         for s in {s for s, _ in trace}:
             n, npen, _, cls = rows[s]
@@ -82,7 +82,7 @@ class DictImprovedPARP:
             for a in range(M):
                 if cls[a] == 1 or (n[a] and npen[a] / n[a] > self.gamma):
                     settled.add((s, a))
-                elif n[a] or (s, a) in rules:
+                else:
                     count += 1
             live[s] = count
         last = trace[-1]
