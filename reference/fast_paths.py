@@ -288,9 +288,8 @@ class FastTables:
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         owner = next(k for k in type(self).__mro__ if "FAST_HOOKS" in k.__dict__)
-        overridden = any(getattr(type(self), h) is not getattr(owner, h) for h in owner.__dict__["FAST_HOOKS"])
         self._spec_paths = _SPEC_PATHS[0]
-        self._plain = overridden or self._spec_paths
+        self._plain = is_plain(self, owner, owner.__dict__["FAST_HOOKS"])
         self._credit_lists: dict[float, list[float]] = {}
         super().__init__(*args, **kwargs)
 
