@@ -176,9 +176,9 @@ def _write_seed_strip(rates: Rates, folder: Path, plt) -> Path | None:
     return _save(fig, plt, folder, SEEDS_FIGURE, cap, (cap_h + 1.2) / fig_h, 1 - 0.35 / fig_h)
 
 
-def _save(fig, plt, folder: Path, name: str, cap: str, bottom: float, top: float) -> Path:
+def _save(fig, plt, folder: Path, name: str, cap: str, bottom: float, top: float, left: float = 0.09) -> Path:
     """Lay out, caption and write a figure, atomically (a half-written file is never left under its name)."""
-    fig.subplots_adjust(bottom=bottom, top=top, left=0.09, right=0.98)
+    fig.subplots_adjust(bottom=bottom, top=top, left=left, right=0.98)
     fig.text(0.01, 0.01, cap, fontsize=9, va="bottom", ha="left", family="sans-serif")
     path = folder / name
     tmp = folder / f".tmp-{name}"

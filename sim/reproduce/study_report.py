@@ -470,6 +470,25 @@ _VERDICT_COLOURS = {
 }
 
 
+def label_margin(labels: list[str], width_in: float, fontsize: float) -> float:
+    """The left margin, as a fraction of a figure ``width_in`` inches wide, that fits the longest y label.
+
+    A character of DejaVu Sans is at most about 0.62 em wide, so a label of
+    ``n`` characters at ``fontsize`` points takes about ``0.62 n fontsize / 72``
+    inches; a quarter inch more leaves room for the ticks.  Never less than
+    the figures' usual 0.09, never more than half the figure.
+
+    Examples
+    --------
+    >>> label_margin(["default"], 11, 8)
+    0.09
+    >>> round(label_margin(["opponent-fast+reaction-fast"], 11, 8), 3)
+    0.192
+    """
+    longest = max((len(s) for s in labels), default=0)
+    return min(0.5, max(0.09, (0.62 * longest * fontsize / 72 + 0.25) / width_in))
+
+
 def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
     """The verdict heat map, late success against each varied setting, and the seeds of each row."""
     import matplotlib
@@ -509,7 +528,8 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
     ax.set_xticks(range(len(ids)), ids, fontsize=8 if len(ids) > 6 else 10)
     ax.set_yticks(range(len(rows)), [r.variant.name for r in rows], fontsize=8)
     ax.set_title(f"Study {st.name}: verdict of each claim per variant", pad=4)
-    paths.append(_save(fig, plt, folder, "study_verdicts.png", cap, 0.55 / h + 0.03, 1 - 0.35 / h))
+    left = label_margin([r.variant.name for r in rows], 11, 8)
+    paths.append(_save(fig, plt, folder, "study_verdicts.png", cap, 0.55 / h + 0.03, 1 - 0.35 / h, left))
     # 2. success against each varied parameter
     params: dict = {}
     for r in rows:
@@ -581,7 +601,8 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
     axes[0][0].set_yticks(range(n_lines), [name for name, _, _ in panels[0][1]], fontsize=8)
     axes[0][0].invert_yaxis()
     cap = "Each dot is one seed's late success in that variant; the bar is the mean."
-    paths.append(_save(fig, plt, folder, "study_seeds.png", cap, 0.75 / fig_h + 0.05, 1 - 0.35 / fig_h))
+    left = label_margin([name for name, _, _ in panels[0][1]], 5 * len(panels) + 1, 8)
+    paths.append(_save(fig, plt, folder, "study_seeds.png", cap, 0.75 / fig_h + 0.05, 1 - 0.35 / fig_h, left))
     # 4. learning curves of the arms, for the questions beyond the paper (they compare curves)
     if st.claims != "paper":
         fig, axes = plt.subplots(2, 2, figsize=(11, 8.0), squeeze=False)
