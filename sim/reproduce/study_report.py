@@ -526,9 +526,10 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
             ax.text(j, i, text, ha="center", va="center", fontsize=7)
     ids = [c.id for c in rows[-1].claims]
     ax.set_xticks(range(len(ids)), ids, fontsize=8 if len(ids) > 6 else 10)
-    ax.set_yticks(range(len(rows)), [r.variant.name for r in rows], fontsize=8)
+    names = [r.variant.name for r in rows]
+    ax.set_yticks(range(len(rows)), names, fontsize=8)
     ax.set_title(f"Study {st.name}: verdict of each claim per variant", pad=4)
-    left = label_margin([r.variant.name for r in rows], 11, 8)
+    left = label_margin(names, fig.get_figwidth(), 8)
     paths.append(_save(fig, plt, folder, "study_verdicts.png", cap, 0.55 / h + 0.03, 1 - 0.35 / h, left))
     # 2. success against each varied parameter
     params: dict = {}
@@ -598,10 +599,11 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
         ax.set_xlim(-2, 102)
         ax.grid(alpha=0.3, axis="x")
         ax.set_xlabel("late success rate (%)")
-    axes[0][0].set_yticks(range(n_lines), [name for name, _, _ in panels[0][1]], fontsize=8)
+    names = [name for name, _, _ in panels[0][1]]
+    axes[0][0].set_yticks(range(n_lines), names, fontsize=8)
     axes[0][0].invert_yaxis()
     cap = "Each dot is one seed's late success in that variant; the bar is the mean."
-    left = label_margin([name for name, _, _ in panels[0][1]], 5 * len(panels) + 1, 8)
+    left = label_margin(names, fig.get_figwidth(), 8)
     paths.append(_save(fig, plt, folder, "study_seeds.png", cap, 0.75 / fig_h + 0.05, 1 - 0.35 / fig_h, left))
     # 4. learning curves of the arms, for the questions beyond the paper (they compare curves)
     if st.claims != "paper":
