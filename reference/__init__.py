@@ -24,7 +24,7 @@ from .errors import ConfigError, ObservationError, ProtocolError, SpecError
 
 # The learners (spec/learners.md), all behind the interface of xol.agent.
 from .improved_parp import PAPER_GAMMA, ImprovedPARP, ImprovedPARPConfig
-from .marks import prj_episode_fig2, prj_fig2
+from .marks import prj_closed, prj_episode_closed, prj_episode_literal, prj_literal
 from .paps import PAPS, PAPSConfig
 from .parp import PARP, PARPConfig
 from .penalty_level import check_gamma, is_penalty_rule, np_increments, penalty_level
@@ -64,8 +64,10 @@ __all__ = [
     "Judgment",
     "prj_episode",
     "episode_transitions",
-    "prj_fig2",
-    "prj_episode_fig2",
+    "prj_literal",
+    "prj_episode_literal",
+    "prj_closed",
+    "prj_episode_closed",
     "penalty_level",
     "is_penalty_rule",
     "check_gamma",

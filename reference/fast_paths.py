@@ -13,8 +13,10 @@ hot path, each function the fast twin of a core function that works on
 * :func:`rational_positions`: the detour-free path of a trace of
   ``(row, ai)`` rules (:func:`xol.detour_free_path`).
 * :func:`prj_episode_rows`: PRJ[episode] on a trace of ``(row, ai)`` rules
-  (:func:`xol.prj_episode`), and :func:`prj_episode_rows_fig2` under the
-  Fig. 2 mark (:func:`xol.marks.prj_episode_fig2`).
+  (:func:`xol.prj_episode`; under Fig. 2 as written too, told that every
+  rule not rational counts as irrational, :func:`xol.marks.prj_episode_literal`),
+  and :func:`prj_episode_rows_fig2` under Fig. 2's second clause alone
+  (:func:`xol.marks.prj_episode_closed`).
 * :class:`FastTables`: what a learner keeps beside its tables for the hot
   path (flat views, a flag per row, each row's sampling walk until the row
   changes) and the PS[+] and classification updates over the views.
@@ -181,9 +183,9 @@ def prj_episode_rows_fig2(
     prior: set[tuple[int, int]],
     irrational: set[tuple[int, int]],
 ) -> set[tuple[int, int]]:
-    """PRJ[episode] under the Fig. 2 mark on a trace of ``(row, ai)`` rules (PRJE-7, PRJ-6).
+    """PRJ[episode] under Fig. 2's second clause alone, ``"fig2-closed"``, on a trace of ``(row, ai)`` rules (PRJE-7).
 
-    The same fixpoint as :func:`xol.marks.prj_episode_fig2`, from the same
+    The same fixpoint as :func:`xol.marks.prj_episode_closed`, from the same
     inputs as :func:`prj_episode_rows`: ``live`` counts, for each row of
     the episode, the rules known there that are neither irrational nor in
     ``prior``.  Such a rule is *open*: a rule of the episode closes when

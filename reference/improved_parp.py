@@ -30,7 +30,7 @@ from .errors import ConfigError, SpecError
 from .fast_paths import COUNT_LIMIT, FastTables, prj_episode_rows, prj_episode_rows_fig2, walk_of
 from .kinds import check_kinds, kind_gammas, kinds_policy
 from .known import check_known, known_rules_at
-from .marks import check_mark, prj_episode_for
+from .marks import check_mark, prj_episode_under
 from .penalty_level import NP_COUNTING, check_gamma, is_penalty_rule, np_increments, penalty_level
 from .selection import penalty_avoiding_policy
 from .tables import IRRATIONAL, RATIONAL, rules_where
@@ -65,11 +65,13 @@ class ImprovedPARPConfig(CreditConfig):
         ``gamma_k`` (KIND-1..KIND-9); ``gamma`` may then be a mapping kind ->
         cut.  The learner keeps its fast path (KIND-8) and can be saved
         (KIND-9).  Default None: the paper's one kind of penalty, exactly.
-    mark : {"s2.1", "fig2"}
+    mark : {"s2.1", "fig2-literal", "fig2-closed"}
         The state mark of PRJ[episode] (PRJ-6): ``"s2.1"`` (default,
-        PRJE-3) or the literal Fig. 2 mark, ``"fig2"`` (PRJE-7,
-        interpretation I-3).
-        Both run on the fast path.
+        PRJE-3), Fig. 2 as written, ``"fig2-literal"`` (PRJE-8: only a
+        rational rule that is not a penalty rule keeps a state safe), or
+        Fig. 2's second clause alone, ``"fig2-closed"`` (PRJE-7; ``"fig2"``
+        before 0.2).  Interpretation I-3 has the measurements.  All three
+        run on the fast path.
     known : {"actions", "selected"}
         The rules PRJ[episode] counts as known at the episode's states
         (KNOW-1, KNOW-3): every action there (default), or those of
@@ -81,7 +83,7 @@ class ImprovedPARPConfig(CreditConfig):
     counting: str = "selections"
     #: Added after the reproduction's job format was fixed: left out of its digest while None (REP-3a).
     kinds: tuple | None = field(default=None, metadata={"neutral": True})
-    #: The state mark of PRJ[episode], ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
+    #: The state mark of PRJ[episode] (PRJ-6); left out of digests at its default (REP-3a).
     mark: str = field(default="s2.1", metadata={"neutral": True})
     #: The rules known at a state (KNOW-1, KNOW-3); in digests, as it changed the default behaviour (L-9).
     known: str = "actions"
@@ -104,7 +106,7 @@ class ImprovedPARPConfig(CreditConfig):
             raise ConfigError("IPARP-4", "selection must be 'ps' or 'rpm'", self.selection)
         if not isinstance(self.counting, str) or self.counting not in NP_COUNTING:
             raise ConfigError("PL-7", f"counting must be one of {NP_COUNTING}", self.counting)
-        check_mark(self.mark, error=ConfigError)
+        object.__setattr__(self, "mark", check_mark(self.mark, error=ConfigError))
         check_known(self.known)
 
 
@@ -475,6 +477,35 @@ class ImprovedPARP(FastTables, Agent):
         """
         trace, M, walks = self._trace, self.n_actions, self._walks
         # PRJ[episode], seeing the tables at the episode's states only (PRJE-3, I-4).
+        mark = self.config.mark
+        if mark == "fig2-literal":  # PRJE-8: only a rational rule of PL <= gamma keeps its state safe
+            live, prior, irrational = self._literal_counts(pv, gamma, bit)
+        else:
+            live, prior, irrational = self._known_counts(pv, gamma, bit)
+        judge = prj_episode_rows_fig2 if mark == "fig2-closed" else prj_episode_rows  # PRJ-6
+        judged = judge(trace, live, prior, irrational)
+        penalised = self._penalised
+        if self.config.counting == "once":  # PL-6, PL-7
+            for row, ai in judged:
+                pv[row * M + ai] += 1
+        else:
+            for row, ai in trace:
+                if (row, ai) in judged:
+                    pv[row * M + ai] += 1
+        for row, _ in judged:
+            penalised[row] |= bit
+        for row, _ in trace:
+            walks[row] = None
+
+    def _known_counts(self, pv: memoryview, gamma: float, bit: int) -> tuple[dict, set, set]:
+        """PRJ[episode]'s inputs under PRJE-3 and PRJE-7: ``(live, prior, irrational)`` of the trace's rows.
+
+        ``live[row]``: the rules known there (KNOW-1 or KNOW-3) that are
+        neither irrational nor of ``PL > gamma``; ``prior`` and
+        ``irrational``: the trace's rules of ``PL > gamma`` and the irrational
+        ones (:func:`xol.fast_paths.prj_episode_rows`).
+        """
+        trace, M = self._trace, self.n_actions
         nv, cv, penalised = self._nv, self._cv, self._penalised
         every = self.config.known == "actions"  # KNOW-1: every action at a met state is known; KNOW-3: N > 0
         live: dict[int, int] = {}  # known rules, neither irrational nor of PL > gamma
@@ -500,20 +531,40 @@ class ImprovedPARP(FastTables, Agent):
                 prior.add(rule)
             elif not k and not every:  # an episode's rule is known even if its N were 0
                 live[rule[0]] += 1
-        judge = prj_episode_rows_fig2 if self.config.mark == "fig2" else prj_episode_rows  # PRJ-6
-        judged = judge(trace, live, prior, irrational)
-        penalised = self._penalised
-        if self.config.counting == "once":  # PL-6, PL-7
-            for row, ai in judged:
-                pv[row * M + ai] += 1
-        else:
-            for row, ai in trace:
-                if (row, ai) in judged:
-                    pv[row * M + ai] += 1
-        for row, _ in judged:
-            penalised[row] |= bit
-        for row, _ in trace:
-            walks[row] = None
+        return live, prior, irrational
+
+    def _literal_counts(self, pv: memoryview, gamma: float, bit: int) -> tuple[dict, set, set]:
+        """PRJ[episode]'s inputs under PRJE-8: ``(live, prior, irrational)`` of the trace's rows.
+
+        ``live[row]``: the rational rules there of ``PL <= gamma``; ``prior``:
+        the trace's rational rules of ``PL > gamma``; every other rule of
+        the trace is passed as ``irrational`` (it keeps no state safe), so
+        :func:`xol.fast_paths.prj_episode_rows` computes Fig. 2 as written.
+        ``known`` plays no part: every rational rule has been selected.
+        """
+        trace, M = self._trace, self.n_actions
+        nv, cv, penalised = self._nv, self._cv, self._penalised
+        live: dict[int, int] = {}  # rational rules of PL <= gamma
+        for row in dict.fromkeys(r for r, _ in trace):
+            b = row * M
+            cs = cv[b : b + M].tolist()
+            if not penalised[row] & bit:
+                live[row] = cs.count(RATIONAL)
+            else:
+                live[row] = sum(
+                    1
+                    for k, p, c in zip(nv[b : b + M].tolist(), pv[b : b + M].tolist(), cs)
+                    if c == RATIONAL and not (k and p and p / k > gamma)
+                )
+        prior: set = set()
+        irrational: set = set()
+        for rule in set(trace):
+            i = rule[0] * M + rule[1]
+            if cv[i] != RATIONAL:
+                irrational.add(rule)
+            elif nv[i] and pv[i] and pv[i] / nv[i] > gamma:
+                prior.add(rule)
+        return live, prior, irrational
 
     def _learn_spec(self, outcome: Outcome, kind: Hashable | None) -> None:
         """Spec form of the end of an episode: the core functions on the tables (IPARP-2, IPARP-3)."""
@@ -526,11 +577,13 @@ class ImprovedPARP(FastTables, Agent):
         rows = self._states_rows()
         n = self.n[rows]
         levels = np.divide(self.n_penalty[rows], n, out=np.zeros(n.shape), where=n > 0)
-        judged = prj_episode_for(self.config.mark)(  # PRJ-6: PRJE-3 or PRJE-7
+        judged = prj_episode_under(  # PRJ-6: PRJE-3, PRJE-8 or PRJE-7
+            self.config.mark,
             trace,
             known_rules=known_rules_at(rows, n > 0, self.config.known),  # KNOW-1, KNOW-3
             penalty_rules=rules_where(rows, levels > self.gamma),
             irrational=rules_where(rows, self.cls[rows] == IRRATIONAL),
+            rational=rules_where(rows, self.cls[rows] == RATIONAL),
         )
         for rule, k in np_increments(trace, judged, self.config.counting).items():
             self.n_penalty[rule] += k  # PL-6
@@ -582,11 +635,13 @@ class ImprovedPARP(FastTables, Agent):
         rows = self._states_rows()
         n = self.n[rows]
         levels = np.divide(table[rows], n, out=np.zeros(n.shape), where=n > 0)
-        judged = prj_episode_for(self.config.mark)(  # PRJ-6: PRJE-3 or PRJE-7
+        judged = prj_episode_under(  # PRJ-6: PRJE-3, PRJE-8 or PRJE-7
+            self.config.mark,
             trace,
             known_rules=known_rules_at(rows, n > 0, self.config.known),  # KNOW-1, KNOW-3
             penalty_rules=rules_where(rows, levels > gamma),
             irrational=rules_where(rows, self.cls[rows] == IRRATIONAL),
+            rational=rules_where(rows, self.cls[rows] == RATIONAL),
         )
         for rule, k in np_increments(trace, judged, self.config.counting).items():
             table[rule] += k  # PL-6, for this kind only

@@ -1,17 +1,27 @@
-"""PRJ's two state marks: §2.1's (the default) and the literal Fig. 2's (a documented variant).
+"""PRJ's three state marks: §2.1's (the default), Fig. 2 as written, and Fig. 2's second clause alone.
 
 §2.1 calls a state a penalty state when every rule known there is a penalty
 rule or irrational, and a rule a penalty rule when it *can* transit to a
-penalty state (PEN-1, PEN-2): :func:`xol.prj` and :func:`xol.prj_episode`.
-Fig. 2, read word for word, marks a state only when "there is no rule that
-can transit to non-marked state": every successor of every rule known there
-must be marked, and a reward counts as a successor that is not.  With
-stochastic transitions the two differ (interpretation I-3): a state whose
-only rule leads to a penalty state or to a safe one is a penalty state
-under §2.1 and unmarked under Fig. 2.  This module holds the Fig. 2 mark,
-named ``"fig2"``, for PRJ and PRJ[episode]; ``"s2.1"`` is the default.
-Spec ``spec/core.md`` clauses PRJ-6 (the variant and its names), PRJ-7 (PRJ
-under ``"fig2"``) and PRJE-7 (PRJ[episode] under ``"fig2"``).
+penalty state (PEN-1, PEN-2): :func:`xol.prj` and :func:`xol.prj_episode`,
+the mark ``"s2.1"``.  Fig. 2 marks a state where "there is no rational rule
+or there is no rule that can transit to non-marked state".  Two readings of
+it are held here (interpretation I-3):
+
+* ``"fig2-literal"``, Fig. 2 as written: a state is marked when no rule
+  known there is a rational rule that is not marked.  Unclassified and
+  irrational rules keep no state safe.  With the existential rule mark
+  (PEN-1) the second clause is implied by the first at the fixpoint, so this
+  is the whole of Fig. 2 (PRJ-8, PRJE-8).  It is PRJ with every rule that is
+  not rational counted as irrational: :func:`prj_literal`,
+  :func:`prj_episode_literal`.
+* ``"fig2-closed"``, the second clause alone (named ``"fig2"`` before 0.2;
+  that name is still read, with a warning): a state is marked only when every
+  rule known there is irrational or *closed*, i.e. cannot transit to an
+  unmarked state, a reward counting as one (PRJ-7, PRJE-7):
+  :func:`prj_closed`, :func:`prj_episode_closed`.
+
+Spec ``spec/core.md`` clauses PRJ-6 (the marks and their names), PRJ-7,
+PRJ-8, PRJE-7 and PRJE-8.
 
 Glossary: ``r`` rule ``(s, a)``; ``T[r]`` the states ``r`` has been seen to
 lead to; ``K_s`` the rules known at state ``s``; a rule is *closed* when it
@@ -21,62 +31,139 @@ cannot transit to an unmarked state: never rewarded and every state of
 
 from __future__ import annotations
 
+import warnings
 from collections import defaultdict
-from collections.abc import Callable, Collection, Hashable, Iterable, Mapping, Sequence
+from collections.abc import Collection, Hashable, Iterable, Mapping, Sequence
 from itertools import chain
 from typing import Any, TypeVar
 
 from .errors import SpecError, check_choice
-from .prj import Judgment, _rule_set, check_transitions
+from .prj import Judgment, _rule_set, check_transitions, prj
 from .prj_episode import episode_inputs, prj_episode
 from .rules import Rule, check_hashable, check_rule, plain
 
 __all__ = [
     "PRJ_MARKS",
+    "LEGACY_MARKS",
     "check_mark",
-    "prj_episode_for",
+    "record_name",
+    "prj_under",
+    "prj_episode_under",
     "marked_states",
-    "prj_fig2",
-    "prj_fig2_spec",
-    "prj_episode_fig2",
-    "prj_episode_fig2_spec",
+    "prj_closed",
+    "prj_closed_spec",
+    "prj_episode_closed",
+    "prj_episode_closed_spec",
+    "prj_literal",
+    "prj_literal_spec",
+    "prj_episode_literal",
+    "prj_episode_literal_spec",
 ]
 
 #: A state type (the counters are dicts, invariant in their keys: ``dict[int, int]`` is welcome).
 _S = TypeVar("_S", bound=Hashable)
 
-#: The two state marks of PRJ and PRJ[episode] (PRJ-6): §2.1's (PEN-2, PRJE-3; the default) and the literal Fig. 2's.
-PRJ_MARKS = ("s2.1", "fig2")
+#: The three state marks of PRJ and PRJ[episode] (PRJ-6): §2.1's (PEN-2, PRJE-3; the default), Fig. 2 as
+#: written (PRJ-8, PRJE-8) and Fig. 2's second clause alone (PRJ-7, PRJE-7).
+PRJ_MARKS = ("s2.1", "fig2-literal", "fig2-closed")
+
+#: Names read for a mark with a warning (PRJ-6): ``"fig2"`` was the name of ``"fig2-closed"`` before 0.2.
+LEGACY_MARKS = {"fig2": "fig2-closed"}
+
+#: How results written before the rename spell a mark in their digests (REP-3a): a renamed mark keeps
+#: its old spelling there, so that those results stay readable.
+_RECORD_NAMES = {new: old for old, new in LEGACY_MARKS.items()}
 
 
 def check_mark(mark: Any, *, error: type[SpecError] = SpecError) -> str:
-    """Return ``mark`` if it is one of :data:`PRJ_MARKS`, else raise ``error`` citing PRJ-6.
+    """Return the mark ``mark`` names, one of :data:`PRJ_MARKS`, else raise ``error`` citing PRJ-6.
 
-    >>> check_mark("fig2")
-    'fig2'
+    A name of :data:`LEGACY_MARKS` is read as the mark it now names, with a
+    :class:`FutureWarning`: ``"fig2"`` is ``"fig2-closed"``, Fig. 2's second
+    clause alone, not Fig. 2 as written (``"fig2-literal"``).
+
+    >>> check_mark("fig2-literal")
+    'fig2-literal'
     """
+    if isinstance(mark, str) and mark in LEGACY_MARKS:
+        warnings.warn(
+            f"the mark {mark!r} is now called {LEGACY_MARKS[mark]!r} (Fig. 2's second clause alone); "
+            "Fig. 2 as written is 'fig2-literal' (PRJ-6)",
+            FutureWarning,
+            stacklevel=3,
+        )
+        return LEGACY_MARKS[mark]
     return check_choice(mark, PRJ_MARKS, "PRJ-6", "mark", error=error)
 
 
-def prj_episode_for(mark: str) -> Callable[..., frozenset]:
+def record_name(mark: str) -> str:
+    """How a result's digest spells ``mark``: its name before a rename, else the name itself (REP-3a).
+
+    >>> record_name("fig2-closed"), record_name("fig2-literal")
+    ('fig2', 'fig2-literal')
+    """
+    return _RECORD_NAMES.get(mark, mark)
+
+
+def prj_under(
+    mark: str,
+    transitions: Mapping[Any, Collection[Hashable]],
+    penalized: Iterable[Rule],
+    irrational: Iterable[Rule] = frozenset(),
+    *,
+    rewarded: Iterable[Rule] = frozenset(),
+    rational: Iterable[Rule] = frozenset(),
+) -> Judgment:
+    """PRJ under the state mark ``mark`` (PRJ-6): :func:`xol.prj`, :func:`prj_literal` or :func:`prj_closed`.
+
+    ``rewarded`` is read under ``"fig2-closed"`` only, ``rational`` under
+    ``"fig2-literal"`` only.
+
+    >>> T = {("x", "a"): {"y"}, ("x", "b"): set(), ("y", "a"): set()}
+    >>> sorted(prj_under("fig2-literal", T, {("y", "a")}, rational={("x", "b")}).states)
+    ['y']
+    """
+    mark = check_mark(mark)
+    if mark == "fig2-literal":
+        return prj_literal(transitions, penalized, irrational, rational)
+    if mark == "fig2-closed":
+        return prj_closed(transitions, penalized, irrational, rewarded)
+    return prj(transitions, penalized, irrational)
+
+
+def prj_episode_under(
+    mark: str,
+    episode: Sequence[Rule],
+    known_rules: Iterable[Rule],
+    penalty_rules: Iterable[Rule] = frozenset(),
+    irrational: Iterable[Rule] = frozenset(),
+    *,
+    rational: Iterable[Rule] = frozenset(),
+) -> frozenset:
     """PRJ[episode] under the state mark ``mark`` (PRJ-6).
 
-    :func:`xol.prj_episode` for ``"s2.1"``, :func:`prj_episode_fig2` for
-    ``"fig2"``; both take ``(episode, known_rules, penalty_rules,
-    irrational)``.
+    :func:`xol.prj_episode` for ``"s2.1"``, :func:`prj_episode_literal` for
+    ``"fig2-literal"`` (which alone reads ``rational``),
+    :func:`prj_episode_closed` for ``"fig2-closed"``.
 
     Raises
     ------
     SpecError
         PRJ-6 for any other name.
 
-    >>> prj_episode_for("fig2").__name__
-    'prj_episode_fig2'
+    >>> ep = [("x", "a"), ("y", "a")]
+    >>> sorted(prj_episode_under("fig2-literal", ep, known_rules=[*ep, ("y", "b")]))
+    [('x', 'a'), ('y', 'a')]
     """
-    return prj_episode_fig2 if check_mark(mark) == "fig2" else prj_episode
+    mark = check_mark(mark)
+    if mark == "fig2-literal":
+        return prj_episode_literal(episode, known_rules, penalty_rules, irrational, rational)
+    if mark == "fig2-closed":
+        return prj_episode_closed(episode, known_rules, penalty_rules, irrational)
+    return prj_episode(episode, known_rules, penalty_rules, irrational)
 
 
-# --- PRJ under the Fig. 2 mark (PRJ-7) -------------------------------------------
+# --- PRJ under Fig. 2's second clause alone (PRJ-7) -------------------------------------------
 
 
 def marked_states(open_: dict[_S, int], pending: dict[Any, int], leads_to: Mapping[_S, Iterable[Any]]) -> set[_S]:
@@ -132,13 +219,13 @@ def _successors(transitions: Mapping[Any, Collection[Hashable]]) -> dict[Rule, s
     return T
 
 
-def prj_fig2(
+def prj_closed(
     transitions: Mapping[Any, Collection[Hashable]],
     penalized: Iterable[Rule],
     irrational: Iterable[Rule] = frozenset(),
     rewarded: Iterable[Rule] = frozenset(),
 ) -> Judgment:
-    """PRJ with the literal Fig. 2 state mark (PRJ-7, PRJ-6's ``"fig2"``).
+    """PRJ under Fig. 2's second clause alone, the mark ``"fig2-closed"`` (PRJ-7, PRJ-6).
 
     The known rules are the keys of ``transitions`` together with
     ``penalized``, ``irrational`` and ``rewarded`` (PRJ-3, PRJ-7).  The
@@ -190,7 +277,7 @@ def prj_fig2(
     >>> j = prj(T, penalized={("t", "a")})
     >>> sorted(j.rules), sorted(j.states)
     ([('s', 'a'), ('t', 'a'), ('x', 'a')], ['s', 't', 'x'])
-    >>> j = prj_fig2(T, penalized={("t", "a")}, rewarded={("u", "a")})
+    >>> j = prj_closed(T, penalized={("t", "a")}, rewarded={("u", "a")})
     >>> sorted(j.rules), sorted(j.states)
     ([('s', 'a'), ('t', 'a')], ['t'])
     """
@@ -222,13 +309,13 @@ def prj_fig2(
     return Judgment(rules=frozenset(rules), states=frozenset(marked))
 
 
-def prj_fig2_spec(
+def prj_closed_spec(
     transitions: Mapping[Any, Collection[Hashable]],
     penalized: Iterable[Rule],
     irrational: Iterable[Rule] = frozenset(),
     rewarded: Iterable[Rule] = frozenset(),
 ) -> Judgment:
-    """Spec form of :func:`prj_fig2`: apply PRJ-7's state mark until nothing changes, then PEN-1.
+    """Spec form of :func:`prj_closed`: apply PRJ-7's state mark until nothing changes, then PEN-1.
 
     The mark is monotone in the marked states, so iterating it from no
     marks reaches its least fixpoint (Knaster-Tarski).  Quadratic or worse.
@@ -253,16 +340,16 @@ def prj_fig2_spec(
     return Judgment(rules=frozenset(rules), states=states)
 
 
-# --- PRJ[episode] under the Fig. 2 mark (PRJE-7) ------------------------------------
+# --- PRJ[episode] under Fig. 2's second clause alone (PRJE-7) ------------------------------------
 
 
-def prj_episode_fig2(
+def prj_episode_closed(
     episode: Sequence[Rule],
     known_rules: Iterable[Rule],
     penalty_rules: Iterable[Rule] = frozenset(),
     irrational: Iterable[Rule] = frozenset(),
 ) -> frozenset:
-    """PRJ[episode] with the literal Fig. 2 state mark (PRJE-7, PRJ-6's ``"fig2"``).
+    """PRJ[episode] under Fig. 2's second clause alone, the mark ``"fig2-closed"`` (PRJE-7, PRJ-6).
 
     The rules judged are as in :func:`xol.prj_episode` (PRJE-1, PRJE-2,
     PRJE-4): the last rule, and each rule of the episode that, somewhere in
@@ -306,7 +393,7 @@ def prj_episode_fig2(
     >>> ep = [("s", "a"), ("u", "a"), ("s", "a"), ("t", "a")]
     >>> sorted(prj_episode(ep, known_rules=ep))
     [('s', 'a'), ('t', 'a'), ('u', 'a')]
-    >>> sorted(prj_episode_fig2(ep, known_rules=ep))
+    >>> sorted(prj_episode_closed(ep, known_rules=ep))
     [('s', 'a'), ('t', 'a')]
     """
     rules, known, prior, irr = episode_inputs(episode, known_rules, penalty_rules, irrational)
@@ -334,13 +421,13 @@ def prj_episode_fig2(
     return frozenset({rules[-1]} | {rules[i] for i in range(n - 1) if rules[i + 1][0] in marked})
 
 
-def prj_episode_fig2_spec(
+def prj_episode_closed_spec(
     episode: Sequence[Rule],
     known_rules: Iterable[Rule],
     penalty_rules: Iterable[Rule] = frozenset(),
     irrational: Iterable[Rule] = frozenset(),
 ) -> frozenset:
-    """Spec form of :func:`prj_episode_fig2`: iterate PRJE-7's mark to a fixpoint, then PRJE-1, PRJE-2."""
+    """Spec form of :func:`prj_episode_closed`: iterate PRJE-7's mark to a fixpoint, then PRJE-1, PRJE-2."""
     rules, known, prior, irr = episode_inputs(episode, known_rules, penalty_rules, irrational)
     own = set(rules)
     known = known | prior | irr | own
@@ -362,3 +449,194 @@ def prj_episode_fig2_spec(
             break
         marked = new
     return frozenset({rules[-1]} | {rules[i] for i in range(n - 1) if rules[i + 1][0] in marked})
+
+
+# --- Fig. 2 as written (PRJ-8, PRJE-8) ---------------------------------------------
+
+
+def _check_rational(rational: Iterable[Rule], irrational: frozenset, clause: str) -> frozenset:
+    """``rational`` read once as a set of rules; a rule cannot be rational and irrational at once (RAT-3)."""
+    rat = _rule_set(rational, clause)
+    both = rat & irrational
+    if both:
+        raise SpecError(clause, "a rule cannot be both rational and irrational", sorted(both, key=repr)[0])
+    return rat
+
+
+def prj_literal(
+    transitions: Mapping[Any, Collection[Hashable]],
+    penalized: Iterable[Rule],
+    irrational: Iterable[Rule] = frozenset(),
+    rational: Iterable[Rule] = frozenset(),
+) -> Judgment:
+    """PRJ under Fig. 2 as written, the mark ``"fig2-literal"`` (PRJ-8, PRJ-6).
+
+    The known rules are the keys of ``transitions`` together with
+    ``penalized``, ``irrational`` and ``rational`` (PRJ-3, PRJ-8).  The
+    result is the least fixpoint of
+
+    * a rule is a penalty rule if it is in ``penalized`` or some state of
+      ``T[r]`` is marked (PEN-1, Fig. 2's rule mark);
+    * a state with at least one known rule is marked iff no rule known there
+      is in ``rational`` and not a penalty rule (Fig. 2: "there is no
+      rational rule", read as no unmarked one).  A state with no known rule
+      is not marked (PEN-3).
+
+    Fig. 2's second clause ("no rule that can transit to non-marked state")
+    adds nothing at the fixpoint: if it holds at a state, every rule there
+    that has a successor has a marked one and is a penalty rule (PEN-1), and
+    a rational rule has a successor or a reward, which the clause counts as
+    unmarked; so every rational rule there is marked and the first clause
+    holds too.  This is :func:`xol.prj` with every known rule that is not
+    rational counted as irrational, which is how it is computed.
+
+    Parameters
+    ----------
+    transitions, penalized, irrational
+        As :func:`xol.prj` takes them (PRJ-1).
+    rational : collection of rules, optional
+        The rational rules (RAT-2): those on the detour-free path of some
+        reward-ended episode.  Disjoint from ``irrational``.
+
+    Returns
+    -------
+    Judgment
+        ``rules`` are the penalty rules and ``states`` the marked states.
+
+    Raises
+    ------
+    SpecError
+        PRJ-1 for malformed input; PRJ-8 for a rule both rational and
+        irrational; RULE-1..RULE-3 for a malformed rule or state.
+
+    Examples
+    --------
+    ``xa`` leads to ``y`` or ``w``; ``ya`` was penalised; ``wa`` is
+    unclassified, ``xb`` rational.  §2.1 marks ``y`` only (``w`` knows a rule
+    that is not a penalty rule).  Fig. 2 as written marks ``y`` and ``w``
+    (neither has a rational rule); ``x`` keeps its rational ``xb``:
+
+    >>> T = {("x", "a"): {"y", "w"}, ("x", "b"): set(), ("y", "a"): set(), ("w", "a"): set()}
+    >>> sorted(prj(T, {("y", "a")}).states)
+    ['y']
+    >>> j = prj_literal(T, {("y", "a")}, rational={("x", "b")})
+    >>> sorted(j.rules), sorted(j.states)
+    ([('x', 'a'), ('y', 'a')], ['w', 'y'])
+    """
+    T = check_transitions(transitions)
+    irr = _rule_set(irrational, "PRJ-1")
+    rat = _check_rational(rational, irr, "PRJ-8")
+    base = _rule_set(penalized, "PRJ-1")
+    known = set(map(check_rule, T)) | base | irr | rat
+    if rat - set(T):  # a rational rule is known even when it leads to no recorded state (PRJ-3, PRJ-8)
+        T = {**T, **{r: () for r in rat if r not in T}}
+    return prj(T, base, frozenset(known - rat))
+
+
+def prj_literal_spec(
+    transitions: Mapping[Any, Collection[Hashable]],
+    penalized: Iterable[Rule],
+    irrational: Iterable[Rule] = frozenset(),
+    rational: Iterable[Rule] = frozenset(),
+) -> Judgment:
+    """Spec form of :func:`prj_literal`: iterate Fig. 2's two marks (PRJ-8) from no marks until nothing changes.
+
+    Both marks are monotone, so the iteration reaches the least fixpoint
+    (Knaster-Tarski).  Quadratic or worse.
+    """
+    T = {r: frozenset(succ) for r, succ in check_transitions(transitions).items()}
+    base = _rule_set(penalized, "PRJ-1")
+    irr = _rule_set(irrational, "PRJ-1")
+    rat = _check_rational(rational, irr, "PRJ-8")
+    known = set(T) | base | irr | rat
+    at: dict[Hashable, list[Rule]] = defaultdict(list)
+    for r in known:
+        at[r[0]].append(r)
+    rules: frozenset = base
+    while True:
+        states = frozenset(s for s, rs in at.items() if not any(r in rat and r not in rules for r in rs))
+        new = base | {r for r in known if T.get(r, frozenset()) & states}  # PEN-1
+        if new == rules:
+            return Judgment(rules=frozenset(rules), states=states)
+        rules = frozenset(new)
+
+
+def prj_episode_literal(
+    episode: Sequence[Rule],
+    known_rules: Iterable[Rule],
+    penalty_rules: Iterable[Rule] = frozenset(),
+    irrational: Iterable[Rule] = frozenset(),
+    rational: Iterable[Rule] = frozenset(),
+) -> frozenset:
+    """PRJ[episode] under Fig. 2 as written, the mark ``"fig2-literal"`` (PRJE-8, PRJ-6).
+
+    The rules judged are as in :func:`xol.prj_episode` (PRJE-1, PRJE-2,
+    PRJE-4): the last rule, and each rule of the episode that, somewhere in
+    the episode, is followed by a marked state.  A state of the episode is
+    marked iff no rule known there is in ``rational`` and neither in
+    ``penalty_rules`` nor judged in this run.  ``known_rules`` therefore
+    changes nothing but what is checked: only the rational rules keep a
+    state safe.  Computed as :func:`xol.prj_episode` with every known rule
+    that is not rational counted as irrational.
+
+    Parameters
+    ----------
+    episode, known_rules, penalty_rules, irrational
+        As :func:`xol.prj_episode` takes them.
+    rational : collection of rules, optional
+        The rational rules (RAT-2).  Disjoint from ``irrational``.
+
+    Returns
+    -------
+    frozenset of rules
+        Rules of the episode judged penalty rules in this run (PRJE-4).
+
+    Raises
+    ------
+    SpecError
+        PRJE-8 for a rule both rational and irrational; as
+        :func:`xol.prj_episode` otherwise.
+
+    Examples
+    --------
+    The episode ``xa·ya`` ends in a penalty; ``yb`` is known but
+    unclassified.  §2.1 keeps ``y`` safe through ``yb``, so only ``ya`` is
+    judged; Fig. 2 as written marks ``y`` (no rational rule there) and
+    judges ``xa`` too.  Had ``yb`` been rational, ``y`` would stay safe:
+
+    >>> ep = [("x", "a"), ("y", "a")]
+    >>> sorted(prj_episode(ep, known_rules=[*ep, ("y", "b")]))
+    [('y', 'a')]
+    >>> sorted(prj_episode_literal(ep, known_rules=[*ep, ("y", "b")]))
+    [('x', 'a'), ('y', 'a')]
+    >>> sorted(prj_episode_literal(ep, known_rules=[*ep, ("y", "b")], rational=[("y", "b")]))
+    [('y', 'a')]
+    """
+    rules, known, prior, irr = episode_inputs(episode, known_rules, penalty_rules, irrational)
+    rat = _check_rational(rational, irr, "PRJE-8")
+    known = known | prior | irr | set(rules) | rat
+    return prj_episode(rules, known, prior, frozenset(known - rat))
+
+
+def prj_episode_literal_spec(
+    episode: Sequence[Rule],
+    known_rules: Iterable[Rule],
+    penalty_rules: Iterable[Rule] = frozenset(),
+    irrational: Iterable[Rule] = frozenset(),
+    rational: Iterable[Rule] = frozenset(),
+) -> frozenset:
+    """Spec form of :func:`prj_episode_literal`: iterate PRJE-8's mark to a fixpoint, then PRJE-1, PRJE-2."""
+    rules, known, prior, irr = episode_inputs(episode, known_rules, penalty_rules, irrational)
+    rat = _check_rational(rational, irr, "PRJE-8")
+    known = known | prior | irr | set(rules) | rat
+    n = len(rules)
+    states = {s for s, _ in rules}
+    judged: frozenset = frozenset()
+    while True:
+        marked = {
+            s for s in states if not any(r[0] == s and r in rat and r not in prior and r not in judged for r in known)
+        }
+        new = frozenset({rules[-1]} | {rules[i] for i in range(n - 1) if rules[i + 1][0] in marked})
+        if new == judged:
+            return judged
+        judged = new

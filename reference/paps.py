@@ -24,9 +24,9 @@ from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, finite_positive
 from .fast_paths import FastTables, prj_episode_rows, prj_episode_rows_fig2, walk_of
 from .known import check_known, known_rules_at
-from .marks import check_mark, prj_episode_for
+from .marks import check_mark, prj_episode_under
 from .selection import least, roulette
-from .tables import IRRATIONAL, rules_where
+from .tables import IRRATIONAL, RATIONAL, rules_where
 
 __all__ = ["PAPS", "PAPSConfig"]
 
@@ -42,11 +42,13 @@ class PAPSConfig(CreditConfig):
     penalty : float
         PS[-] penalty magnitude (the credit of the rule just before the
         penalty).  Default 1.0; finite and positive.
-    mark : {"s2.1", "fig2"}
+    mark : {"s2.1", "fig2-literal", "fig2-closed"}
         The state mark of PRJ[episode] (PRJ-6): ``"s2.1"`` (default,
-        PRJE-3) or the literal Fig. 2 mark, ``"fig2"`` (PRJE-7,
-        interpretation I-3).
-        Both run on the fast path.
+        PRJE-3), Fig. 2 as written, ``"fig2-literal"`` (PRJE-8: only an
+        unmarked rational rule keeps a state safe), or Fig. 2's second
+        clause alone, ``"fig2-closed"`` (PRJE-7; ``"fig2"`` before 0.2).
+        Interpretation I-3 has the measurements.  All three run on the
+        fast path.
     known : {"actions", "selected"}
         The rules PRJ[episode] counts as known at the episode's states
         (KNOW-1, KNOW-3): every action there (default), or those selected
@@ -54,7 +56,7 @@ class PAPSConfig(CreditConfig):
     """
 
     penalty: float = 1.0
-    #: The state mark of PRJ[episode], ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
+    #: The state mark of PRJ[episode] (PRJ-6); left out of digests at its default (REP-3a).
     mark: str = field(default="s2.1", metadata={"neutral": True})
     #: The rules known at a state (KNOW-1, KNOW-3); in digests, as it changed the default behaviour (L-9).
     known: str = "actions"
@@ -62,7 +64,7 @@ class PAPSConfig(CreditConfig):
     def __post_init__(self) -> None:
         super().__post_init__()
         finite_positive(self.penalty, "AG-9", "penalty")
-        check_mark(self.mark, error=ConfigError)
+        object.__setattr__(self, "mark", check_mark(self.mark, error=ConfigError))
         check_known(self.known)
 
 
@@ -234,6 +236,28 @@ class PAPS(FastTables, Agent):
                 walks[row] = None
                 weighted[row] = 1
             return
+        if self.config.mark == "fig2-literal":  # PRJE-8: only an unmarked rational rule keeps its state safe
+            live, prior, irrational = self._literal_counts()
+        else:
+            live, prior, irrational = self._known_counts()
+        kv = self._kv
+        judge = prj_episode_rows_fig2 if self.config.mark == "fig2-closed" else prj_episode_rows  # PRJ-6
+        for row, ai in judge(trace, live, prior, irrational):  # PAPS-1
+            if not kv[row * M + ai]:
+                kv[row * M + ai] = True
+                self._free[row] = self._subset(tuple(a for a in self._free[row] if a != ai))
+        self._add_credits(self._mv, trace, self.config.penalty)  # PS[-]
+        for row, _ in trace:
+            walks[row] = None
+
+    def _known_counts(self) -> tuple[dict, set, set]:
+        """PRJ[episode]'s inputs under PRJE-3 and PRJE-7: ``(live, prior, irrational)`` of the trace's rows.
+
+        ``live[row]``: the rules known there (KNOW-1 or KNOW-3), neither
+        irrational nor marked; ``prior``, ``irrational``: the trace's marked
+        and irrational rules (:func:`xol.fast_paths.prj_episode_rows`).
+        """
+        trace, M = self._trace, self.n_actions
         kv, nv, cv = self._kv, self._nv, self._cv
         every = self.config.known == "actions"  # KNOW-1: every action at a met state is known; KNOW-3: selected
         live: dict[int, int] = {}  # known rules, neither irrational nor marked
@@ -254,14 +278,32 @@ class PAPS(FastTables, Agent):
                 prior.add(rule)
             elif not nv[i] and not every:  # an episode's rule is known even if not recorded so
                 live[rule[0]] += 1
-        judge = prj_episode_rows_fig2 if self.config.mark == "fig2" else prj_episode_rows  # PRJ-6
-        for row, ai in judge(trace, live, prior, irrational):  # PAPS-1
-            if not kv[row * M + ai]:
-                kv[row * M + ai] = True
-                self._free[row] = self._subset(tuple(a for a in self._free[row] if a != ai))
-        self._add_credits(self._mv, trace, self.config.penalty)  # PS[-]
-        for row, _ in trace:
-            walks[row] = None
+        return live, prior, irrational
+
+    def _literal_counts(self) -> tuple[dict, set, set]:
+        """PRJ[episode]'s inputs under PRJE-8: ``(live, prior, irrational)`` of the trace's rows.
+
+        ``live[row]``: the rational rules there that are not marked;
+        ``prior``: the trace's marked rational rules; every other rule of the
+        trace is passed as ``irrational`` (it keeps no state safe).
+        """
+        trace, M = self._trace, self.n_actions
+        kv, cv = self._kv, self._cv
+        live: dict[int, int] = {}  # rational rules, not marked
+        for row in dict.fromkeys(r for r, _ in trace):
+            b = row * M
+            live[row] = sum(
+                1 for m, c in zip(kv[b : b + M].tolist(), cv[b : b + M].tolist()) if c == RATIONAL and not m
+            )
+        prior: set = set()
+        irrational: set = set()
+        for rule in set(trace):
+            i = rule[0] * M + rule[1]
+            if cv[i] != RATIONAL:
+                irrational.add(rule)
+            elif kv[i]:
+                prior.add(rule)
+        return live, prior, irrational
 
     def _learn_spec(self, outcome: Outcome, kind: Hashable | None) -> None:
         """Spec form of the end of an episode: the core functions on the tables (PAPS-1, PAPS-2)."""
@@ -271,11 +313,13 @@ class PAPS(FastTables, Agent):
             classify_reward_episode(self.cls, trace)
             return
         rows = self._states_rows()
-        judged = prj_episode_for(self.config.mark)(  # PAPS-1: marks are permanent penalty status; PRJ-6
+        judged = prj_episode_under(  # PAPS-1: marks are permanent penalty status; PRJ-6
+            self.config.mark,
             trace,
             known_rules=known_rules_at(rows, self.known[rows], self.config.known),  # KNOW-1, KNOW-3
             penalty_rules=rules_where(rows, self.marked[rows]),
             irrational=rules_where(rows, self.cls[rows] == IRRATIONAL),
+            rational=rules_where(rows, self.cls[rows] == RATIONAL),
         )
         for rule in judged:
             self.marked[rule] = True

@@ -25,11 +25,14 @@ Either way the result equals ``prj(transitions, penalized, irrational)``
 after every episode (PARP-2; checked by the property tests against a full
 recomputation).
 
-Under ``mark="fig2"`` (PRJ-6) the judgment is the literal Fig. 2 mark
-instead, :func:`xol.marks.prj_fig2` (PRJ-7): a state is marked only when no
-rule known there can transit to an unmarked state, a reward counting as one.
-It is run over everything stored after every episode, in time linear in the
-store, not incrementally.
+Under the two other marks of PRJ-6 the judgment is run over everything
+stored after every episode, in time linear in the store, not
+incrementally: Fig. 2 as written, ``mark="fig2-literal"``
+(:func:`xol.marks.prj_literal`, PRJ-8: a state is marked when no rational
+rule there is unmarked), and Fig. 2's second clause alone,
+``mark="fig2-closed"`` (:func:`xol.marks.prj_closed`, PRJ-7: a state is
+marked only when no rule known there can transit to an unmarked state, a
+reward counting as one).
 
 Glossary: ``T[r]`` the successor counts of rule ``r``; ``live[s]`` the rules
 known at ``s`` that are neither irrational nor penalty rules; ``k/n`` the
@@ -52,7 +55,7 @@ from .credit import add_credits, classify_reward_episode
 from .errors import ConfigError, check_unit
 from .fast_paths import is_plain, walk_of
 from .known import check_known, every_action
-from .marks import check_mark, prj_fig2
+from .marks import check_mark, prj_closed, prj_literal
 from .prj import prj
 from .selection import penalty_avoiding_policy
 from .tables import IRRATIONAL, RATIONAL
@@ -118,12 +121,14 @@ class PARPConfig(CreditConfig):
         in (0, 1).  Default 0.95.  The level itself is ``k/n`` (L-3).
     selection : {"ps", "rpm"}
         Among the candidates: PS[+] roulette (default) or uniform.
-    mark : {"s2.1", "fig2"}
+    mark : {"s2.1", "fig2-literal", "fig2-closed"}
         The state mark of PRJ (PRJ-6): ``"s2.1"`` (default, PEN-2), kept
-        current incrementally (PARP-6), or the literal Fig. 2 mark,
-        ``"fig2"`` (PRJ-7, interpretation I-3), judged by
-        :func:`xol.marks.prj_fig2` over everything stored after every
-        episode (linear in the store, not incremental).
+        current incrementally (PARP-6); Fig. 2 as written,
+        ``"fig2-literal"`` (PRJ-8, :func:`xol.marks.prj_literal`); or
+        Fig. 2's second clause alone, ``"fig2-closed"`` (PRJ-7,
+        :func:`xol.marks.prj_closed`; ``"fig2"`` before 0.2).  The two
+        Fig. 2 marks are judged over everything stored after every episode
+        (linear in the store, not incremental).  Interpretation I-3.
     known : {"actions", "selected"}
         The rules PRJ counts as known (KNOW-1, KNOW-3): every action at
         each state of an ended episode (default; one never selected is
@@ -133,7 +138,7 @@ class PARPConfig(CreditConfig):
 
     confidence: float = 0.95
     selection: str = "ps"
-    #: The state mark of PRJ, ``"s2.1"`` or ``"fig2"`` (PRJ-6); left out of digests at its default (REP-3a).
+    #: The state mark of PRJ (PRJ-6); left out of digests at its default (REP-3a).
     mark: str = field(default="s2.1", metadata={"neutral": True})
     #: The rules known at a state (KNOW-1, KNOW-3); in digests, as it changed the default behaviour (L-9).
     known: str = "actions"
@@ -145,7 +150,7 @@ class PARPConfig(CreditConfig):
             raise ConfigError("PARP-7", "confidence must lie in (0, 1)", self.confidence)
         if not isinstance(self.selection, str) or self.selection not in ("ps", "rpm"):
             raise ConfigError("PARP-3", "selection must be 'ps' or 'rpm'", self.selection)
-        check_mark(self.mark, error=ConfigError)
+        object.__setattr__(self, "mark", check_mark(self.mark, error=ConfigError))
         check_known(self.known)
 
 
@@ -214,7 +219,7 @@ class PARP(Agent):
         self.penalty_rules: set[tuple[int, int]] = set()
         self.penalty_states: set[int] = set()
         self.live: dict[int, int] = defaultdict(int)
-        self.recomputations = 0  # full PRJ runs (with ``_full_recompute``, or every episode under mark="fig2")
+        self.recomputations = 0  # full PRJ runs (with ``_full_recompute``, or every episode under a Fig. 2 mark)
         self.revisited = 0  # states unmarked and judged again, over all episodes
         super().__init__(actions, config, seed, observations=observations)
         self.z = NormalDist().inv_cdf(0.5 + self.config.confidence / 2)
@@ -282,6 +287,11 @@ class PARP(Agent):
     def irrational_rules(self) -> set[tuple[int, int]]:
         """The ``(row, ai)`` rules classed irrational."""
         rows, ais = np.nonzero(self.cls == IRRATIONAL)
+        return set(zip(rows.tolist(), ais.tolist()))
+
+    def rational_rules(self) -> set[tuple[int, int]]:
+        """The ``(row, ai)`` rules classed rational (PRJ-8's ``rational``)."""
+        rows, ais = np.nonzero(self.cls == RATIONAL)
         return set(zip(rows.tolist(), ais.tolist()))
 
     def penalty_counts(self, row: int, ai: int) -> tuple[int, int]:
@@ -368,7 +378,7 @@ class PARP(Agent):
         self._policy_walks = {}  # the tables change: every kept walk is stale
         trace = self._trace
         S = self.penalty_states
-        # Under mark="fig2" the tables are recorded alike and judged afresh at the end (PRJ-7).
+        # Under the Fig. 2 marks the tables are recorded alike and judged afresh at the end (PRJ-7, PRJ-8).
         incremental = self.config.mark == "s2.1"
         seeds = []  # penalty states that may lose their mark: a live rule appeared there
         # Rules newly known count as live (PRJ-3): the episode's, and under known="actions" every
@@ -496,13 +506,15 @@ class PARP(Agent):
         return {r for r in self.transitions if nc[r] == 0}
 
     def _recompute(self) -> None:
-        """Run the full PRJ on every stored transition (PRJ-2; PRJ-7 under ``mark="fig2"``) and rebuild ``live``."""
+        """Run the full PRJ on every stored transition (PRJ-2; PRJ-8 or PRJ-7 under a Fig. 2 mark); rebuild ``live``."""
         self.recomputations += 1
         irrational = self.irrational_rules()
-        if self.config.mark == "fig2":
+        if self.config.mark == "fig2-literal":
+            judged = prj_literal(self.transitions, self.penalized, irrational, self.rational_rules())
+        elif self.config.mark == "fig2-closed":
             # KNOW-2: a rule never selected can transit to an unmarked state, as a rewarded one can
             open_rules = self.rewarded_rules() | self.untried_rules()
-            judged = prj_fig2(self.transitions, self.penalized, irrational, open_rules)
+            judged = prj_closed(self.transitions, self.penalized, irrational, open_rules)
         else:
             judged = prj(self.transitions, self.penalized, irrational)
         self.penalty_rules = set(judged.rules)

@@ -6,8 +6,10 @@ the property tests check that each equals its efficient twin.
 
 from .detours import detour_free_path_spec as detour_free_path
 from .detours import detours_spec as detours
-from .marks import prj_episode_fig2_spec as prj_episode_fig2
-from .marks import prj_fig2_spec as prj_fig2
+from .marks import prj_closed_spec as prj_closed
+from .marks import prj_episode_closed_spec as prj_episode_closed
+from .marks import prj_episode_literal_spec as prj_episode_literal
+from .marks import prj_literal_spec as prj_literal
 from .penalty_level import penalty_level_spec as penalty_level
 from .prj import prj_spec as prj
 from .prj_episode import prj_episode_spec as prj_episode
@@ -24,8 +26,10 @@ __all__ = [
     "classify",
     "prj",
     "prj_episode",
-    "prj_fig2",
-    "prj_episode_fig2",
+    "prj_literal",
+    "prj_episode_literal",
+    "prj_closed",
+    "prj_episode_closed",
     "penalty_level",
     "ps_credits",
     "satisfies_rationality",

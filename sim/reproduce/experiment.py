@@ -25,6 +25,7 @@ from typing import Any
 from xol import LEARNERS, PAPER_GAMMA, check_gamma
 from xol.agent import stated_fields
 from xol.errors import ConfigError, SpecError, check_whole
+from xol.marks import record_name
 
 __all__ = [
     "METHODS",
@@ -94,7 +95,13 @@ def learner_configs(overrides: tuple = ()) -> dict:
     parameter is chosen per claim.  ``overrides`` are a study variant's
     ``(method, key, value)`` triples (:attr:`JobConfig.learner`, STU-2).
     """
-    return {m: {k: repr(v) for k, v in digest_fields(learner_config(m, None, overrides)).items()} for m in METHODS}
+    return {
+        m: {
+            k: repr(record_name(v) if k == "mark" else v)
+            for k, v in digest_fields(learner_config(m, None, overrides)).items()
+        }
+        for m in METHODS
+    }
 
 
 def digest_fields(config: Any) -> dict:

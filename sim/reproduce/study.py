@@ -348,8 +348,9 @@ def _sensitivity() -> Study:
         ),
         Variant(
             "mark-fig2",
-            "Improved PARP and PAPS mark penalty states by Fig. 2 word for word (PRJ-6; the default is §2.1's, I-3)",
-            learner=(("improved_parp", "mark", "fig2"), ("paps", "mark", "fig2")),
+            "Improved PARP and PAPS mark penalty states by Fig. 2's second clause alone (PRJ-7; the default is "
+            "§2.1's, I-3)",
+            learner=(("improved_parp", "mark", "fig2-closed"), ("paps", "mark", "fig2-closed")),
         ),
         Variant(
             "known-selected",
@@ -482,7 +483,47 @@ def _schedules() -> Study:
 
 #: The studies by name (STU-7, BEX-1): ``sensitivity`` (the paper's claims under the simulator's and the
 #: readings' variants), ``kinds`` and ``schedules`` (beyond the paper), and ``tiny`` (for the tests).
-STUDIES: dict[str, Any] = {"sensitivity": _sensitivity, "kinds": _kinds, "schedules": _schedules, "tiny": _tiny}
+#: The methods that judge penalty rules with PRJ or PRJ[episode], and so take a state mark (PRJ-6).
+MARKED_METHODS = ("improved_parp", "paps", "parp")
+
+
+def _marks() -> Study:
+    """The paper's full protocol under each reading of PRJ's state mark (PRJ-6, interpretation I-3, RI-15).
+
+    The baseline is the ``full`` preset exactly (§2.1's mark), so its folder's
+    jobs are the committed full run's; the row ``mark-fig2-literal`` runs
+    Improved PARP, PAPS and PARP under Fig. 2 as written and borrows
+    Q-learning and the random walk, which take no mark (STU-4).
+    """
+    from .experiment import PRESETS
+
+    literal = tuple((m, "mark", "fig2-literal") for m in MARKED_METHODS)
+    return Study(
+        "marks",
+        PRESETS["full"],
+        (
+            Variant("default", "§2.1's mark (PEN-2, PRJE-3): the full protocol as committed in full/"),
+            Variant(
+                "mark-fig2-literal",
+                "Improved PARP, PAPS and PARP mark a state by Fig. 2 as written: no unmarked rational rule there "
+                "(PRJ-8, PRJE-8)",
+                learner=literal,
+            ),
+        ),
+        purpose=(
+            "The paper's full protocol (100 seeds, every γ, 1000 trials) under both readings of PRJ's state mark "
+            "(issue: the paper's results under the paper's own Fig. 2). The baseline is the committed full run."
+        ),
+    )
+
+
+STUDIES: dict[str, Any] = {
+    "sensitivity": _sensitivity,
+    "kinds": _kinds,
+    "schedules": _schedules,
+    "marks": _marks,
+    "tiny": _tiny,
+}
 
 
 def study(name: str) -> Study:

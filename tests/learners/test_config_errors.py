@@ -90,8 +90,9 @@ def test_parp_confidence_outside_the_open_unit_interval_is_a_config_error(bad):
 @pytest.mark.spec("PRJ-6", "AG-9")
 @pytest.mark.parametrize("config_cls", [xol.PARPConfig, xol.PAPSConfig, xol.ImprovedPARPConfig])
 @pytest.mark.parametrize("bad", ["Fig2", "fig 2", "s2", "", None, 2.1, ("fig2",)])
-def test_a_mark_other_than_s2_1_or_fig2_is_a_config_error(config_cls, bad):
-    assert config_cls().mark == "s2.1" and config_cls(mark="fig2").mark == "fig2"
+def test_a_mark_other_than_the_three_is_a_config_error(config_cls, bad):
+    assert config_cls().mark == "s2.1" and config_cls(mark="fig2-literal").mark == "fig2-literal"
+    assert config_cls(mark="fig2-closed").mark == "fig2-closed"
     with pytest.raises(xol.ConfigError, match=r"\[PRJ-6\]") as err:
         config_cls(mark=bad)
     assert "mark" in str(err.value)

@@ -35,7 +35,7 @@ def _judged(ag, rule):
 
 
 @pytest.mark.spec("KNOW-1", "PEN-4", "PARP-1", "PAPS-1", "IPARP-2")
-@pytest.mark.parametrize("mark", ["s2.1", "fig2"])
+@pytest.mark.parametrize("mark", ["s2.1", "fig2-closed"])
 @pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 def test_by_default_an_untried_action_keeps_its_state_safe(cls, mark):
     # t has the untried tb besides the penalised ta: tb is known (KNOW-1), neither a penalty rule nor
@@ -47,7 +47,7 @@ def test_by_default_an_untried_action_keeps_its_state_safe(cls, mark):
 
 
 @pytest.mark.spec("KNOW-3", "PEN-2", "PRJE-3")
-@pytest.mark.parametrize("mark", ["s2.1", "fig2"])
+@pytest.mark.parametrize("mark", ["s2.1", "fig2-closed"])
 @pytest.mark.parametrize("cls", LEARNERS, ids=lambda c: c.__name__)
 def test_under_selected_a_state_knowing_one_penalised_rule_is_a_penalty_state(cls, mark):
     # known="selected": t knows ta only, which is penalised, so t is a penalty state (under Fig. 2 too: ta is
@@ -75,7 +75,7 @@ def test_under_fig2_parp_passes_untried_rules_as_not_closed():
     # sa led to t, whose ta was penalised.  Under Fig. 2, t is marked only if every rule known there is
     # closed; the untried tb is not (it can reach an unmarked state for all PARP knows), so t is unmarked
     # and sa is no penalty rule.
-    ag = _penalised(xol.PARP, mark="fig2")
+    ag = _penalised(xol.PARP, mark="fig2-closed")
     assert ag.untried_rules() == {ag.rule("s", "b"), ag.rule("t", "b")}
     assert ag.judgment() == (frozenset({("t", "a")}), frozenset())
 

@@ -35,7 +35,7 @@ PARP_HISTORY = [
 @pytest.mark.spec("PARP-2", "PRJ-6", "PRJ-7", "PARP-3", "PARP-4", "KNOW-3")
 def test_parp_under_the_two_marks():
     s21 = _feed(xol.PARP(["a", "b"], xol.PARPConfig(known="selected"), seed=0), PARP_HISTORY)
-    fig2 = _feed(xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2", known="selected"), seed=0), PARP_HISTORY)
+    fig2 = _feed(xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2-closed", known="selected"), seed=0), PARP_HISTORY)
     xa, sa, ta = ("x", "a"), ("s", "a"), ("t", "a")
     # §2.1: t knows only the penalised ta; sa can reach t, so s is a penalty state; xa leads to s, so x is one too.
     assert s21.judgment() == (frozenset({xa, sa, ta}), frozenset({"x", "s", "t"}))
@@ -57,7 +57,7 @@ def test_parp_under_the_two_marks():
 @pytest.mark.spec("PARP-2", "PRJ-7")
 def test_parp_fig2_unmarks_a_state_once_its_rule_is_seen_to_reach_a_safe_one():
     s21 = xol.PARP(["a", "b"], xol.PARPConfig(known="selected"), seed=0)
-    fig2 = xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2", known="selected"), seed=0)
+    fig2 = xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2-closed", known="selected"), seed=0)
     for ag in (s21, fig2):
         _feed(ag, [([("s", "a"), ("t", "a")], "penalty")])
     # sa has led only to t, whose only rule was penalised: both marks make s a penalty state.
@@ -75,8 +75,8 @@ EPISODE = [("s", "a"), ("u", "a"), ("s", "a"), ("t", "a")]
 
 
 def _both_marks(cls, config, spec):
-    """Two learners fed ``EPISODE``: one with ``config``, one with it under ``mark="fig2"`` (spec paths if ``spec``)."""
-    configs = (config, config.replace(mark="fig2"))
+    """Two learners fed ``EPISODE``: one with ``config``, one under ``mark="fig2-closed"`` (spec paths if ``spec``)."""
+    configs = (config, config.replace(mark="fig2-closed"))
     if spec:
         with spec_paths():
             agents = [cls(["a", "b"], c, seed=0) for c in configs]
@@ -120,4 +120,4 @@ def test_paps_under_the_two_marks(spec):
 @pytest.mark.parametrize("config_cls", [xol.PARPConfig, xol.PAPSConfig, xol.ImprovedPARPConfig])
 def test_mark_is_left_out_of_stated_fields_at_its_default(config_cls):
     assert "mark" not in stated_fields(config_cls())
-    assert stated_fields(config_cls(mark="fig2"))["mark"] == "fig2"
+    assert stated_fields(config_cls(mark="fig2-closed"))["mark"] == "fig2-closed"

@@ -121,11 +121,11 @@ def _prj_fig2_inputs(draw):
 
 @pytest.mark.spec("PRJ-7", "PEN-1")
 @given(_prj_fig2_inputs())
-def test_prj_fig2(args):
-    assert xol.prj_fig2(*args) == spec_forms.prj_fig2(*args)
+def test_prj_closed(args):
+    assert xol.prj_closed(*args) == spec_forms.prj_closed(*args)
 
 
 @pytest.mark.spec("PRJE-7")
 @given(S.prj_episode_inputs())
-def test_prj_episode_fig2(args):
-    assert xol.prj_episode_fig2(*args) == spec_forms.prj_episode_fig2(*args)
+def test_prj_episode_closed(args):
+    assert xol.prj_episode_closed(*args) == spec_forms.prj_episode_closed(*args)

@@ -34,9 +34,11 @@ CONFIGS = {
     xol.PARP: [
         None,
         xol.PARPConfig(selection="rpm"),
-        xol.PARPConfig(mark="fig2"),
+        xol.PARPConfig(mark="fig2-closed"),
         xol.PARPConfig(known="selected"),
-        xol.PARPConfig(mark="fig2", known="selected", selection="rpm"),
+        xol.PARPConfig(mark="fig2-closed", known="selected", selection="rpm"),
+        xol.PARPConfig(mark="fig2-literal"),
+        xol.PARPConfig(mark="fig2-literal", known="selected", selection="rpm"),
     ],
 }
 LEARNERS = list(CONFIGS)

@@ -44,20 +44,23 @@ CONFIGS = {
     ],
     xol.PAPS: [None, xol.PAPSConfig(penalty=3.0, ratio=0.5), xol.PAPSConfig(known="selected")],
 }
-#: The same learners under the literal Fig. 2 mark (PRJ-6, PRJE-7).
+#: The same learners under the two Fig. 2 marks (PRJ-6, PRJE-7, PRJE-8).
 FIG2_CONFIGS = {
-    xol.ImprovedPARP: [
-        xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c, mark="fig2", known=k)
-        for g in (0.0, 1 / 3, 0.8, 1.0)
-        for m in ("ps", "rpm")
-        for c in ("selections", "once")
-        for k in ("actions", "selected")
-    ],
-    xol.PAPS: [
-        xol.PAPSConfig(mark="fig2"),
-        xol.PAPSConfig(penalty=3.0, ratio=0.5, mark="fig2"),
-        xol.PAPSConfig(mark="fig2", known="selected"),
-    ],
+    mark: {
+        xol.ImprovedPARP: [
+            xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c, mark=mark, known=k)
+            for g in (0.0, 1 / 3, 0.8, 1.0)
+            for m in ("ps", "rpm")
+            for c in ("selections", "once")
+            for k in ("actions", "selected")
+        ],
+        xol.PAPS: [
+            xol.PAPSConfig(mark=mark),
+            xol.PAPSConfig(penalty=3.0, ratio=0.5, mark=mark),
+            xol.PAPSConfig(mark=mark, known="selected"),
+        ],
+    }
+    for mark in ("fig2-closed", "fig2-literal")
 }
 
 
@@ -118,14 +121,15 @@ def test_fast_and_spec_paths_agree_after_every_step(cls, data, program, seed):
     _drive(fast, spec, program)
 
 
-@pytest.mark.spec("PRJ-6", "PRJE-7", "IPARP-2", "PAPS-1", "AG-3", "AG-7", "SEL-7")
+@pytest.mark.spec("PRJ-6", "PRJE-7", "PRJE-8", "IPARP-2", "PAPS-1", "AG-3", "AG-7", "SEL-7")
+@pytest.mark.parametrize("mark", ["fig2-closed", "fig2-literal"])
 @pytest.mark.parametrize("cls", [xol.ImprovedPARP, xol.PAPS], ids=lambda c: c.__name__)
 @settings(max_examples=80)
 @given(data=st.data(), program=programs, seed=st.integers(0, 2**16))
-def test_fast_and_spec_paths_agree_under_the_fig2_mark(cls, data, program, seed):
+def test_fast_and_spec_paths_agree_under_the_fig2_marks(cls, mark, data, program, seed):
     # Actions, tables, episode and generator state after every step, as above.
-    fast, spec = _pair(cls, data.draw(st.sampled_from(FIG2_CONFIGS[cls])), seed)
-    assert fast.config.mark == spec.config.mark == "fig2"
+    fast, spec = _pair(cls, data.draw(st.sampled_from(FIG2_CONFIGS[mark][cls])), seed)
+    assert fast.config.mark == spec.config.mark == mark
     _drive(fast, spec, program)
 
 
@@ -240,9 +244,9 @@ def test_rational_positions_is_the_detour_free_path(ep):
     "rows, core, spec",
     [
         (prj_episode_rows, xol.prj_episode, spec_forms.prj_episode),
-        (prj_episode_rows_fig2, xol.prj_episode_fig2, spec_forms.prj_episode_fig2),
+        (prj_episode_rows_fig2, xol.prj_episode_closed, spec_forms.prj_episode_closed),
     ],
-    ids=["s2.1", "fig2"],
+    ids=["s2.1", "fig2-closed"],
 )
 @given(S.prj_episode_inputs())
 def test_prj_episode_rows_is_prj_episode(rows, core, spec, inputs):

@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 import xol
 from tests import strategies as S
 from tests.property.test_invariants import small_prj_inputs
+from xol import spec_forms
 from xol.prj_episode import episode_transitions
 
 
@@ -36,7 +37,7 @@ def test_prj_fig2_is_the_least_fixpoint_by_brute_force(args):
         states = frozenset(s for i, s in enumerate(universe) if mask >> i & 1)
         if _fig2_step(T, pen, irr, won, states) == states:
             fixpoints.append(states)
-    j = xol.prj_fig2(T, pen, irr, won)
+    j = xol.prj_closed(T, pen, irr, won)
     assert j.states in fixpoints and all(j.states <= F for F in fixpoints)
     assert j.rules == pen | {r for r, succ in T.items() if succ & j.states}  # PEN-1
 
@@ -63,7 +64,7 @@ def one_consequence_each(draw):
 def test_the_marks_agree_where_each_rule_has_one_consequence(args):
     # Deterministic outcomes: a rule is closed iff it is a penalty rule, so the two marks coincide (I-3).
     T, pen, irr, won = args
-    assert xol.prj_fig2(T, pen, irr, won) == xol.prj(T, pen, irr)
+    assert xol.prj_closed(T, pen, irr, won) == xol.prj(T, pen, irr)
 
 
 @pytest.mark.spec("PRJ-6", "PRJ-7", "PRJ-2")
@@ -75,7 +76,7 @@ def test_fig2_marks_no_more_than_section_2_1(args, data):
     won = data.draw(S.subset_of(list(T)))
     lone = {r for r in set(T) | pen | irr if not T.get(r)} - pen - irr - won
     won = won | lone
-    fig2, s21 = xol.prj_fig2(T, pen, irr, won), xol.prj(T, pen, irr)
+    fig2, s21 = xol.prj_closed(T, pen, irr, won), xol.prj(T, pen, irr)
     assert fig2.states <= s21.states and fig2.rules <= s21.rules
 
 
@@ -84,27 +85,27 @@ def test_fig2_marks_no_more_than_section_2_1(args, data):
 def test_fig2_more_irrational_or_penalised_never_fewer_marks(args, data):
     T, pen, irr = args
     won = data.draw(S.subset_of(list(T)))
-    base = xol.prj_fig2(T, pen, irr, won)
-    more_irr = xol.prj_fig2(T, pen, irr | data.draw(S.subset_of(list(T))), won)
+    base = xol.prj_closed(T, pen, irr, won)
+    more_irr = xol.prj_closed(T, pen, irr | data.draw(S.subset_of(list(T))), won)
     assert base.states <= more_irr.states and base.rules <= more_irr.rules
-    assert base.rules <= xol.prj_fig2(T, pen | data.draw(S.subset_of(list(T))), irr, won).rules
+    assert base.rules <= xol.prj_closed(T, pen | data.draw(S.subset_of(list(T))), irr, won).rules
 
 
 @pytest.mark.spec("PRJE-7", "PRJE-4")
 @given(S.prj_episode_inputs())
-def test_prj_episode_fig2_judges_a_subset_of_section_2_1(args):
+def test_prj_episode_closed_judges_a_subset_of_section_2_1(args):
     ep, known, pen, irr = args
-    out = xol.prj_episode_fig2(ep, known, pen, irr)
+    out = xol.prj_episode_closed(ep, known, pen, irr)
     assert ep[-1] in out and out <= set(ep)
     assert out <= xol.prj_episode(ep, known, pen, irr)
 
 
 @pytest.mark.spec("PRJE-7", "PRJ-7")
 @given(S.episodes, st.data())
-def test_prj_episode_fig2_equals_prj_fig2_when_known_rules_are_the_episodes(ep, data):
+def test_prj_episode_closed_equals_prj_fig2_when_known_rules_are_the_episodes(ep, data):
     irr = data.draw(S.subset_of(ep))
-    own = xol.prj_fig2(episode_transitions(ep), {ep[-1]}, irr)
-    assert xol.prj_episode_fig2(ep, set(ep), frozenset(), irr) == own.rules
+    own = xol.prj_closed(episode_transitions(ep), {ep[-1]}, irr)
+    assert xol.prj_episode_closed(ep, set(ep), frozenset(), irr) == own.rules
 
 
 def _one_successor_each(ep) -> bool:
@@ -120,4 +121,71 @@ def test_the_episode_marks_agree_where_each_rule_leads_to_one_state(ep, data):
     extra = data.draw(st.lists(S.rules, max_size=6))
     known = frozenset(ep) | frozenset(extra)
     pen, irr = data.draw(S.subset_of(known)), data.draw(S.subset_of(known))
-    assert xol.prj_episode_fig2(ep, known, pen, irr) == xol.prj_episode(ep, known, pen, irr)
+    assert xol.prj_episode_closed(ep, known, pen, irr) == xol.prj_episode(ep, known, pen, irr)
+
+
+# --- Fig. 2 as written (PRJ-8, PRJE-8) ------------------------------------------------
+
+
+@st.composite
+def _literal_inputs(draw):
+    """PRJ's inputs with a set of rational rules, disjoint from the irrational ones (RAT-3)."""
+    T, pen, irr = draw(S.prj_inputs())
+    rat = draw(S.subset_of([r for r in list(T) + draw(st.lists(S.rules, max_size=2)) if r not in irr]))
+    return T, pen, irr, rat
+
+
+@pytest.mark.spec("PRJ-8", "PEN-1")
+@given(_literal_inputs())
+def test_prj_literal_equals_its_spec_form(args):
+    assert xol.prj_literal(*args) == spec_forms.prj_literal(*args)
+
+
+@pytest.mark.spec("PRJ-8", "PRJ-6")
+@given(_literal_inputs())
+def test_fig2_literal_never_marks_fewer_than_section_2_1(args):
+    # Every rational rule is known, and a state all of whose rules are penalty
+    # rules or irrational has no unmarked rational rule: §2.1's fixpoint is a
+    # pre-fixpoint of PRJ-8's marks, so it lies inside their least fixpoint.
+    T, pen, irr, rat = args
+    T2 = {**{r: set() for r in rat}, **T}
+    lit, s21 = xol.prj_literal(T, pen, irr, rat), xol.prj(T2, pen, irr)
+    assert s21.states <= lit.states and s21.rules <= lit.rules
+
+
+@pytest.mark.spec("PRJ-8", "PRJ-5")
+@given(_literal_inputs(), st.data())
+def test_fig2_literal_fewer_rational_rules_never_fewer_marks(args, data):
+    T, pen, irr, rat = args
+    fewer = data.draw(S.subset_of(sorted(rat, key=repr)))
+    base = xol.prj_literal(T, pen, irr, rat)
+    less = xol.prj_literal({**{r: set() for r in rat}, **T}, pen, irr, fewer)
+    assert base.states <= less.states and base.rules <= less.rules
+
+
+@st.composite
+def _episode_literal_inputs(draw):
+    ep, known, pen, irr = draw(S.prj_episode_inputs())
+    rat = draw(S.subset_of([r for r in sorted(set(known) | set(ep), key=repr) if r not in irr]))
+    return ep, known, pen, irr, rat
+
+
+@pytest.mark.spec("PRJE-8")
+@given(_episode_literal_inputs())
+def test_prj_episode_literal_equals_its_spec_form(args):
+    assert xol.prj_episode_literal(*args) == spec_forms.prj_episode_literal(*args)
+
+
+@pytest.mark.spec("PRJE-8", "PRJ-6")
+@given(_episode_literal_inputs())
+def test_prj_episode_literal_judges_a_superset_of_section_2_1(args):
+    ep, known, pen, irr, rat = args
+    assert xol.prj_episode(ep, set(known) | set(rat), pen, irr) <= xol.prj_episode_literal(ep, known, pen, irr, rat)
+
+
+@pytest.mark.spec("PRJE-8", "PRJ-8")
+@given(S.episodes, st.data())
+def test_prj_episode_literal_equals_prj_literal_when_known_rules_are_the_episodes(ep, data):
+    rat = data.draw(S.subset_of(sorted(set(ep[:-1]), key=repr)))
+    own = xol.prj_literal(episode_transitions(ep), {ep[-1]}, rational=rat)
+    assert xol.prj_episode_literal(ep, set(ep), rational=rat) == own.rules & set(ep)
