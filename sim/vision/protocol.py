@@ -1,25 +1,28 @@
-"""The datagrams between the vision process and the host, over UDP (UDP-1..UDP-5; paper §5.3).
+"""The datagrams between the vision process and the host, over UDP (UDP-1..UDP-5, UDP-9; paper §5.3).
 
 Every datagram is one JSON object in UTF-8, at most :data:`MAX_DATAGRAM`
 bytes, with a ``kind``, a sequence number ``seq`` (a whole number counted by
-its sender from 0, one per datagram of that kind) and a timestamp ``t``
-(seconds, a finite number).  The three kinds:
+its sender from 0, one per datagram of that kind), a timestamp ``t``
+(seconds, a finite number) and the run's ``session`` token (a whole number
+both processes get in the handshake, UDP-9).  Every whole number is in
+0 … :data:`MAX_WHOLE`, the largest every JSON reader holds exactly.  The
+three kinds:
 
 ``poses`` (vision -> host), one per camera frame::
 
-    {"kind": "poses", "seq": 17, "t": 0.051, "trial": 0, "previous": null,
+    {"kind": "poses", "seq": 17, "t": 0.051, "session": 81985529, "trial": 0, "previous": null,
      "poses": {"learner_0": [x, y, theta], "learner_1": null,
                "opponent": [x, y, theta], "ball": [x, y]}}
 
 ``t`` is the simulated time of the frame within its trial, ``trial`` the
 trial's index from 0 and ``previous`` the outcome of trial ``trial - 1``
-(``null`` in trial 0), repeated in every frame so that a lost datagram never
-loses an outcome.  A missing body is ``null`` (VIS-9).  Field coordinates,
-metres and radians (spec/soccer.md).
+(``null`` in trial 0, and only there), repeated in every frame so that a
+lost datagram never loses an outcome.  A missing body is ``null`` (VIS-9).
+Field coordinates, metres and radians (spec/soccer.md).
 
 ``actions`` (host -> vision)::
 
-    {"kind": "actions", "seq": 5, "t": 0.42, "ack": 17,
+    {"kind": "actions", "seq": 5, "t": 0.42, "session": 81985529, "ack": 17,
      "actions": {"learner_0": 1, "learner_1": 6}}
 
 ``t`` is the host's clock (seconds since it started) and ``ack`` the
@@ -27,11 +30,17 @@ metres and radians (spec/soccer.md).
 
 ``end`` (vision -> host), after the last trial::
 
-    {"kind": "end", "seq": 0, "t": 12.0, "trials": 3, "previous": "success", "sent": 4000}
+    {"kind": "end", "seq": 0, "t": 12.0, "session": 81985529, "trials": 3, "previous": "success", "sent": 4000}
 
-``sent`` is the number of ``poses`` datagrams the vision sent (the next
-``seq`` it would use), so that the host can count as lost the ones dropped
-at the very end of the stream, after the last one it received (UDP-4).
+``trials`` is the number of trials completed, ``previous`` the outcome of
+the last of them (``null`` when there is none, and only then) and ``sent``
+the number of ``poses`` datagrams the vision sent (the next ``seq`` it would
+use), so that the host can count as lost the ones dropped at the very end of
+the stream, after the last one it received (UDP-4).
+
+:func:`decode` raises :class:`~xol.errors.ProtocolError` and nothing else,
+whatever the bytes (UDP-5): a number too large for a float, a nesting too
+deep to read, invalid UTF-8.
 """
 
 from __future__ import annotations
@@ -45,6 +54,7 @@ from xol.errors import ProtocolError, check_whole
 
 __all__ = [
     "MAX_DATAGRAM",
+    "MAX_WHOLE",
     "KINDS",
     "BODIES",
     "OUTCOME_NAMES",
@@ -57,6 +67,8 @@ __all__ = [
 
 #: Largest datagram, in bytes, either side sends or accepts (UDP-2).
 MAX_DATAGRAM = 1024
+#: Largest whole number a field may hold: 2**53 - 1, the largest integer a JSON reader holds exactly (UDP-1).
+MAX_WHOLE = 2**53 - 1
 #: The message kinds, the value of every datagram's ``kind`` field (UDP-1).
 KINDS = ("poses", "actions", "end")
 #: The bodies a ``poses`` message gives, the keys of its ``poses`` field, in the order of the measured poses.
@@ -65,9 +77,9 @@ BODIES = ("learner_0", "learner_1", "opponent", "ball")
 OUTCOME_NAMES = ("success", "intercept", "timeout", "short_pass")
 _LEARNERS = ("learner_0", "learner_1")
 _FIELDS = {
-    "poses": {"kind", "seq", "t", "trial", "previous", "poses"},
-    "actions": {"kind", "seq", "t", "ack", "actions"},
-    "end": {"kind", "seq", "t", "trials", "previous", "sent"},
+    "poses": {"kind", "seq", "t", "session", "trial", "previous", "poses"},
+    "actions": {"kind", "seq", "t", "session", "ack", "actions"},
+    "end": {"kind", "seq", "t", "session", "trials", "previous", "sent"},
 }
 
 
@@ -94,12 +106,13 @@ def decode(data: bytes) -> dict:
     ------
     ProtocolError
         ``UDP-2`` if ``data`` is longer than :data:`MAX_DATAGRAM`; ``UDP-1``
-        if it is not UTF-8 JSON, not an object of a known kind, lacks or adds
-        a field, or has a field of the wrong type or range.
+        if it is not UTF-8 JSON (NaN and infinity literals and a key given
+        twice refused), not an object of a known kind, lacks or adds a
+        field, or has a field of the wrong type or range.
 
     Examples
     --------
-    >>> decode(b'{"kind":"end","seq":0,"t":1.5,"trials":2,"previous":"success","sent":9}')["trials"]
+    >>> decode(b'{"kind":"end","seq":0,"t":1.5,"session":7,"trials":2,"previous":"success","sent":9}')["trials"]
     2
     >>> decode(b'{"kind":"end"')
     Traceback (most recent call last):
@@ -115,8 +128,8 @@ def _check(data: bytes, return_bytes: bool):
     if len(data) > MAX_DATAGRAM:
         raise ProtocolError("UDP-2", f"a datagram must be at most {MAX_DATAGRAM} bytes", len(data))
     try:
-        message = json.loads(bytes(data).decode("utf-8"), parse_constant=_no_constant)
-    except (UnicodeDecodeError, ValueError):
+        message = json.loads(bytes(data).decode("utf-8"), parse_constant=_no_constant, object_pairs_hook=_no_twice)
+    except (UnicodeDecodeError, ValueError, RecursionError):
         raise ProtocolError("UDP-1", "a datagram must be one UTF-8 JSON object", bytes(data[:80])) from None
     if not isinstance(message, dict) or message.get("kind") not in KINDS:
         raise ProtocolError("UDP-1", f"a message is an object whose kind is one of {KINDS}", _short(message))
@@ -126,11 +139,12 @@ def _check(data: bytes, return_bytes: bool):
             "UDP-1", f"a {kind} message has exactly the fields {sorted(_FIELDS[kind])}", sorted(message)
         )
     _whole(message["seq"], "seq")
+    _whole(message["session"], "session")
     if not _real(message["t"]):
-        raise ProtocolError("UDP-1", "t must be a finite number", message["t"])
+        raise ProtocolError("UDP-1", "t must be a finite number", _short(message["t"]))
     if kind == "poses":
         _whole(message["trial"], "trial")
-        _outcome(message["previous"], allow_none=True)
+        _outcome(message["previous"], first=message["trial"] == 0)
         _poses(message["poses"])
     elif kind == "actions":
         _whole(message["ack"], "ack")
@@ -144,7 +158,7 @@ def _check(data: bytes, return_bytes: bool):
     else:
         _whole(message["trials"], "trials")
         _whole(message["sent"], "sent")
-        _outcome(message["previous"], allow_none=True)
+        _outcome(message["previous"], first=message["trials"] == 0)
     return data if return_bytes else message
 
 
@@ -152,22 +166,40 @@ def _no_constant(name: str):
     raise ValueError(name)
 
 
+def _no_twice(pairs: list) -> dict:
+    # a field given twice would let the last one silently win
+    out = dict(pairs)
+    if len(out) != len(pairs):
+        raise ValueError("a key given twice")
+    return out
+
+
 def _short(value: Any) -> Any:
     return value if len(repr(value)) <= 120 else repr(value)[:117] + "..."
 
 
 def _real(v: Any) -> bool:
-    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
+    if not isinstance(v, numbers.Real) or isinstance(v, bool):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:  # an int beyond a float's range, such as 10**400: no coordinate or time
+        return False
 
 
 def _whole(v: Any, name: str) -> None:
     # a decoded JSON number: an int (bool refused), never a float, even 2.0
-    check_whole(v, "UDP-1", name, error=ProtocolError)
+    check_whole(
+        v if type(v) is not int or v <= MAX_WHOLE else _short(v), "UDP-1", name, high=MAX_WHOLE, error=ProtocolError
+    )
 
 
-def _outcome(v: Any, allow_none: bool) -> None:
-    if not (v in OUTCOME_NAMES or (allow_none and v is None)):
-        raise ProtocolError("UDP-1", f"previous must be null or one of {OUTCOME_NAMES}", v)
+def _outcome(v: Any, first: bool) -> None:
+    # previous is null exactly in the first trial (poses) or when no trial was completed (end)
+    if first and v is not None:
+        raise ProtocolError("UDP-1", "previous must be null when there is no previous trial", _short(v))
+    if not first and v not in OUTCOME_NAMES:
+        raise ProtocolError("UDP-1", f"previous must be one of {OUTCOME_NAMES} after a trial", _short(v))
 
 
 def _poses(poses: Any) -> None:
@@ -181,23 +213,32 @@ def _poses(poses: Any) -> None:
             raise ProtocolError("UDP-1", f"the pose of {body} is null or {n} finite numbers", _short(p))
 
 
-def poses_message(seq: int, t: float, trial: int, previous: str | None, measured) -> dict:
+def poses_message(seq: int, t: float, trial: int, previous: str | None, measured, *, session: int = 0) -> dict:
     """A ``poses`` message of a :class:`~xol.sim.vision.measure.MeasuredPoses` (UDP-1)."""
     poses = {body: None if p is None else [round(float(v), 6) for v in p] for body, p in zip(BODIES, measured)}
-    return {"kind": "poses", "seq": seq, "t": t, "trial": trial, "previous": previous, "poses": poses}
+    return {
+        "kind": "poses",
+        "seq": seq,
+        "t": t,
+        "session": session,
+        "trial": trial,
+        "previous": previous,
+        "poses": poses,
+    }
 
 
-def actions_message(seq: int, t: float, ack: int, actions: dict) -> dict:
+def actions_message(seq: int, t: float, ack: int, actions: dict, *, session: int = 0) -> dict:
     """An ``actions`` message (UDP-1)."""
     return {
         "kind": "actions",
         "seq": seq,
         "t": t,
+        "session": session,
         "ack": ack,
         "actions": {name: int(actions[name]) for name in _LEARNERS},
     }
 
 
-def end_message(seq: int, t: float, trials: int, previous: str | None, sent: int) -> dict:
+def end_message(seq: int, t: float, trials: int, previous: str | None, sent: int, *, session: int = 0) -> dict:
     """An ``end`` message (UDP-1); ``sent`` is the number of ``poses`` datagrams sent (UDP-4)."""
-    return {"kind": "end", "seq": seq, "t": t, "trials": trials, "previous": previous, "sent": sent}
+    return {"kind": "end", "seq": seq, "t": t, "session": session, "trials": trials, "previous": previous, "sent": sent}

@@ -9,15 +9,20 @@ vision
     then waits up to ``wait`` seconds for the ``actions`` that answer it.
     Without an answer (the datagram or the answer was lost or late) the
     robots repeat their last command, as a real robot would, and the
-    simulator steps on.  Stale or malformed answers are counted and skipped.
+    simulator steps on.  Stale or malformed answers, and datagrams from
+    elsewhere than the host or with another session token (UDP-9), are
+    counted and skipped.
 host
     :func:`~xol.sim.vision.host.host_main`: the learners.
 relay (optional)
     :func:`relay_main`, between vision and host: drops, swaps and
     duplicates ``poses`` datagrams with a seeded generator, and records
     exactly what it did, so a test can check the host's counts (UDP-7).
+    It takes datagrams from the vision's address only, and counts and
+    skips what does not decode.
 
-:func:`run_split` starts them, connects their ports and collects their
+:func:`run_split` starts them, connects their ports, hands each process its
+peer's address and the run's session token (UDP-9) and collects their
 reports; every wait has a timeout and a process still alive at the end is
 terminated, so a run never hangs.  ``python -m xol.sim.vision.split --loss 0.1``
 runs it once from the command line and prints the reports.
@@ -26,6 +31,7 @@ runs it once from the command line and prints the reports.
 from __future__ import annotations
 
 import multiprocessing
+import secrets
 import select
 import socket
 import time
@@ -56,8 +62,9 @@ def vision_main(conn, spec: dict) -> None:
     ``spec``: ``trials``, ``seed``, ``soccer`` (config overrides), ``noise``
     (a level of ``NOISE_LEVELS``), ``wait`` (seconds per frame for an
     answer), ``deadline``.  Sends ``("port", port)``, waits for
-    ``("go", (host, port))`` of the poses' destination, and sends its report
-    at the end.  Trial ``k`` resets the simulator with seed
+    ``("go", destination, host, session)``: where to send the poses, the
+    only address actions are taken from, and the session token (UDP-9); and
+    sends its report at the end.  Trial ``k`` resets the simulator with seed
     ``seed * 1000 + k``; the camera draws from ``default_rng([seed,
     CAMERA_STREAM])``.  After the last trial it sends ``end`` three times.
     """
@@ -78,7 +85,8 @@ def vision_main(conn, spec: dict) -> None:
     if not conn.poll(spec.get("deadline", 60.0)):
         sock.close()
         return
-    _, destination = conn.recv()
+    _, destination, host, session = conn.recv()
+    peer = (tuple(host), session)
     wait = spec.get("wait", 0.05)
     seq = 0
     report: dict[str, Any] = {
@@ -87,6 +95,7 @@ def vision_main(conn, spec: dict) -> None:
         "unanswered": 0,
         "stale": 0,
         "malformed": 0,
+        "foreign": 0,
         "missing": 0,
         "outcomes": [],
         "complete": False,
@@ -99,8 +108,8 @@ def vision_main(conn, spec: dict) -> None:
             measured = vision.measure(camera.render(env.poses(), rng))
             report["missing"] += len(measured.missing)
             t = round(env.steps * config.dt, 6)
-            sock.sendto(encode(poses_message(seq, t, trial, previous, measured)), destination)
-            answer = _await(sock, seq, wait, report)
+            sock.sendto(encode(poses_message(seq, t, trial, previous, measured, session=session)), destination)
+            answer = _await(sock, seq, wait, report, peer)
             if answer is None:
                 report["unanswered"] += 1
             else:
@@ -116,22 +125,30 @@ def vision_main(conn, spec: dict) -> None:
     else:
         report["complete"] = True
     for i in range(3):  # a lost end would only make the host wait for its deadline
-        sock.sendto(
-            encode(end_message(i, round(env.steps * config.dt, 6), len(report["outcomes"]), previous, seq)), destination
-        )
+        t = round(env.steps * config.dt, 6)
+        sock.sendto(encode(end_message(i, t, len(report["outcomes"]), previous, seq, session=session)), destination)
     sock.close()
     conn.send(report)
 
 
-def _await(sock: socket.socket, seq: int, wait: float, report: dict) -> dict | None:
-    """The actions answering ``seq``, or None after ``wait`` seconds; older answers are stale."""
+def _await(sock: socket.socket, seq: int, wait: float, report: dict, peer: tuple) -> dict | None:
+    """The actions answering ``seq``, or None after ``wait`` seconds; older answers are stale.
+
+    ``peer`` is ``(host address, session)``: anything else is foreign (UDP-9).
+    """
     until = time.monotonic() + wait
     while True:
-        for data in drain(sock):
+        for data, source in drain(sock):
+            if source != peer[0]:
+                report["foreign"] += 1
+                continue
             try:
                 message = decode(data)
             except ProtocolError:
                 report["malformed"] += 1
+                continue
+            if message["session"] != peer[1]:
+                report["foreign"] += 1
                 continue
             if message["kind"] != "actions" or message["ack"] != seq:
                 report["stale"] += 1
@@ -209,9 +226,10 @@ def relay_main(conn, spec: dict) -> None:
     """The lossy relay process (UDP-7): ``spec`` has ``seed``, ``drop``, ``swap``, ``duplicate``, ``garbage``,
     ``deadline``.
 
-    Sends ``("port", port)``, gets ``("go", (host, port))`` of the host,
-    forwards until the first ``end`` (after flushing a held datagram in
-    order) and reports its log.
+    Sends ``("port", port)``, gets ``("go", host, vision)``: the host's
+    address and the only address datagrams are taken from; forwards until
+    the first ``end`` (after flushing a held datagram in order) and reports
+    its log, with ``foreign`` and ``malformed``, the datagrams it skipped.
     """
     plan = RelayPlan(
         spec["seed"],
@@ -225,12 +243,20 @@ def relay_main(conn, spec: dict) -> None:
     if not conn.poll(spec.get("deadline", 60.0)):
         sock.close()
         return
-    _, host = conn.recv()
+    _, host, vision = conn.recv()
+    plan.log["foreign"], plan.log["malformed"] = [], []
     deadline = time.monotonic() + spec.get("deadline", 60.0)
     ended = False
     while not ended and time.monotonic() < deadline:
-        for data in drain(sock):
-            message = decode(data)
+        for data, source in drain(sock):
+            if source != tuple(vision):
+                plan.log["foreign"].append(len(data))
+                continue
+            try:
+                message = decode(data)
+            except ProtocolError as error:
+                plan.log["malformed"].append(error.clause)
+                continue
             if message["kind"] == "poses":
                 out = plan.on_poses(data, message["seq"])
                 junk = plan.junk()
@@ -312,12 +338,14 @@ def run_split(
             if not pipe.poll(deadline):
                 raise TimeoutError(f"the {name} process did not report its port")
             ports[name] = (_LOOPBACK, pipe.recv()[1])
-        pipes["host"].send(("address", ports["vision"]))
+        session = secrets.randbits(52)  # the run's token (UDP-9): a nonce, never part of a result
+        # with a relay, the poses go through it: it is the host's peer, and the vision sends to it
+        poses_from = ports["relay"] if relay is not None else ports["vision"]
+        poses_to = ports["relay"] if relay is not None else ports["host"]
+        pipes["host"].send(("address", ports["vision"], poses_from, session))
         if relay is not None:
-            pipes["relay"].send(("go", ports["host"]))
-            pipes["vision"].send(("go", ports["relay"]))
-        else:
-            pipes["vision"].send(("go", ports["host"]))
+            pipes["relay"].send(("go", ports["host"], ports["vision"]))
+        pipes["vision"].send(("go", poses_to, ports["host"], session))
         reports = {}
         end = time.monotonic() + deadline + 10.0
         for name in ("vision", "relay", "host"):

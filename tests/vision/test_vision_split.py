@@ -33,7 +33,7 @@ def test_the_lossy_run_completes(lossy):
     assert vision["unanswered"] > 0 and vision["answered"] > 0
 
 
-@pytest.mark.spec("UDP-4", "UDP-5", "UDP-7")
+@pytest.mark.spec("UDP-4", "UDP-5", "UDP-7", "UDP-9")
 def test_the_host_counts_what_the_relay_injected(lossy):
     host, relay = lossy["host"]["counts"], lossy["relay"]
     last = max(relay["forwarded"])
@@ -45,6 +45,9 @@ def test_the_host_counts_what_the_relay_injected(lossy):
     assert host["malformed"] == len(relay["garbage"]) > 0
     assert host["received"] == len(relay["forwarded"]) + len(relay["garbage"]) + 1  # + the end datagram
     assert host["highest"] == last
+    # UDP-9..UDP-11: the relay is the host's peer and passes the token on, so nothing is foreign or refused
+    assert (host["foreign"], host["jumped"], host["out_of_sequence"], host["ends"]) == (0, 0, 0, 1)
+    assert relay["foreign"] == [] and relay["malformed"] == [] and lossy["vision"]["foreign"] == 0
 
 
 @pytest.mark.spec("UDP-3", "UDP-6")
