@@ -34,6 +34,7 @@ lint: $(STAMP)
 	ln -s $(CURDIR)/conformance $(VIEW)/xol/conformance
 	cd $(VIEW) && $(CURDIR)/$(VENV)/bin/mypy --config-file $(CURDIR)/pyproject.toml \
 		--cache-dir $(CURDIR)/build/mypy-cache -p xol
+	cd $(VIEW) && $(CURDIR)/$(VENV)/bin/lint-imports --config $(CURDIR)/pyproject.toml --no-cache
 
 bench: $(STAMP)
 	$(PY) -m bench
