@@ -15,19 +15,21 @@ learner that fits an environment's spaces.
 >>> log.success_rate(last=100), sum(log.penalties[-100:])
 (1.0, 0)
 
-Modules: :mod:`~xol.sim.gym.spaces` (which spaces, GYM-1),
+Modules: :mod:`~xol.sim.gym.spaces` (which spaces, GYM-1, GYM-12),
+:mod:`~xol.sim.gym.boundary` (what the environment returns, GYM-11),
 :mod:`~xol.sim.gym.outcomes` (the mapping, GYM-2, GYM-3),
-:mod:`~xol.sim.gym.loop` (the loop, GYM-4, GYM-6),
+:mod:`~xol.sim.gym.loop` (the loop, GYM-4, GYM-6, GYM-9, GYM-10),
 :mod:`~xol.sim.gym.log` (the log, GYM-5) and
 :mod:`~xol.sim.gym.presets` (the toy-text presets, GYM-7).
 Spec ``spec/worlds.md`` section *Training on Gymnasium environments*.
 """
 
+from .boundary import EnvError, StepCapWarning
 from .log import ENDINGS, TrainingLog
-from .loop import EpisodeResult, default_outcome, make_agent, run_episode, train
+from .loop import DEFAULT_MAX_STEPS, EpisodeResult, default_outcome, make_agent, run_episode, train
 from .outcomes import StepMapping, normalize, sparse, sparse_rule
 from .presets import PRESETS, Preset, make, preset
-from .spaces import action_set, declared_observations, observation_reader
+from .spaces import MAX_RULES, action_set, declared_observations, observation_reader
 
 __all__ = [
     "train",
@@ -35,6 +37,10 @@ __all__ = [
     "make_agent",
     "default_outcome",
     "EpisodeResult",
+    "DEFAULT_MAX_STEPS",
+    "EnvError",
+    "StepCapWarning",
+    "MAX_RULES",
     "TrainingLog",
     "ENDINGS",
     "StepMapping",

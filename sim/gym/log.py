@@ -122,8 +122,9 @@ class TrainingLog:
         Parameters
         ----------
         ax : matplotlib Axes, optional
-            Where to draw; a new ``matplotlib.figure.Figure`` (no pyplot
-            state) if omitted.
+            Where to draw; if omitted, a new ``matplotlib.figure.Figure`` (no
+            pyplot state) with constrained layout, so the axis labels lie
+            inside the saved image (GYM-13).
         window : int, optional
             Episodes per point; default ``max(1, len(self) // 20)``.
 
@@ -135,7 +136,7 @@ class TrainingLog:
         if ax is None:
             from matplotlib.figure import Figure
 
-            ax = Figure(figsize=(6, 3.5)).subplots()
+            ax = Figure(figsize=(6, 3.5), layout="constrained").subplots()
         window = max(1, len(self) // 20) if window is None else int(window)
         ax.plot(range(1, len(self) + 1), self.moving_success(window), label=label)
         ax.set_xlabel("episode")

@@ -1,10 +1,13 @@
-"""The training loop on Gymnasium environments (GYM-1 … GYM-8) and the toy-text checks of issue 16."""
+"""The training loop on Gymnasium environments (GYM-1 … GYM-13) and the toy-text checks of issue 16."""
 
 from __future__ import annotations
 
+import inspect
 import io
 import subprocess
 import sys
+import tracemalloc
+import warnings
 
 import gymnasium
 import numpy as np
@@ -13,18 +16,25 @@ from gymnasium import spaces
 
 import xol
 from xol.sim.gym import (
+    DEFAULT_MAX_STEPS,
+    MAX_RULES,
     PRESETS,
+    StepCapWarning,
     StepMapping,
     TrainingLog,
+    action_set,
+    declared_observations,
     default_outcome,
     make,
     make_agent,
     normalize,
     preset,
+    run_episode,
     sparse,
     train,
 )
 from xol.sim.gym.presets import blackjack_rule, cliff_rule, frozen_lake_rule, taxi_rule
+from xol.sim.gym.spaces import check_table_size
 
 # CliffWalking's actions and cells: 4 x 12, start 36 (row 3, column 0), goal 47.
 UP, RIGHT, DOWN, LEFT = range(4)
@@ -367,6 +377,253 @@ def test_progress_bar_only_when_asked_or_on_a_terminal(monkeypatch):
     train(xol.RandomAgent(2, seed=0), env, 3)  # a StringIO is no terminal
     train(xol.RandomAgent(2, seed=0), env, 3, progress=False)
     assert err.getvalue() == ""
+
+
+# --- GYM-9: the log survives what stops the run ------------------------------------------
+
+
+class Episodes(gymnasium.Env):
+    """Plays episode ``k`` of ``episodes`` at its ``k``-th reset; a step that is an exception is raised."""
+
+    def __init__(self, *episodes):
+        self.observation_space, self.action_space = spaces.Discrete(10), spaces.Discrete(2)
+        self.episodes, self.k = episodes, -1
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.k, self.i = self.k + 1, 0
+        return 0, {}
+
+    def step(self, action):
+        item = self.episodes[self.k][self.i]
+        self.i += 1
+        if isinstance(item, BaseException):
+            raise item
+        obs, r, term, trunc = item
+        return obs, r, term, trunc, {}
+
+
+TWO_GOALS = ([(1, 1.0, True, False)], [(2, 0.0, False, False), (3, 1.0, True, False)])
+
+
+@pytest.mark.spec("GYM-9", "AG-1")
+def test_an_exception_carries_the_log_and_the_agent_is_left_between_episodes():
+    err = RuntimeError("the environment broke")
+    env = Episodes(*TWO_GOALS, [(1, 0.0, False, False), err])
+    ag, log = Scripted([0, 1], seed=0), TrainingLog()
+    with pytest.raises(RuntimeError) as info:
+        train(ag, env, 5, progress=False, log=log)
+    assert info.value is err  # the original exception, re-raised
+    assert info.value.training_log is log and any("GYM-9" in n for n in info.value.__notes__)
+    assert (log.outcomes, log.steps, log.returns) == (["reward", "reward"], [1, 2], [1.0, 1.0])  # episode 3 not logged
+    # its two selections (one per step asked for, the second step raised) were discarded, not ended
+    assert ag.calls[-1] == ("reset", 2) and ag.episode == ()
+
+
+@pytest.mark.spec("GYM-9", "AG-1", "GYM-4")
+def test_a_keyboard_interrupt_keeps_the_log_and_what_was_learned():
+    # Episode 3: a penalty that does not end the environment's episode, one more step, then Ctrl-C.
+    env = Episodes(*TWO_GOALS, [(1, -1.0, False, False), (2, 0.0, False, False), KeyboardInterrupt()])
+
+    def outcome(reward, terminated, truncated, info):
+        return "penalty" if reward < 0 else ("reward" if terminated else None)
+
+    ag = xol.ImprovedPARP(2, seed=0, observations=10)
+    with pytest.raises(KeyboardInterrupt) as info:
+        train(ag, env, 5, outcome=outcome, progress=False)
+    log = info.value.training_log
+    assert log.outcomes == ["reward", "reward"] and log.penalties == [0, 0]
+    assert ag.episode == ()
+    assert ag.n_penalty[0].sum() == 1  # the penalty ended an agent episode before the interrupt: learned
+    assert ag.n_penalty[1:].sum() == 0  # the discarded episode's rule at 1 is not judged
+
+
+@pytest.mark.spec("GYM-9", "GYM-6")
+def test_a_run_continued_in_its_log_is_the_run_in_one_call():
+    def run(parts):
+        env = make("FrozenLake-v1")  # slippery: the environment's generator runs on between calls
+        ag, log = make_agent(env, xol.ImprovedPARP, seed=2), TrainingLog()
+        for i, n in enumerate(parts):
+            assert train(ag, env, n, seed=2 if i == 0 else None, progress=False, log=log) is log
+        return log
+
+    whole = run([60])
+    assert run([25, 35]) == whole and whole.seed == 2 and len(whole) == 60
+
+
+@pytest.mark.spec("GYM-9", "GAM-4")
+def test_a_gamma_schedule_counts_the_logs_entries():
+    seen = []
+
+    def schedule(t, outcomes):
+        seen.append((t, len(outcomes)))
+        return 0.5
+
+    env, log = ScriptEnv([(1, 1.0, True, False)]), TrainingLog()
+    ag = xol.ImprovedPARP(2, seed=0, observations=10)
+    train(ag, env, 2, gamma=schedule, progress=False, log=log)
+    train(ag, env, 2, gamma=schedule, progress=False, log=log)
+    assert seen == [(0, 0), (1, 1), (2, 2), (3, 3)]
+
+
+@pytest.mark.spec("GYM-9")
+def test_the_log_must_be_a_training_log_and_keeps_its_seed():
+    env = ScriptEnv([(1, 1.0, True, False)])
+    for bad in ([], "log.csv", {}):
+        with pytest.raises(xol.ConfigError, match="GYM-9"):
+            train(xol.RandomAgent(2, seed=0), env, 1, progress=False, log=bad)
+    old = TrainingLog(["reward"], [1.0], [1], [0], seed=5)
+    assert train(xol.RandomAgent(2, seed=0), env, 1, seed=9, progress=False, log=old).seed == 5
+    assert train(xol.RandomAgent(2, seed=0), env, 1, seed=9, progress=False, log=TrainingLog()).seed == 9
+
+
+@pytest.mark.spec("GYM-9", "AG-1")
+def test_run_episode_discards_the_agents_episode_on_an_exception():
+    ag = Scripted([0, 1], seed=0)
+    with pytest.raises(ZeroDivisionError):
+        run_episode(ag, Episodes([(1, 0.0, False, False), (2, 0.0, False, False), ZeroDivisionError()]))
+    assert ag.calls[-1] == ("reset", 3) and ag.episode == ()  # three selections; the third step raised
+
+
+# --- GYM-10: the step cap -------------------------------------------------------------
+
+
+class Forever(gymnasium.Env):
+    """Never ends by itself: terminates after ``length`` steps (never, if None)."""
+
+    def __init__(self, length=None):
+        self.observation_space, self.action_space = spaces.Discrete(3), spaces.Discrete(2)
+        self.length = length
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.i = 0
+        return 0, {}
+
+    def step(self, action):
+        self.i += 1
+        return self.i % 3, 0.0, self.i == self.length, False, {}
+
+
+@pytest.mark.spec("GYM-10", "GYM-4", "GYM-5")
+def test_the_cap_ends_an_episode_as_a_truncation():
+    calls = []
+
+    def outcome(reward, terminated, truncated, info):
+        calls.append(truncated)
+        return None
+
+    ag = Scripted([0, 1], seed=0)
+    with pytest.warns(StepCapWarning, match=r"GYM-10.*max_steps=5"):
+        log = train(ag, Forever(), 2, outcome=outcome, max_steps=5, progress=False)
+    assert (log.outcomes, log.steps) == (["truncated", "truncated"], [5, 5])
+    assert calls == [False] * 4 + [True] + [False] * 4 + [True]  # the outcome function sees the truncation
+    assert ag.calls[6] == ("reset", 5) and ag.episode == ()  # the agent's episode is discarded
+    with pytest.warns(StepCapWarning):
+        timed = train(Scripted([0, 1], seed=0), Forever(), 2, outcome=sparse("penalty"), max_steps=3, progress=False)
+    assert (timed.outcomes, timed.penalties, timed.steps) == (["penalty"] * 2, [1, 1], [3, 3])  # W-2's TimeOut
+
+
+@pytest.mark.spec("GYM-10")
+def test_an_episode_that_ends_at_the_cap_is_not_capped():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", StepCapWarning)
+        log = train(xol.RandomAgent(2, seed=0), Forever(length=5), 1, max_steps=5, progress=False)
+        assert log.outcomes == ["none"] and log.steps == [5]
+        timed = gymnasium.wrappers.TimeLimit(Forever(), max_episode_steps=4)
+        assert train(xol.RandomAgent(2, seed=0), timed, 1, max_steps=4, progress=False).outcomes == ["truncated"]
+        assert train(xol.RandomAgent(2, seed=0), Forever(length=12), 1, max_steps=None, progress=False).steps == [12]
+    with pytest.warns(StepCapWarning):
+        assert train(xol.RandomAgent(2, seed=0), Forever(length=12), 1, max_steps=10, progress=False).steps == [10]
+
+
+@pytest.mark.spec("GYM-10")
+def test_the_default_cap():
+    assert DEFAULT_MAX_STEPS == 100_000
+    for f in (train, run_episode):
+        assert inspect.signature(f).parameters["max_steps"].default == DEFAULT_MAX_STEPS
+    with pytest.warns(StepCapWarning):
+        log = train(xol.RandomAgent(2, seed=0), Forever(), 1, progress=False)  # never ends, yet returns
+    assert log.steps == [100_000] and log.outcomes == ["truncated"]
+
+
+@pytest.mark.spec("GYM-10")
+@pytest.mark.parametrize("bad", [0, -3, 2.5, True, "10", float("nan")])
+def test_a_bad_cap_is_refused(bad):
+    with pytest.raises(xol.ConfigError, match="GYM-10"):
+        train(xol.RandomAgent(2, seed=0), Forever(), 1, max_steps=bad, progress=False)
+    with pytest.raises(xol.ConfigError, match="GYM-10"):
+        run_episode(xol.RandomAgent(2, seed=0), Forever(), max_steps=bad)
+
+
+# --- GYM-6: seeds, GYM-12: table sizes, GYM-13: the plot --------------------------------
+
+
+@pytest.mark.spec("GYM-6")
+@pytest.mark.parametrize("bad", [-1, 1.5, "0", True, [0], np.float64(1.0)])
+def test_a_bad_seed_is_refused_before_any_reset(bad):
+    env = ScriptEnv([(1, 1.0, True, False)])
+    with pytest.raises(xol.ConfigError, match="GYM-6"):
+        train(xol.RandomAgent(2, seed=0), env, 1, seed=bad, progress=False)
+    with pytest.raises(xol.ConfigError, match="GYM-6"):
+        run_episode(xol.RandomAgent(2, seed=0), env, seed=bad)
+    assert env.resets == []
+
+
+@pytest.mark.spec("GYM-6")
+def test_a_numpy_seed_is_its_int():
+    env = ScriptEnv([(1, 1.0, True, False)])
+    log = train(xol.RandomAgent(2, seed=0), env, 2, seed=np.int64(3), progress=False)
+    assert env.resets == [3, None] and type(env.resets[0]) is int and log.seed == 3
+
+
+@pytest.mark.spec("GYM-12")
+def test_huge_discrete_spaces_are_refused_before_allocating():
+    huge = ScriptEnv([], observation_space=spaces.Discrete(2**40))
+    tracemalloc.start()
+    try:
+        with pytest.raises(xol.ConfigError, match=r"GYM-12.*observations=None"):
+            make_agent(huge, xol.ImprovedPARP, seed=0)
+        assert tracemalloc.get_traced_memory()[1] < 10 * 2**20  # nothing near a table was allocated
+    finally:
+        tracemalloc.stop()
+    with pytest.raises(xol.ConfigError, match="GYM-12"):
+        declared_observations(spaces.Discrete(MAX_RULES + 1))
+    assert MAX_RULES == 10**7
+    check_table_size(spaces.Discrete(MAX_RULES // 4), spaces.Discrete(4))  # exactly MAX_RULES rules: taken
+    with pytest.raises(xol.ConfigError, match="GYM-12"):
+        check_table_size(spaces.Discrete(MAX_RULES // 4 + 1), spaces.Discrete(4))
+    # a lazy learner takes the huge space: rows only for the observations met
+    ag = xol.ImprovedPARP(2, seed=0)
+    assert train(
+        ag, ScriptEnv([(2**39, 1.0, True, False)], observation_space=spaces.Discrete(2**40)), 1, progress=False
+    ).outcomes == ["reward"]
+
+
+@pytest.mark.spec("GYM-12", "GYM-1")
+def test_a_huge_action_space_is_not_listed():
+    wide = ScriptEnv([(1, 1.0, True, False)], action_space=spaces.Discrete(2**40))
+    with pytest.raises(xol.ConfigError, match="GYM-12"):
+        action_set(wide.action_space)
+    with pytest.raises(xol.ConfigError, match="GYM-12"):
+        make_agent(wide, seed=0)
+    assert train(xol.RandomAgent(2, seed=0), wide, 2, progress=False).outcomes == ["reward", "reward"]
+    with pytest.raises(xol.ConfigError, match="GYM-1"):
+        train(xol.RandomAgent([0, 2**40], seed=0), wide, 1, progress=False)
+
+
+@pytest.mark.spec("GYM-13")
+def test_the_plots_labels_lie_inside_the_figure():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    log = TrainingLog(["penalty", "reward"] * 50, [0.0] * 100, [1] * 100, [0] * 100)
+    ax = log.plot()
+    fig = ax.figure
+    FigureCanvasAgg(fig).draw()
+    box = fig.bbox
+    for label in (ax.xaxis.label, ax.yaxis.label):
+        b = label.get_window_extent(fig.canvas.get_renderer())
+        assert label.get_text() and box.x0 <= b.x0 and b.x1 <= box.x1 and box.y0 <= b.y0 and b.y1 <= box.y1, b
 
 
 # --- The checks of issue 16 --------------------------------------------------------------
