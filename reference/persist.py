@@ -61,16 +61,10 @@ Examples
 
 from __future__ import annotations
 
-import io
 import json
-import math
 import numbers
 import os
-import re
-import secrets
-import stat
 import sys
-import zipfile
 from collections import Counter
 from collections.abc import Callable, Mapping
 from dataclasses import fields
@@ -78,9 +72,9 @@ from types import MappingProxyType
 from typing import IO, Any
 
 import numpy as np
-from numpy.lib import format as npy
 
 from .agent import Agent, make_rng
+from .agent_file import AgentFileError, Member, array, members, read_bytes, replace
 from .errors import SpecError
 from .registry import LEARNERS
 from .tables import IRRATIONAL, RATIONAL, UNCLASSIFIED
@@ -116,6 +110,10 @@ BIT_GENERATORS: Mapping[str, type[np.random.BitGenerator]] = MappingProxyType(
     }
 )
 
+# Looked up once, here: load calls no attribute of numpy.random at run time (AG-12a).
+_GENERATOR = np.random.Generator
+_PROBE_BITS = np.random.PCG64
+
 #: The deepest nesting of tuples and mappings in an action, observation or configuration value (AG-12c).
 MAX_DEPTH = 32
 #: The most actions or observations of one file that may share one ``hash`` (AG-12c): more is a crafted
@@ -129,33 +127,7 @@ TABLE_MAGNITUDE = 1e300
 MEMORY_FACTOR = 64
 MEMORY_BASE = 32 * 2**20
 
-#: The largest ``.npy`` header read (numpy's own default for untrusted headers).
-_MAX_HEADER = 10_000
-_MEMBER = re.compile(r"(meta|table/[A-Za-z_][A-Za-z0-9_]*)\.npy")
 _META_KEYS = ("format", "version", "learner", "actions", "config", "observations", "rows", "tables", "rng")
-#: The exceptions that the zip and ``.npy`` readers raise on a damaged file (AG-12b).
-_DAMAGE = (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, EOFError, ValueError, TypeError, OverflowError)
-
-
-class AgentFileError(SpecError):
-    """An agent file is refused: damaged, not in the format, or holding an impossible agent (AG-12a .. AG-12f).
-
-    Parameters
-    ----------
-    clause : str
-    field : str
-        Where in the file: ``"zip"``, ``"meta.rows"``, ``"table/n"``, ...
-    message : str
-    value : object, optional
-
-    Attributes
-    ----------
-    field : str
-    """
-
-    def __init__(self, clause: str, field: str, message: str, value: Any = None, *, has_value: bool = True) -> None:
-        self.field = field
-        super().__init__(clause, f"{field}: {message}", value, has_value=has_value)
 
 
 # --- values: JSON encoding of actions, observations and configuration (AG-12, AG-12c) --------------------
@@ -321,140 +293,19 @@ def save(agent: Agent, file: str | os.PathLike | IO[bytes], *, rng: bool = True)
         np.savez(f, **arrays)  # type: ignore[arg-type]
 
     if isinstance(file, (str, os.PathLike)):
-        _replace(os.fspath(file), write)
+        replace(os.fspath(file), write)
     else:
         write(file)
 
 
-def _replace(path: str | bytes, write: Callable[[IO[bytes]], None]) -> None:
-    """Write a new file at ``path`` with ``write`` atomically: temporary file, fsync, rename, fsync (AG-12f)."""
-    path = os.fsdecode(path)
-    folder, name = os.path.split(path)
-    folder = folder or "."
-    try:
-        mode = stat.S_IMODE(os.stat(path).st_mode)  # keep the old file's permissions (a private file stays private)
-    except OSError:
-        mode = None
-    while True:
-        tmp = os.path.join(folder, f".{name[:200]}.{secrets.token_hex(6)}.tmp")
-        try:
-            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o666)
-            break
-        except FileExistsError:  # pragma: no cover - a 48-bit name taken
-            continue
-    try:
-        with os.fdopen(fd, "wb") as f:
-            if mode is not None and hasattr(os, "fchmod"):
-                os.fchmod(f.fileno(), mode)
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    try:  # make the rename itself durable; not every system can open a folder
-        dfd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
-    except OSError:  # pragma: no cover - Windows
-        return
-    try:
-        os.fsync(dfd)
-    except OSError:  # pragma: no cover - a file system that cannot sync folders
-        pass
-    finally:
-        os.close(dfd)
-
-
-# --- reading the container (AG-12a, AG-12b) -----------------------------------------------------------
-
-
-def _bytes_of(file: Any) -> bytes:
-    """All the bytes of ``file``: a regular file's at a path, or what a binary file object reads (AG-12b)."""
-    if isinstance(file, (str, bytes, os.PathLike)):
-        try:
-            with open(file, "rb") as f:
-                if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
-                    raise AgentFileError("AG-12b", "file", "must be a regular file", os.fsdecode(file))
-                return f.read()
-        except OSError as e:
-            raise AgentFileError("AG-12b", "file", f"cannot be read ({e.strerror or e})", os.fsdecode(file)) from None
-    read = getattr(file, "read", None)
-    if not callable(read):
-        raise AgentFileError("AG-12b", "file", "must be a path or a binary file", file)
-    data = read()
-    if not isinstance(data, bytes):
-        raise AgentFileError("AG-12b", "file", "must be opened in binary mode", type(data))
-    return data
-
-
-def _headers(data: bytes) -> dict[str, tuple[zipfile.ZipFile, zipfile.ZipInfo, np.dtype, tuple, bool]]:
-    """Every member's name (without ``.npy``) and ``.npy`` header, checked against its size, no data read."""
-    try:
-        archive = zipfile.ZipFile(io.BytesIO(data))
-        infos = archive.infolist()
-    except _DAMAGE as e:
-        raise AgentFileError("AG-12b", "zip", f"not a zip archive ({e})", has_value=False) from None
-    members = {}
-    for info in infos:
-        where = info.filename
-        if not isinstance(where, str) or not _MEMBER.fullmatch(where):
-            raise AgentFileError("AG-12b", "zip", "a member is not meta.npy or table/<name>.npy", where)
-        name = where[: -len(".npy")]
-        if name in members:
-            raise AgentFileError("AG-12b", where, "the member appears twice", has_value=False)
-        if info.compress_type != zipfile.ZIP_STORED or info.flag_bits & 0x1 or info.file_size != info.compress_size:
-            raise AgentFileError("AG-12b", where, "members must be stored, neither compressed nor encrypted")
-        if info.file_size > len(data):
-            raise AgentFileError("AG-12b", where, "the member is larger than the file", info.file_size)
-        try:
-            with archive.open(info) as f:
-                version = npy.read_magic(f)
-                if version == (1, 0):
-                    shape, fortran, dtype = npy.read_array_header_1_0(f, max_header_size=_MAX_HEADER)
-                elif version == (2, 0):
-                    shape, fortran, dtype = npy.read_array_header_2_0(f, max_header_size=_MAX_HEADER)
-                else:
-                    raise AgentFileError("AG-12b", where, "the .npy version must be 1.0 or 2.0", version)
-                offset = f.tell()
-        except _DAMAGE as e:
-            raise AgentFileError("AG-12b", where, f"not a .npy member ({e})", has_value=False) from None
-        if not (isinstance(shape, tuple) and all(type(d) is int and d >= 0 for d in shape)):
-            raise AgentFileError("AG-12b", where, "the shape must be a tuple of whole numbers", shape)
-        if dtype.hasobject or dtype.fields is not None or dtype.subdtype is not None:
-            raise AgentFileError("AG-12b", where, "the dtype must be a plain number or string", dtype)
-        if info.file_size - offset != math.prod(shape) * dtype.itemsize:
-            raise AgentFileError("AG-12b", where, "the data size does not match the header's shape and dtype", shape)
-        members[name] = (archive, info, dtype, shape, bool(fortran))
-    return members
-
-
-def _data(member: tuple, where: str) -> np.ndarray:
-    """The array of a member whose header :func:`_headers` checked (the CRC is checked as it is read)."""
-    archive, info, dtype, shape, fortran = member
-    size = math.prod(shape) * dtype.itemsize
-    try:
-        with archive.open(info) as f:
-            f.seek(info.file_size - size)
-            raw = f.read(size)
-            f.read(1)  # at the end: the CRC is checked
-    except _DAMAGE as e:
-        raise AgentFileError("AG-12b", where, f"the member is damaged ({e})", has_value=False) from None
-    if len(raw) != size:  # pragma: no cover - zipfile raises first
-        raise AgentFileError("AG-12b", where, "the member is truncated", has_value=False)
-    return np.frombuffer(raw, dtype=dtype).reshape(shape, order="F" if fortran else "C")
-
-
-def _meta(members: dict) -> dict:
+def _meta(members: dict[str, Member]) -> dict:
     """The ``meta`` document: a JSON object in a 0-d unicode array (AG-12c)."""
     if "meta" not in members:
         raise AgentFileError("AG-12c", "meta", "not an xol agent file (no meta)", has_value=False)
-    _, _, dtype, shape, _ = members["meta"]
+    dtype, shape = members["meta"].dtype, members["meta"].shape
     if dtype.kind != "U" or shape != ():
         raise AgentFileError("AG-12c", "meta", "must be a 0-d unicode string array", (dtype.str, shape))
-    raw = _data(members["meta"], "meta").tobytes()
+    raw = array(members["meta"], "meta").tobytes()
     order = {"<": "little", ">": "big"}.get(dtype.byteorder, sys.byteorder)
     try:
         text = raw.decode(f"utf-32-{'le' if order == 'little' else 'be'}").rstrip("\x00")
@@ -591,7 +442,7 @@ def _generator(saved: Any) -> np.random.Generator | None:
         raise AgentFileError("AG-12e", "meta.rng.state.key", "an MT19937 state must not be all zero", has_value=False)
     bg = BIT_GENERATORS[name](0)
     bg.state = state_
-    return np.random.Generator(bg)
+    return _GENERATOR(bg)
 
 
 # --- the tables (AG-12d) ----------------------------------------------------------------------------------
@@ -728,8 +579,8 @@ def load(file: str | os.PathLike | IO[bytes], *, seed: Any = None) -> Agent:
     memory is at most ``MEMORY_FACTOR * size + MEMORY_BASE`` bytes for a
     file of ``size`` bytes (AG-12a).
     """
-    members = _headers(_bytes_of(file))
-    meta = _meta(members)
+    found = members(read_bytes(file))
+    meta = _meta(found)
     cls = _learner(meta["learner"])
     actions = _actions(meta["actions"])
     config = _config(cls, meta["config"])
@@ -751,7 +602,7 @@ def load(file: str | os.PathLike | IO[bytes], *, seed: Any = None) -> Agent:
 
     # A probe of one action and no observations: the tables the saved configuration builds, and the rows an
     # agent starts with, at a cost that does not grow with the action set (nothing else is allocated yet).
-    probe = built(actions[:1], None, np.random.Generator(np.random.PCG64(0)))
+    probe = built(actions[:1], None, _GENERATOR(_PROBE_BITS(0)))
     try:
         _table_names(probe)
     except SpecError as e:
@@ -759,20 +610,20 @@ def load(file: str | os.PathLike | IO[bytes], *, seed: Any = None) -> Agent:
     expected = probe.TABLES
     if kind == "seen" and rows < probe._capacity:
         raise AgentFileError("AG-12c", "meta.rows", f"an agent starts with {probe._capacity} rows", rows)
-    saved = {name[len("table/") :]: m for name, m in members.items() if name != "meta"}
+    saved = {name[len("table/") :]: m for name, m in found.items() if name != "meta"}
     if set(saved) != set(expected):
         raise AgentFileError(
             "AG-12d", "tables", f"the file's tables do not match {cls.__name__}'s {sorted(expected)}", sorted(saved)
         )
     described = meta["tables"]
-    if not isinstance(described, dict) or described != {name: m[2].str for name, m in saved.items()}:
+    if not isinstance(described, dict) or described != {name: m.dtype.str for name, m in saved.items()}:
         raise AgentFileError("AG-12c", "meta.tables", "must give each table's dtype as its member has it", described)
     shape = (rows, len(actions))
     for name, member in saved.items():
-        if member[3] != shape:
-            raise AgentFileError("AG-12d", f"table/{name}", f"must have shape {shape}", member[3])
+        if member.shape != shape:
+            raise AgentFileError("AG-12d", f"table/{name}", f"must have shape {shape}", member.shape)
     # Every table's shape is (rows, M) and its data is in the file: rows * M is now bounded by the file's size.
-    tables = {name: _cast(name, _data(saved[name], f"table/{name}"), expected[name][0]) for name in expected}
+    tables = {name: _cast(name, array(saved[name], f"table/{name}"), expected[name][0]) for name in expected}
     _check_tables(tables, (lambda r: r) if kind == "count" else (lambda r: declared[r] if r < len(declared) else None))
 
     agent = built(actions, declared if kind != "seen" else None, rng)

@@ -71,6 +71,7 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
             "xol.registry",
             "xol.fast_paths",
             "xol.persist",
+            "xol.agent_file",
         ],
     ),
     "beyond": (
