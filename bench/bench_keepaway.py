@@ -1,0 +1,79 @@
+"""Speed of the keepaway simulator (spec/keepaway.md; issue 32 item 5).
+
+``python -m bench keepaway``.  On one core, in CPU time.  Rows: simulated
+cycles per CPU second under the hand-coded, random and always-hold keepers
+(resets counted in), bare pymunk stepping the same bodies, the cost of the
+issue's experiment (10 seeds x 30 simulated hours = 1.08 M cycles a seed, 10.8 M in all) at
+the measured rate, and a profile of the hand-coded run.  Figures are
+printed, never asserted; the target is 10,000 cycles per CPU second.
+"""
+
+from __future__ import annotations
+
+import cProfile
+import os
+import pstats
+import time
+
+import numpy as np
+
+from xol.sim.keepaway import POLICIES, Game, KeepawayConfig
+
+CYCLES = 20_000
+TARGET = 10_000
+EXPERIMENT_CYCLES = 10 * 30 * 3600 * 10  # 10 seeds x 30 h x 3600 s x 10 cycles/s
+
+
+def _one_core() -> None:
+    try:
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        pass
+
+
+def cycle_rate(policy: str, cycles: int = CYCLES, seed: int = 0) -> float:
+    """Simulated cycles per CPU second under ``policy``, resets and decisions counted in."""
+    cfg = KeepawayConfig()
+    game, rng, prng, done = Game(cfg), np.random.default_rng(seed), np.random.default_rng(seed + 1), 0
+    decide = POLICIES[policy]
+    start = time.process_time()
+    while done < cycles:
+        game.reset(rng)
+        while game.outcome is None:
+            s, _ = game.state()
+            game.advance(decide(s, prng))
+        done += game.cycles
+    return done / (time.process_time() - start)
+
+
+def bare_rate(steps: int = 40_000) -> float:
+    """Physics steps per CPU second of the same five players and ball, nothing else."""
+    cfg = KeepawayConfig()
+    game = Game(cfg)
+    game.reset(np.random.default_rng(0))
+    field = game.field
+    assert field is not None
+    start = time.process_time()
+    field.step(cfg.cycle / cfg.substeps * steps, steps)
+    return steps / (time.process_time() - start)
+
+
+def main() -> None:
+    _one_core()
+    cfg = KeepawayConfig()
+    rates = {p: cycle_rate(p) for p in ("hand", "random", "hold")}
+    for p, r in rates.items():
+        print(f"cycles / CPU s, {p:6s} keepers: {r:9.0f}   (target {TARGET}; {r / TARGET:.2f} x)")
+    bare = bare_rate()
+    print(
+        f"bare pymunk steps / CPU s:         {bare:9.0f}   ({bare / cfg.substeps:.0f} cycles of {cfg.substeps} steps)"
+    )
+    hours = EXPERIMENT_CYCLES / rates["hand"] / 3600
+    print(f"the experiment, 10 seeds x 30 simulated h ({EXPERIMENT_CYCLES / 1e6:.0f} M cycles): {hours:.1f} CPU-hours")
+    profile = cProfile.Profile()
+    profile.runcall(cycle_rate, "hand", 5_000)
+    pstats.Stats(profile).sort_stats("tottime").print_stats(8)
+
+
+if __name__ == "__main__":
+    main()
