@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import os
 import queue
+import secrets
 import selectors
 import shlex
 import signal
@@ -45,6 +46,9 @@ __all__ = [
     "encode_line",
     "clip",
     "kill_all",
+    "kill_marked",
+    "marked",
+    "MARK",
     "MAX_LINE",
     "ECHO",
     "STDERR_KEPT",
@@ -63,6 +67,10 @@ ECHO = 200
 STDERR_KEPT = 4096
 #: Seconds an implementation has to exit after ``stop`` before it is killed (PROTO-10).
 STOP_GRACE = 2.0
+#: The environment variable that marks every process an implementation starts (CONF-15a).
+MARK = "XOL_CONFORM_SESSION"
+#: Rounds of the sweep for marked processes: each kills what the round before could not see yet.
+SWEEP_ROUNDS = 20
 
 
 class TransportFault(Exception):
@@ -93,16 +101,64 @@ def clip(text: str, limit: int = ECHO) -> str:
     return f"{text[:limit]}... [{len(text) - limit} more characters]"
 
 
-def _decode_reply(line: str, echo: int = ECHO) -> dict:
+class _NotIJson(ValueError):
+    """A reply breaks PROTO-1a: a NaN or infinity literal, or a member name given twice."""
+
+
+def _no_constant(name: str):
+    raise _NotIJson(f"the literal {name} is not JSON")
+
+
+def _no_twice(pairs: list) -> dict:
+    out = dict(pairs)
+    if len(out) != len(pairs):
+        seen: set = set()
+        twice = next(k for k, _ in pairs if k in seen or seen.add(k))
+        raise _NotIJson(f"the member name {twice!r} is given twice in one object")
+    return out
+
+
+def _decode_reply(line: bytes | str, echo: int = ECHO) -> dict:
+    """One reply line read strictly (PROTO-1, PROTO-1a): UTF-8, JSON, one object, no NaN, no name twice."""
+    if isinstance(line, bytes):
+        try:
+            line = line.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            shown = clip(repr(line[max(0, exc.start - 20) : exc.end + 20]), echo)
+            raise TransportFault(
+                "garbage", f"[PROTO-1a] a reply must be UTF-8; byte {exc.start} is not: {shown}"
+            ) from None
     try:
-        reply = json.loads(line)
+        reply = json.loads(line, parse_constant=_no_constant, object_pairs_hook=_no_twice)
+    except _NotIJson as exc:
+        raise TransportFault("garbage", f"[PROTO-1a] {exc}: {clip(repr(line), echo)}") from None
     except json.JSONDecodeError as exc:
         raise TransportFault("garbage", f"not a JSON line ({exc.msg}): {clip(repr(line), echo)}") from None
     except RecursionError:
         raise TransportFault("garbage", f"a JSON line nested too deeply to read: {clip(repr(line), echo)}") from None
+    if _has_lone_surrogate(reply):
+        raise TransportFault("garbage", f"[PROTO-1a] a string escapes a lone surrogate: {clip(repr(line), echo)}")
     if not isinstance(reply, dict):
         raise TransportFault("garbage", f"a reply must be a JSON object: {clip(repr(line), echo)}")
     return reply
+
+
+def _has_lone_surrogate(value: Any) -> bool:
+    """Whether a string of ``value`` holds a lone surrogate (``"\\ud800"``), which is no Unicode text."""
+    stack = [value]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, str):
+            try:
+                v.encode("utf-8")
+            except UnicodeEncodeError:
+                return True
+        elif isinstance(v, dict):
+            stack.extend(v)
+            stack.extend(v.values())
+        elif isinstance(v, list):
+            stack.extend(v)
+    return False
 
 
 def reply_fault(reply: dict, definition: str) -> tuple[str, str] | None:
@@ -133,7 +189,7 @@ _LIVE: weakref.WeakSet = weakref.WeakSet()
 
 
 def kill_all() -> None:
-    """Kill the process group of every live :class:`SubprocessTransport` (CONF-15).
+    """Kill the process group, and the marked processes, of every live :class:`SubprocessTransport` (CONF-15).
 
     The runner calls this on ``SIGTERM``, ``SIGHUP`` and at exit, so no
     implementation outlives it.
@@ -146,7 +202,9 @@ class SubprocessTransport:
     """An implementation run as ``command``, one JSON line per request and reply.
 
     The child is started in its own process group, so a timeout kills it and
-    anything it started (CONF-15).  Its pipes are non-blocking and served by
+    anything it started (CONF-15); its environment carries a mark of this
+    transport (:data:`MARK`), so that a process it started that left the
+    group (``setsid``) is found under ``/proc`` and killed too (CONF-15a).  Its pipes are non-blocking and served by
     one ``selectors`` loop against a deadline: a child that does not read
     its stdin, never answers, or writes without end cannot hold the runner
     past the timeout.  At most ``max_line`` bytes of stdout and the last
@@ -174,11 +232,14 @@ class SubprocessTransport:
         self._out = bytearray()
         self._err = bytearray()
         self._eof = False
+        #: ``MARK=token`` in the environment of everything this transport's child starts (CONF-15a).
+        self.mark = f"{MARK}={secrets.token_hex(16)}".encode()
 
     def open(self) -> None:
-        """Start the child process in a new process group (PROTO-1, CONF-15)."""
+        """Start the child process in a new process group, its environment marked (PROTO-1, CONF-15, CONF-15a)."""
         self.close()
         self._out, self._err, self._eof = bytearray(), bytearray(), False
+        name, _, token = self.mark.decode().partition("=")
         try:
             self.proc = subprocess.Popen(
                 self.argv,
@@ -188,6 +249,7 @@ class SubprocessTransport:
                 bufsize=0,
                 cwd=self.cwd,
                 start_new_session=True,
+                env={**os.environ, name: token},
             )
         except OSError as exc:
             raise TransportFault("crashed", f"cannot start {self.argv!r}: {exc}") from None
@@ -336,16 +398,18 @@ class SubprocessTransport:
         if stop:
             return None
         assert line is not None  # _pump returns a line when one is wanted, or raises
-        return _decode_reply(line.decode("utf-8", "replace"), self.echo)
+        return _decode_reply(line, self.echo)
 
     def kill(self) -> None:
-        """Kill the child's process group (only what this transport started), even if the child is gone (CONF-15)."""
+        """Kill the child's process group and every process marked as its (only what this transport started),
+        even if the child is gone (CONF-15, CONF-15a)."""
         if self.proc is None:
             return
         try:
             os.killpg(self.proc.pid, signal.SIGKILL)
         except (ProcessLookupError, PermissionError):
             pass
+        kill_marked(self.mark)
         try:
             self.proc.wait(timeout=5)
         except subprocess.TimeoutExpired:
@@ -374,6 +438,54 @@ class SubprocessTransport:
                 pass
         _LIVE.discard(self)
         self.proc = None
+
+
+def marked(mark: bytes) -> list[int]:
+    """The pids of the live processes whose environment holds the entry ``mark`` (``NAME=value``), this one aside.
+
+    Read from ``/proc/PID/environ``, the environment a process was started
+    with; a process whose environment cannot be read (another user's, or
+    one that made itself non-dumpable) is not seen (CONF-15a).  Empty where
+    there is no ``/proc``.
+    """
+    me = os.getpid()
+    try:
+        pids = [int(p) for p in os.listdir("/proc") if p.isdigit()]
+    except OSError:
+        return []
+    found = []
+    for pid in pids:
+        if pid == me:
+            continue
+        try:
+            with open(f"/proc/{pid}/environ", "rb") as fh:
+                environ = fh.read()
+        except OSError:  # gone, or not ours to read
+            continue
+        if mark in environ.split(b"\0"):
+            found.append(pid)
+    return found
+
+
+def kill_marked(mark: bytes, rounds: int = SWEEP_ROUNDS) -> int:
+    """SIGKILL every process marked ``mark``, round after round until a round finds none; return how many (CONF-15a).
+
+    A marked process that forks between a round's scan and its kill leaves
+    a child the next round finds (the child inherits the mark); after
+    ``rounds`` rounds the sweep gives up.
+    """
+    killed = 0
+    for _ in range(rounds):
+        pids = marked(mark)
+        if not pids:
+            break
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+                killed += 1
+            except (ProcessLookupError, PermissionError):
+                pass
+    return killed
 
 
 class InProcessTransport:

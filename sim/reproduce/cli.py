@@ -34,11 +34,11 @@ from .camera import require_camera
 from .diagnose import diagnose_folder
 from .experiment import METHODS, PRESETS, Experiment, camera_sweep, preset
 from .report import write_comparison
-from .run import load_experiment, run_experiment, write_outputs
+from .run import Terminated, load_experiment, run_experiment, write_outputs
 from .store import FolderLock, check_digest, claim_folder, describe, finished_jobs, invalid_jobs
 from .study import STUDIES, read_study, study
 from .study_report import VERDICT_MARKS
-from .study_run import claim_study, run_study, write_study_outputs
+from .study_run import claim_study, invalid_study_jobs, run_study, write_study_outputs
 
 __all__ = ["main", "run_demo", "build_parser", "experiment_from_args"]
 
@@ -285,13 +285,13 @@ def _main(args: argparse.Namespace) -> int:
                 outputs=False,
                 lock=False,
             )
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as stop:  # Ctrl-C, or SIGTERM (REP-11b)
             print(
                 f"\ninterrupted: finished jobs are kept in {out}/jobs; continue with "
                 f"`xol reproduce --resume --out {out}`",
                 file=sys.stderr,
             )
-            return 130
+            return 143 if isinstance(stop, Terminated) else 130
         made = write_outputs(exp, out, run)
         if exp.job.camera:
             _camera_beside_true(exp, out, executor, args)
@@ -318,8 +318,10 @@ def _study(args: argparse.Namespace) -> int:
         st.variant(name)  # STU-6: an unknown row is refused before anything runs
     out = args.out or DEFAULT_ROOT / f"study-{st.name}"
     if args.report_only:
-        claim_study(out, st)
-        made = write_study_outputs(st, out)
+        with FolderLock(out):  # REP-18, STU-6a: as a sweep's --report-only
+            claim_study(out, st)
+            _name_invalid(invalid_study_jobs(st, out))
+            made = write_study_outputs(st, out, lock=False)
     else:
         executor = "ray" if (args.ray is not None or args.ray_address is not None) else "pool"
         if args.serial:
@@ -336,12 +338,12 @@ def _study(args: argparse.Namespace) -> int:
                 progress=not args.no_progress,
                 outputs=False,
             )
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as stop:  # Ctrl-C, or SIGTERM (REP-11b)
             print(
                 f"\ninterrupted: finished jobs are kept in {out}; continue with the same command",
                 file=sys.stderr,
             )
-            return 130
+            return 143 if isinstance(stop, Terminated) else 130
         made = write_study_outputs(st, out)
         print(f"wall time: {time.perf_counter() - t0:.1f} s")
     print()
@@ -358,9 +360,13 @@ def _study(args: argparse.Namespace) -> int:
 
 def _report_invalid(exp: Experiment, out: Path) -> None:
     """Name the job files that exist but are not valid results: they are rerun, never counted (REP-11)."""
-    bad = invalid_jobs(out, exp)
+    _name_invalid({j.name: why for j, why in invalid_jobs(out, exp).items()})
+
+
+def _name_invalid(bad: dict[str, str]) -> None:
+    """Print one line naming the invalid job files (name -> reason), if there are any (REP-11a)."""
     if bad:
-        names = ", ".join(f"{j.name} ({why})" for j, why in list(bad.items())[:5])
+        names = ", ".join(f"{name} ({why})" for name, why in list(bad.items())[:5])
         more = f" and {len(bad) - 5} more" if len(bad) > 5 else ""
         print(
             f"xol reproduce: {len(bad)} job file(s) are not valid results and do not count: {names}{more}",

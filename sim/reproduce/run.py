@@ -10,9 +10,12 @@ then regenerates ``summary.csv``, ``blocks.csv``, the figures and
 
 from __future__ import annotations
 
+import contextlib
 import json
+import signal
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -34,7 +37,36 @@ from .store import (
     write_text_atomic,
 )
 
-__all__ = ["run_experiment", "run_jobs", "write_outputs", "load_experiment", "progress_bar"]
+__all__ = ["run_experiment", "run_jobs", "write_outputs", "load_experiment", "progress_bar", "Terminated"]
+
+
+class Terminated(KeyboardInterrupt):
+    """``SIGTERM`` while jobs run: raised in the main thread so the run stops as on Ctrl-C (REP-11b)."""
+
+
+@contextlib.contextmanager
+def sigterm_as_interrupt() -> Iterator[None]:
+    """Within the block, the first ``SIGTERM`` raises :class:`Terminated` in the main thread (REP-11b).
+
+    The handler then puts the earlier one back, so a second ``SIGTERM``
+    acts as it did before.  Outside the main thread, where Python cannot
+    set handlers, nothing changes.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    earlier = signal.getsignal(signal.SIGTERM)
+    earlier = signal.SIG_DFL if earlier is None else earlier  # None: a handler not set from Python
+
+    def handler(signum, frame):
+        signal.signal(signal.SIGTERM, earlier)
+        raise Terminated()
+
+    signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, earlier)
 
 
 def load_experiment(out: Path | str) -> Experiment | None:
@@ -85,7 +117,8 @@ def run_experiment(
     -----
     A ``KeyboardInterrupt`` stops the executor (pending jobs are cancelled,
     the pool's workers end), keeps every result already written and
-    propagates; rerunning resumes (REP-11).
+    propagates; rerunning resumes (REP-11).  ``SIGTERM`` does the same, as
+    :class:`Terminated`, a ``KeyboardInterrupt`` (REP-11b).
 
     Raises
     ------
@@ -136,7 +169,8 @@ def run_jobs(
     """Run ``jobs`` on ``executor`` and write each result into ``folder_of(job)`` as it arrives (REP-10, REP-13).
 
     Returns the ``run.json`` record (executor, workers, jobs ran, the
-    ``skipped`` jobs the caller found finished, wall seconds, finish time).  ``bar`` makes the
+    ``skipped`` jobs the caller found finished, wall seconds, finish time).  A ``SIGTERM``
+    while the jobs run raises :class:`Terminated` (REP-11b).  ``bar`` makes the
     progress bar (or None); it is made once the executor has checked its
     arguments (a Ray address, say), so a refusal is a line of its own, and
     it is closed with the executor however the loop ends.
@@ -154,13 +188,14 @@ def run_jobs(
     ran = 0
     progress = bar() if bar is not None else None  # after the executor has checked its arguments
     try:
-        for job, result in stream:
-            folder = folder_of(job)
-            write_json_atomic(job_path(folder, job), result)
-            ran += 1
-            if progress is not None:
-                progress.set_postfix_str(job.name, refresh=False)
-                progress.update(1)
+        with sigterm_as_interrupt():  # REP-11b: SIGTERM stops the run as Ctrl-C does
+            for job, result in stream:
+                folder = folder_of(job)
+                write_json_atomic(job_path(folder, job), result)
+                ran += 1
+                if progress is not None:
+                    progress.set_postfix_str(job.name, refresh=False)
+                    progress.update(1)
     finally:
         if progress is not None:
             progress.close()

@@ -70,21 +70,33 @@ def write_text_atomic(path: Path | str, text: str) -> Path:
     To a temporary file in the same folder, flushed and fsynced, renamed
     over ``path`` with :func:`os.replace`; then the folder is fsynced so the
     new name survives a crash.
+
+    Raises
+    ------
+    OSError
+        Naming ``path`` as its ``filename`` when the system's error names
+        no file (a full disk reports ``ENOSPC`` on a write or an fsync,
+        with no name); the temporary file is removed (REP-10a).
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=TMP_PREFIX + path.name + ".", dir=path.parent)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=TMP_PREFIX + path.name + ".", dir=path.parent)
+    except OSError as exc:
+        raise _naming(exc, path) from exc
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(exc, OSError):
+            raise _naming(exc, path) from exc
         raise
     dir_fd = os.open(path.parent, os.O_RDONLY)
     try:
@@ -92,6 +104,13 @@ def write_text_atomic(path: Path | str, text: str) -> Path:
     finally:
         os.close(dir_fd)
     return path
+
+
+def _naming(exc: OSError, path: Path) -> OSError:
+    """``exc`` itself if it names a file, else the same error naming ``path`` (REP-10a)."""
+    if exc.filename is not None:
+        return exc
+    return type(exc)(exc.errno, exc.strerror or str(exc), str(path))
 
 
 def job_path(out: Path | str, job: Job) -> Path:

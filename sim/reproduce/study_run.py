@@ -17,10 +17,10 @@ from pathlib import Path
 from xol.errors import ConfigError
 
 from .run import progress_bar, run_jobs, write_outputs
-from .store import FolderLock, claim_folder, is_finished, remove_partial, write_json_atomic
+from .store import FolderLock, claim_folder, invalid_jobs, is_finished, remove_partial, write_json_atomic
 from .study import Study, Variant, read_study, study_jobs, variant_experiment
 
-__all__ = ["run_study", "claim_study", "chosen_variants", "write_study_outputs"]
+__all__ = ["run_study", "claim_study", "chosen_variants", "write_study_outputs", "invalid_study_jobs"]
 
 
 def chosen_variants(st: Study, names: list[str] | None) -> list[Variant]:
@@ -122,17 +122,46 @@ def run_study(
         )
         write_json_atomic(out / "run.json", run)
         if outputs:
-            write_study_outputs(st, out)
+            write_study_outputs(st, out, lock=False)
         return run
 
 
-def write_study_outputs(st: Study, out: Path | str) -> dict:
-    """Regenerate every variant's outputs that has a folder, and the study's report (STU-5), from the job files."""
+def write_study_outputs(st: Study, out: Path | str, *, lock: bool = True) -> dict:
+    """Regenerate every variant's outputs that has a folder, and the study's report (STU-5), from the job files.
+
+    With ``lock`` (the default) it holds the study folder's lock while it
+    writes, as a sweep's ``--report-only`` does (REP-18, STU-6a); False if
+    the caller holds it.
+
+    Raises
+    ------
+    FolderInUse
+        REP-18 if another live run holds the folder.
+    """
     from .study_report import write_study_report
 
     out = Path(out)
+    if lock:
+        with FolderLock(out):
+            return write_study_outputs(st, out, lock=False)
     for v in st.variants:
         folder = out / v.name
         if (folder / "experiment.json").exists():
             write_outputs(variant_experiment(st, v), folder)
     return write_study_report(st, out)
+
+
+def invalid_study_jobs(st: Study, out: Path | str) -> dict[str, str]:
+    """``variant/job`` -> reason, for every job file of the study that exists but is not a valid result (REP-11a).
+
+    As for a sweep, such a file does not count and its job runs again; the
+    CLI names them (STU-6a).
+    """
+    out = Path(out)
+    bad = {}
+    for v in st.variants:
+        folder = out / v.name
+        if folder.is_dir():
+            for job, why in invalid_jobs(folder, variant_experiment(st, v)).items():
+                bad[f"{v.name}/{job.name}"] = why
+    return bad
