@@ -561,11 +561,12 @@ def load(file: str | os.PathLike | IO[bytes], *, seed: Any = None) -> Agent:
     ------
     AgentFileError
         A :class:`~xol.SpecError`, for every file that is refused: AG-12
-        another format or version; AG-12b not a readable file, a damaged zip
+        another format or version, or tables that are not the learner's;
+        AG-12b not a readable file, a damaged zip
         or ``.npy`` member, a size that does not match; AG-12c metadata that
         does not fit the schema (an unknown learner, configuration field or
         observation kind, a refused configuration, equal observations, too
-        few rows); AG-12d a table of the wrong name, shape or dtype, or a
+        few rows); AG-12d a table of the wrong shape or dtype, or a
         value no learner can hold (``Np > N``, a negative or infinite
         weight, an unknown class); AG-12e a generator outside
         :data:`BIT_GENERATORS` or a state outside its schema.
@@ -613,7 +614,7 @@ def load(file: str | os.PathLike | IO[bytes], *, seed: Any = None) -> Agent:
     saved = {name[len("table/") :]: m for name, m in found.items() if name != "meta"}
     if set(saved) != set(expected):
         raise AgentFileError(
-            "AG-12d", "tables", f"the file's tables do not match {cls.__name__}'s {sorted(expected)}", sorted(saved)
+            "AG-12", "tables", f"the file's tables do not match {cls.__name__}'s {sorted(expected)}", sorted(saved)
         )
     described = meta["tables"]
     if not isinstance(described, dict) or described != {name: m.dtype.str for name, m in saved.items()}:

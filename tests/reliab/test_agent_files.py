@@ -452,7 +452,7 @@ def test_tables_of_the_wrong_shape_dtype_or_name_are_refused():
     _refused(_table_case(lambda t: t.update(n=t["n"].astype(np.complex128))), "AG-12d", "table/n")
     _refused(_table_case(lambda t: t.update(cls=t["cls"].astype(np.float64) + 0.5)), "AG-12d", "table/cls")
     _refused(_table_case(lambda t: t.update(n=t["n"].astype(np.int64) + 2**40)), "AG-12d", "table/n")
-    _refused(_table_case(lambda t: t.update(w=t.pop("weights"))), "AG-12d", "tables")
+    _refused(_table_case(lambda t: t.update(w=t.pop("weights"))), "AG-12", "tables")  # KIND-9 cites AG-12
 
     def huge_int_weights(t):  # 2**53 + 1 as an integer does not survive the cast to float64
         t["weights"] = t["weights"].astype(np.int64)
