@@ -110,11 +110,11 @@ def _no_constant(name: str):
 
 
 def _no_twice(pairs: list) -> dict:
-    out = dict(pairs)
-    if len(out) != len(pairs):
-        seen: set = set()
-        twice = next(k for k, _ in pairs if k in seen or seen.add(k))
-        raise _NotIJson(f"the member name {twice!r} is given twice in one object")
+    out: dict = {}
+    for key, value in pairs:
+        if key in out:
+            raise _NotIJson(f"the member name {key!r} is given twice in one object")
+        out[key] = value
     return out
 
 
