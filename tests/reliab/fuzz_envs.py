@@ -283,7 +283,7 @@ class ScriptedEnv(gymnasium.Env):
         self.observation_space = observation_space
         self.action_space = spaces.Discrete(2)
         self.episodes, self.filler, self.cap = episodes, filler, cap
-        self.k, self.i, self.resets = -1, 0, 0
+        self.k, self.i, self.resets, self.total = -1, 0, 0, 0
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
@@ -298,6 +298,7 @@ class ScriptedEnv(gymnasium.Env):
             raise Hang(f"the agent's action {action!r} is outside Discrete(2)")
         ep = self.episodes[self.k]
         self.i += 1
+        self.total += 1
         if self.cap is not None and self.i > self.cap:
             raise Hang(f"stepped {self.i} times in an episode capped at {self.cap}")
         if self.i <= len(ep.steps):
@@ -470,24 +471,24 @@ def check_case(case: Case) -> tuple[str, tuple | None, int]:
             try:
                 log = train(agent, env, len(case.episodes), seed=case.seed.raw, max_steps=cap, progress=False)
             except Hang as exc:
-                return kind, ("hang", str(exc)[:60]), env.i
+                return kind, ("hang", str(exc)[:60]), env.total
             except xol.SpecError as exc:
-                return kind, _check_error(case, exc, expected, clause, agent, env, seen, capped), env.i
+                return kind, _check_error(case, exc, expected, clause, agent, env, seen, capped), env.total
             except Exception as exc:
-                return kind, ("foreign", type(exc).__name__, " ".join(str(exc).split()[:6])[:60]), env.i
+                return kind, ("foreign", type(exc).__name__, " ".join(str(exc).split()[:6])[:60]), env.total
     finally:
         if timer:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, old)
     if clause is not None:
-        return kind, ("silent acceptance", kind), env.i
+        return kind, ("silent acceptance", kind), env.total
     if log != expected:
-        return kind, ("wrong log", _first_difference(log, expected)), env.i
+        return kind, ("wrong log", _first_difference(log, expected)), env.total
     if _cap_warnings(seen) != (capped > 0):
-        return kind, ("step-cap warning", f"expected {capped} capped, warned {_cap_warnings(seen)}"), env.i
+        return kind, ("step-cap warning", f"expected {capped} capped, warned {_cap_warnings(seen)}"), env.total
     if agent.episode != ():
-        return kind, ("agent mid-episode", kind), env.i
-    return kind, None, env.i
+        return kind, ("agent mid-episode", kind), env.total
+    return kind, None, env.total
 
 
 def _main_thread() -> bool:
@@ -565,7 +566,10 @@ def main(argv: list[str]) -> int:
     t0 = time.perf_counter()
     tally = run(Tally(), n)
     total = sum(tally.cases.values())
-    print(f"{total} cases in {time.perf_counter() - t0:.1f} s; failure signatures: {len(tally.failures)}")
+    print(
+        f"{total} cases, {tally.steps} environment steps, in {time.perf_counter() - t0:.1f} s; "
+        f"failure signatures: {len(tally.failures)}"
+    )
     for kind, count in sorted(tally.cases.items(), key=lambda kv: -kv[1]):
         print(f"  {kind:28s} {count}")
     for failure, count in tally.failures.most_common():
