@@ -115,8 +115,9 @@ def _multi_discrete_reader(space: spaces.MultiDiscrete) -> Callable[[Any], tuple
     return read
 
 
-def _tuple_reader(space: spaces.Tuple) -> Callable[[Any], tuple]:
-    bounds = [(int(s.start), int(s.start) + int(s.n)) for s in space.spaces]
+def _tuple_reader(space: spaces.Space) -> Callable[[Any], tuple]:
+    parts: list[Any] = list(getattr(space, "spaces", ()))  # a Tuple of Discrete (_is_tuple_of_discrete)
+    bounds = [(int(s.start), int(s.start) + int(s.n)) for s in parts]
     size = len(bounds)
 
     def read(obs: Any) -> tuple:
