@@ -53,6 +53,7 @@ from typing import cast
 import numpy as np
 
 import xol
+from xol.marks import PRJ_MARKS
 from xol.sim.compare import interval, sparse_world
 from xol.tables import RATIONAL
 
@@ -95,11 +96,14 @@ CASES = {
 }
 
 
-def make_learner(name: str, m: int, seed: int, observations: int) -> xol.PARP | xol.ImprovedPARP:
-    """PARP or Improved PARP at γ = 0, with the observation space declared (so rows are observations)."""
+def make_learner(name: str, m: int, seed: int, observations: int, mark: str = "s2.1") -> xol.PARP | xol.ImprovedPARP:
+    """PARP or Improved PARP at γ = 0, with the observation space declared (so rows are observations).
+
+    Both judge under the state mark ``mark`` (PRJ-6), the learners' default ``"s2.1"`` unless told.
+    """
     if name == "PARP":
-        return xol.PARP(m, seed=seed, observations=observations)
-    return xol.ImprovedPARP(m, xol.ImprovedPARPConfig(gamma=0.0), seed=seed, observations=observations)
+        return xol.PARP(m, xol.PARPConfig(mark=mark), seed=seed, observations=observations)
+    return xol.ImprovedPARP(m, xol.ImprovedPARPConfig(gamma=0.0, mark=mark), seed=seed, observations=observations)
 
 
 def penalty_rules(agent: xol.PARP | xol.ImprovedPARP, known: set) -> frozenset:
@@ -210,12 +214,13 @@ def _space(case: Case, seed: int) -> tuple[int, int]:
 
 def run_case(args: tuple) -> list[dict]:
     """Both learners, each with the other as shadow, on one world and seed: one row per learner and block."""
-    case, seed, trials = args
+    case, seed, trials, *rest = args
+    mark = rest[0] if rest else "s2.1"
     m, k = _space(case, seed)
     rows = []
     for main_name in LEARNERS:
         shadow_name = LEARNERS[1 - LEARNERS.index(main_name)]
-        tee = _Tee(make_learner(main_name, m, seed, k), make_learner(shadow_name, m, seed, k))
+        tee = _Tee(make_learner(main_name, m, seed, k, mark), make_learner(shadow_name, m, seed, k, mark))
         block = max(1, trials // BLOCKS)
         acc: dict = {"success": 0, "n": 0, "own": 0.0, "same": 0, "diff": 0.0}
         for t, success in enumerate(_trials(case, tee, seed, trials), 1):
@@ -349,12 +354,14 @@ def report(worlds: list[dict], config: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run(preset: str = "default", jobs: int = 1, worlds: list[str] | None = None) -> tuple[list[dict], list[dict]]:
-    """Every case of a preset (or those named): ``(trial rows, world rows)``."""
+def run(
+    preset: str = "default", jobs: int = 1, worlds: list[str] | None = None, mark: str = "s2.1"
+) -> tuple[list[dict], list[dict]]:
+    """Every case of a preset (or those named), both learners under ``mark``: ``(trial rows, world rows)``."""
     cases, seeds, toy_seeds, trials, toy_trials = CASES[preset]
     cases = [c for c in cases if worlds is None or c.name in worlds]
     tasks = [
-        (c, s, trials if c.world in ("mdp", "pomdp") else toy_trials)
+        (c, s, trials if c.world in ("mdp", "pomdp") else toy_trials, mark)
         for c in cases
         for s in range(seeds if c.world in ("mdp", "pomdp") else toy_seeds)
     ]
@@ -375,13 +382,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--quick", action="store_true", help="the short preset (seconds)")
     p.add_argument("--out", default="results/coincide", help="output folder (default results/coincide)")
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="worker processes")
+    p.add_argument(
+        "--mark", choices=PRJ_MARKS, default="s2.1", help="PRJ's state mark for both learners (PRJ-6; default s2.1)"
+    )
     a = p.parse_args(argv)
     if a.jobs < 1:
         print(f"xol coincide: --jobs must be at least 1, got {a.jobs}", file=sys.stderr)
         return 2
     preset = "quick" if a.quick else "default"
     t0 = time.perf_counter()
-    rows, worlds = run(preset, a.jobs)
+    rows, worlds = run(preset, a.jobs, mark=a.mark)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     for name, data in (("trials.csv", rows), ("worlds.csv", worlds)):

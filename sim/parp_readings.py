@@ -25,12 +25,14 @@ Level readings (used only where a state has no candidate, PARP-4):
     uniform among the rules that are not penalty rules, else the Wilson
     upper bound.
 
-Mark readings: ``s2.1`` (the reference's PRJ, PEN-2: a state is a penalty
-state when every rule known there is a penalty rule or irrational) and
-``fig2`` (Fig. 2 word for word: when no rule known there can transit to an
-unmarked state, a reward counting as an unmarked successor).  Both are the
-learners' own ``mark`` option (spec ``spec/core.md`` PRJ-6, PRJ-7, PRJE-7;
-:mod:`xol.marks`).
+Mark readings (interpretation I-3): ``s2.1`` (the reference's PRJ, PEN-2:
+a state is a penalty state when every rule known there is a penalty rule or
+irrational), ``fig2-literal`` (Fig. 2 as written: when no rational rule
+there is unmarked) and ``fig2-closed`` (Fig. 2's second clause alone: when
+no rule known there can transit to an unmarked state, a reward counting as
+an unmarked successor).  Each is the learners' own ``mark`` option (spec
+``spec/core.md`` PRJ-6, PRJ-7, PRJ-8, PRJE-7, PRJE-8; :mod:`xol.marks`),
+for PARP, Improved PARP and PAPS.
 
 Run ``python -m xol.sim.parp_readings`` (about ten minutes of one core), or
 ``--quick``; ``--tasks``, ``--learners`` and ``--seeds`` choose a part, for
@@ -103,6 +105,9 @@ def penalty_fraction(agent) -> float:
     if isinstance(agent, xol.PARP):
         known = len(agent.transitions)
         return len(agent.penalty_rules) / known if known else 0.0
+    if isinstance(agent, xol.PAPS):
+        selected = agent.known
+        return float((agent.marked & selected).sum() / selected.sum()) if selected.any() else 0.0
     known_ = agent.n > 0
     if not known_.any():
         return 0.0
@@ -111,11 +116,16 @@ def penalty_fraction(agent) -> float:
 
 
 def learner(name: str, n_actions: int, seed: int):
-    """A learner by name: ``PARP/<reading>/<mark>`` or ``IPARP/<gamma>/<mark>``, the mark as the config's ``mark``."""
+    """A learner by name: ``PARP/<reading>/<mark>``, ``IPARP/<gamma>/<mark>`` or ``PAPS/-/<mark>``.
+
+    The mark is the config's ``mark`` (PRJ-6).
+    """
     kind, arg, mark = name.split("/")
     if kind == "PARP":
         cls = type("P", (ReadingPARP,), {"reading": arg})
         return cls(n_actions, xol.PARPConfig(mark=mark), seed=seed)
+    if kind == "PAPS":
+        return xol.PAPS(n_actions, xol.PAPSConfig(mark=mark), seed=seed)
     return xol.ImprovedPARP(n_actions, xol.ImprovedPARPConfig(gamma=float(arg), mark=mark), seed=seed)
 
 
@@ -190,11 +200,18 @@ def run(task: str, name: str, seed: int, trials: int | None = None) -> dict:
     }
 
 
+#: The marks of I-3, in the order of the tables.
+MARKS = ("s2.1", "fig2-literal", "fig2-closed")
+
 LEARNERS = (
     [f"PARP/{r}/s2.1" for r in READINGS]
-    + [f"PARP/{r}/fig2" for r in ("wilson-upper", "point", "wilson-lower")]
-    + [f"IPARP/{g}/{m}" for g in ("0", "0.8") for m in ("s2.1", "fig2")]
+    + [f"PARP/{r}/{m}" for r in ("wilson-upper", "point", "wilson-lower") for m in MARKS[1:]]
+    + [f"IPARP/{g}/{m}" for g in ("0", "0.8") for m in MARKS]
+    + [f"PAPS/-/{m}" for m in MARKS]
 )
+
+#: The learners of I-3's table of the marks: PARP at its chosen level, Improved PARP at two γ, PAPS.
+MARK_LEARNERS = [f"{k}/{m}" for k in ("PARP/point", "IPARP/0", "IPARP/0.8", "PAPS/-") for m in MARKS]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -203,8 +220,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--quick", action="store_true", help="a quarter of the trials, seeds 0-1")
     p.add_argument("--tasks", nargs="*", default=list(TASKS))
     p.add_argument("--learners", nargs="*", default=LEARNERS)
+    p.add_argument("--marks", action="store_true", help="only the learners of I-3's table of the marks")
     p.add_argument("--seeds", type=int, help="seeds 0 .. SEEDS-1 (default: each task's own count)")
     a = p.parse_args(argv)
+    if a.marks:
+        a.learners = MARK_LEARNERS
     t0 = time.process_time()
     print("| task | learner | success (mean over seeds) | per seed | penalty fraction |")
     print("|---|---|---|---|---|")

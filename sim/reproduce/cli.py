@@ -28,11 +28,12 @@ import time
 from pathlib import Path
 
 from xol.errors import ConfigError, SpecError
+from xol.marks import PRJ_MARKS, check_mark
 
 from .analysis import CLAIMS, evaluate_claims, final_table
 from .camera import require_camera
 from .diagnose import diagnose_folder
-from .experiment import METHODS, PRESETS, Experiment, camera_sweep, preset
+from .experiment import METHODS, PRESETS, REPRODUCTION_MARK, Experiment, camera_sweep, marked, marks_of, preset
 from .report import write_comparison
 from .run import Terminated, load_experiment, run_experiment, write_outputs
 from .store import FolderLock, check_digest, claim_folder, describe, finished_jobs, invalid_jobs
@@ -101,6 +102,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--decision-period", type=int, help="physics steps per decision (the paper: 1)")
     p.add_argument(
+        "--mark",
+        metavar="MARK",
+        help=f"PRJ's state mark for PARP, PAPS and Improved PARP, one of {', '.join(PRJ_MARKS)} (REP-20; "
+        f"default {REPRODUCTION_MARK!r}, Fig. 2 as written; 's2.1' is the learners' own default, §2.1's definition)",
+    )
+    p.add_argument(
         "--camera",
         action="store_true",
         help="§5.4: Improved PARP (gamma 0.8), Q-learning and random, 4 seeds, observing through "
@@ -141,10 +148,14 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
     soccer = dict(job.soccer)
     if args.decision_period is not None:
         soccer["decision_period"] = args.decision_period
+    learner = job.learner
+    if args.mark is not None:  # REP-20: the marked methods' mark, the other options kept
+        learner = tuple(t for t in learner if t[1] != "mark") + marked(args.mark)
     job = job.replace(
         trials=job.trials if args.trials is None else args.trials,
         block=job.block if args.block is None else args.block,
         soccer=tuple(soccer.items()),
+        learner=learner,
     )
     changes: dict = {"job": job}
     if args.seeds is not None:
@@ -159,7 +170,7 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
 
 
 #: The flags that choose a sweep; with --resume or --report-only they must agree with the recorded one.
-SWEEP_FLAGS = ("preset", "seeds", "trials", "block", "gammas", "methods", "decision_period", "camera")
+SWEEP_FLAGS = ("preset", "seeds", "trials", "block", "gammas", "methods", "decision_period", "camera", "mark")
 
 
 def _contradictions(args: argparse.Namespace, recorded: Experiment) -> list[str]:
@@ -181,6 +192,7 @@ def _contradictions(args: argparse.Namespace, recorded: Experiment) -> list[str]
         ),
         "decision_period": (args.decision_period, soccer.get("decision_period", 1)),
         "camera": (args.camera or None, job.camera),
+        "mark": (args.mark, marks_of(job).get("improved_parp")),
     }
     bad = []
     for flag, (asked, have) in wanted.items():
@@ -203,6 +215,8 @@ def main(argv: list[str] | None = None) -> int:
 
     args = build_parser().parse_args(argv)
     try:
+        if args.mark is not None:  # REP-20: an unknown mark is refused citing PRJ-6, before anything runs
+            args.mark = check_mark(args.mark, error=ConfigError)
         return _main(args)
     except (SpecError, OSError) as exc:
         print(error_line("xol reproduce", exc), file=sys.stderr)
@@ -210,7 +224,18 @@ def main(argv: list[str] | None = None) -> int:
 
 
 #: The sweep flags a study fixes itself (STU-6): with --study they are refused.
-STUDY_FIXES = ("preset", "trials", "block", "gammas", "methods", "decision_period", "camera", "diagnose", "new")
+STUDY_FIXES = (
+    "preset",
+    "trials",
+    "block",
+    "gammas",
+    "methods",
+    "decision_period",
+    "camera",
+    "mark",
+    "diagnose",
+    "new",
+)
 
 
 def _main(args: argparse.Namespace) -> int:

@@ -25,7 +25,7 @@ from typing import Any
 from xol import LEARNERS, PAPER_GAMMA, check_gamma
 from xol.agent import stated_fields
 from xol.errors import ConfigError, SpecError, check_whole
-from xol.marks import record_name
+from xol.marks import check_mark, record_name
 
 __all__ = [
     "METHODS",
@@ -553,24 +553,63 @@ class Experiment:
 
 ALL_METHODS = tuple(METHODS)
 
+#: The methods that judge penalty rules with PRJ or PRJ[episode], and so take a state mark (PRJ-6).
+MARKED_METHODS = ("improved_parp", "paps", "parp")
+
+#: The state mark the reproduction gives PARP, PAPS and Improved PARP (REP-20, interpretation RI-15): Fig. 2
+#: as written, the text of the paper's PRJ and the one reading under which its picture appears (PAPS stuck,
+#: Improved PARP learning).  The learners' own default, for training on other tasks, stays §2.1's ``"s2.1"``
+#: (I-3: under Fig. 2 as written every one of them fails CliffWalking and FrozenLake).  ``--mark`` changes it.
+REPRODUCTION_MARK = "fig2-literal"
+
+
+def marked(mark: str = REPRODUCTION_MARK) -> tuple:
+    """The learner options that give every method of :data:`MARKED_METHODS` the state mark ``mark`` (REP-20).
+
+    ``"s2.1"``, the learners' default, gives none, so that a sweep under it keeps the digest of the sweeps
+    made before the mark was an option (REP-3a).
+
+    >>> marked("s2.1"), marked()[0]
+    ((), ('improved_parp', 'mark', 'fig2-literal'))
+    """
+    mark = check_mark(mark, error=ConfigError)
+    return () if mark == "s2.1" else tuple((m, "mark", mark) for m in MARKED_METHODS)
+
+
+def marks_of(job: JobConfig, methods: tuple = MARKED_METHODS) -> dict[str, str]:
+    """The state mark a job gives each of ``methods`` that takes one: ``"s2.1"`` unless its options say (REP-20).
+
+    >>> marks_of(JobConfig(trials=20, block=10, learner=marked()), ("paps", "q_learning"))
+    {'paps': 'fig2-literal'}
+    """
+    options = {(m, k): v for m, k, v in job.learner}
+    return {m: check_mark(options.get((m, "mark"), "s2.1")) for m in methods if m in MARKED_METHODS}
+
+
 #: The presets (REP-7).  ``full`` is the paper's setting; the others depart
 #: from it as :func:`departures` lists.  The trial count of ``full`` is an
-#: interpretation (RI-4): the paper's figures do not state their span.
+#: interpretation (RI-4): the paper's figures do not state their span.  Every
+#: preset gives the marked methods :data:`REPRODUCTION_MARK` (REP-20) but
+#: ``full-s2.1``, the full protocol under §2.1's mark, the sweep committed in
+#: ``sim/reproduce/example/full/``.
 PRESETS: dict[str, Experiment] = {
-    "full": Experiment("full", ALL_METHODS, PAPER_GAMMAS, tuple(range(PAPER_SEEDS)), JobConfig(trials=1000)),
+    "full": Experiment(
+        "full", ALL_METHODS, PAPER_GAMMAS, tuple(range(PAPER_SEEDS)), JobConfig(trials=1000, learner=marked())
+    ),
+    "full-s2.1": Experiment("full-s2.1", ALL_METHODS, PAPER_GAMMAS, tuple(range(PAPER_SEEDS)), JobConfig(trials=1000)),
     "quick": Experiment(
         "quick",
         ("improved_parp", "paps", "q_learning", "random"),
         (0.5, 0.8, 1.0),
         tuple(range(4)),
-        JobConfig(trials=400, soccer=(("decision_period", 10),)),
+        JobConfig(trials=400, soccer=(("decision_period", 10),), learner=marked()),
     ),
     "test": Experiment(
         "test",
         ("improved_parp", "paps", "q_learning", "random"),
         (0.8,),
         tuple(range(2)),
-        JobConfig(trials=20, block=10, soccer=(("decision_period", 25),)),
+        JobConfig(trials=20, block=10, soccer=(("decision_period", 25),), learner=marked()),
     ),
 }
 
@@ -636,6 +675,13 @@ def departures(exp: Experiment) -> list[str]:
         out.append(f"{len(exp.seeds)} seeds instead of {PAPER_SEEDS}")
     if exp.job.block != 100:
         out.append(f"one plotted point per {exp.job.block} trials instead of 100")
+    other = {m: k for m, k in marks_of(exp.job, exp.methods).items() if k != REPRODUCTION_MARK}
+    if other:
+        out.append(
+            "state mark "
+            + ", ".join(f"{k} for {m}" for m, k in other.items())
+            + f" instead of Fig. 2 as written, {REPRODUCTION_MARK!r} (REP-20, RI-15)"
+        )
     cfg = exp.job.soccer_config()
     for key, value in exp.job.soccer:
         if key == "decision_period":

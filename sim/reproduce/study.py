@@ -483,31 +483,27 @@ def _schedules() -> Study:
 
 #: The studies by name (STU-7, BEX-1): ``sensitivity`` (the paper's claims under the simulator's and the
 #: readings' variants), ``kinds`` and ``schedules`` (beyond the paper), and ``tiny`` (for the tests).
-#: The methods that judge penalty rules with PRJ or PRJ[episode], and so take a state mark (PRJ-6).
-MARKED_METHODS = ("improved_parp", "paps", "parp")
-
-
 def _marks() -> Study:
     """The paper's full protocol under each reading of PRJ's state mark (PRJ-6, interpretation I-3, RI-15).
 
-    The baseline is the ``full`` preset exactly (§2.1's mark), so its folder's
-    jobs are the committed full run's; the row ``mark-fig2-literal`` runs
-    Improved PARP, PAPS and PARP under Fig. 2 as written and borrows
-    Q-learning and the random walk, which take no mark (STU-4).
+    The baseline is the ``full-s2.1`` preset exactly (§2.1's mark), so its
+    folder's jobs are the committed full run's; the row ``mark-fig2-literal``
+    is the ``full`` preset's job (REP-20): Improved PARP, PAPS and PARP under
+    Fig. 2 as written, borrowing Q-learning and the random walk, which take
+    no mark (STU-4).
     """
     from .experiment import PRESETS
 
-    literal = tuple((m, "mark", "fig2-literal") for m in MARKED_METHODS)
     return Study(
         "marks",
-        PRESETS["full"],
+        PRESETS["full-s2.1"],
         (
             Variant("default", "§2.1's mark (PEN-2, PRJE-3): the full protocol as committed in full/"),
             Variant(
                 "mark-fig2-literal",
                 "Improved PARP, PAPS and PARP mark a state by Fig. 2 as written: no unmarked rational rule there "
                 "(PRJ-8, PRJE-8)",
-                learner=literal,
+                learner=marked("fig2-literal"),
             ),
         ),
         purpose=(

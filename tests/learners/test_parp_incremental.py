@@ -1,6 +1,6 @@
 """PARP's incremental judgment against full PRJ, and its fast policy against its spec form (PARP-2..PARP-4, PARP-6).
 
-Under the Fig. 2 mark (PRJ-6, PRJ-7) PARP judges with ``prj_fig2`` after every episode: against its spec form.
+Under Fig. 2's second clause alone, mark="fig2-closed" (PRJ-6, PRJ-7), PARP judges with ``prj_closed`` after every episode: against its spec form.
 """
 
 from collections import defaultdict
@@ -140,14 +140,14 @@ def test_incremental_judgment_equals_full_recomputation_on_a_generated_world(n_o
 def test_fig2_judgment_equals_the_spec_form_after_every_episode(program, known):
     from xol import spec_forms
 
-    ag = xol.PARP(ACTS, xol.PARPConfig(mark="fig2", known=known), seed=0)
+    ag = xol.PARP(ACTS, xol.PARPConfig(mark="fig2-closed", known=known), seed=0)
     selected: set = set()
     for rewarded in _drive([ag], program, selected):
         assert ag.rewarded_rules() == rewarded
         irrational = {r for r in ag.transitions if ag.cls[r] == IRRATIONAL}
         # KNOW-2: a known rule never selected can transit to an unmarked state, as a rewarded one can
         untried = set(ag.transitions) - selected
-        expected = spec_forms.prj_fig2(
+        expected = spec_forms.prj_closed(
             {r: set(succ) for r, succ in ag.transitions.items()}, ag.penalized, irrational, rewarded | untried
         )
         assert ag.penalty_rules == set(expected.rules) and ag.penalty_states == set(expected.states)
@@ -164,7 +164,7 @@ def test_fig2_judgment_equals_the_spec_form_after_every_episode(program, known):
 
 
 class _SpecFig2PARP(xol.PARP):
-    """PARP under ``mark="fig2"`` in spec form: the judgment by ``spec_forms.prj_fig2`` on a
+    """PARP under ``mark="fig2-closed"`` in spec form: the judgment by ``spec_forms.prj_closed`` on a
     ``rewarded`` set of its own, the policy by ``policy_spec``."""
 
     def __init__(self, *args, **kwargs):
@@ -186,7 +186,7 @@ class _SpecFig2PARP(xol.PARP):
         irrational = self.irrational_rules()
         T = {r: set(succ) for r, succ in self.transitions.items()}
         untried = set(T) - self.tried  # KNOW-2: known, never selected, can transit to an unmarked state
-        judged = spec_forms.prj_fig2(T, self.penalized, irrational, self.won | untried)
+        judged = spec_forms.prj_closed(T, self.penalized, irrational, self.won | untried)
         self.penalty_rules, self.penalty_states = set(judged.rules), set(judged.states)
         self.live = defaultdict(int)
         for r in self.transitions:
@@ -209,7 +209,7 @@ def test_fig2_parp_equals_its_spec_form_bit_for_bit_on_a_generated_world(n_obser
     world = generate_world(
         n_states=30, n_actions=3, branching=3, n_penalty=3, n_traps=2, n_observations=n_observations, seed=5
     )
-    cfg = xol.PARPConfig(mark="fig2")
+    cfg = xol.PARPConfig(mark="fig2-closed")
     fast, spec = xol.PARP(3, cfg, seed=1), _SpecFig2PARP(3, cfg, seed=1)
     rngs = [np.random.default_rng(2), np.random.default_rng(2)]
     differs = 0

@@ -8,11 +8,14 @@ from xol.sim.reproduce.experiment import PRESETS, JobConfig, learner_configs
 @pytest.mark.spec("REP-3")
 def test_the_presets_digests_do_not_move():
     assert {name: exp.job.digest() for name, exp in PRESETS.items()} == {
-        # re-pinned when the learners' `known` (KNOW-1, L-9) changed the default behaviour; before:
+        # re-pinned when the reproduction took Fig. 2 as written as its state mark (REP-20, RI-15); before:
+        # full a24acd9ccb491e63 (now full-s2.1's), quick 120ef7a98caffbe9, test dff3f1ef19214d35.
+        # Before that, when the learners' `known` (KNOW-1, L-9) changed the default behaviour:
         # full 7813529d102d9423, quick ae05099b1ff59fe9, test 84df6acc8dbf06af
-        "full": "a24acd9ccb491e63",
-        "quick": "120ef7a98caffbe9",
-        "test": "dff3f1ef19214d35",
+        "full": "95c36f6bd054b64c",
+        "full-s2.1": "a24acd9ccb491e63",
+        "quick": "b0f5bd04c6a58e5d",
+        "test": "293f6169f49e7b11",
     }
 
 
@@ -121,8 +124,10 @@ def test_a_job_file_names_no_neutral_option_at_its_default():
     from xol.sim.reproduce import run_job
     from xol.sim.reproduce.experiment import Job
 
+    # The full run under §2.1's mark gives the learners no option at all: the mark at its default is left out too.
     committed = json.loads(
-        (Path(__file__).resolve().parents[2] / "sim/reproduce/example/jobs/improved_parp-g0.8-s0001.json").read_text()
+        (Path(__file__).resolve().parents[2] / "sim/reproduce/example/full/jobs/improved_parp-g0.8-s0001.json").read_text()
     )
+    assert "mark" not in committed["learner_config"]
     job = Job("improved_parp", 0.8, 1, JobConfig(trials=10, block=10, soccer=(("decision_period", 25),)))
     assert run_job(job)["learner_config"] == committed["learner_config"]

@@ -54,7 +54,12 @@ def test_the_first_block_of_a_committed_example_job_is_reproduced(name):
         committed["method"],
         committed["gamma"],
         committed["seed"],
-        JobConfig(trials=cfg["block"], block=cfg["block"], soccer=tuple(cfg["soccer"].items())),
+        JobConfig(
+            trials=cfg["block"],
+            block=cfg["block"],
+            soccer=tuple(cfg["soccer"].items()),
+            learner=tuple(tuple(t) for t in cfg.get("learner", ())),  # the state mark (REP-20)
+        ),
     )
     # The env's trial seeds are a prefix of the committed job's, so the first block is the same trials.
     assert run_job(job)["blocks"][0] == committed["blocks"][0]

@@ -13,9 +13,10 @@ ACTS = ["a", "b", "c"]
 @pytest.mark.spec("PRJ-6")
 def test_the_marks_are_the_learners_own_option():
     # The experiment sets the learners' mark (PRJ-6) rather than overriding their internals.
-    for name, cls in (("PARP/point/fig2", xol.PARP), ("IPARP/0.8/fig2", xol.ImprovedPARP)):
-        ag = pr.learner(name, ACTS, 0)
-        assert isinstance(ag, cls) and ag.config.mark == "fig2"
+    for mark in ("fig2-literal", "fig2-closed"):
+        for kind, cls in (("PARP/point", xol.PARP), ("IPARP/0.8", xol.ImprovedPARP), ("PAPS/-", xol.PAPS)):
+            ag = pr.learner(f"{kind}/{mark}", ACTS, 0)
+            assert isinstance(ag, cls) and ag.config.mark == mark
     ag = pr.learner("IPARP/0/s2.1", ACTS, 0)
     assert type(ag) is xol.ImprovedPARP and ag.config.mark == "s2.1" and not ag._plain
 
@@ -48,5 +49,5 @@ def test_a_short_run_reports_success_and_penalty_fraction():
     row = pr.run("CliffWalking", "PARP/point/s2.1", 0, trials=60)
     assert row["task"] == "CliffWalking" and 0.0 <= row["success"] <= 1.0
     assert 0.0 < row["penalty_fraction"] < 1.0
-    row = pr.run("world-100", "IPARP/0/fig2", 0, trials=20)
+    row = pr.run("world-100", "IPARP/0/fig2-literal", 0, trials=20)
     assert 0.0 <= row["success"] <= 1.0

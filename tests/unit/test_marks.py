@@ -29,7 +29,7 @@ def test_the_marks_are_named_and_any_other_name_is_rejected():
             prj_episode_under(bad, [xa], [xa])
 
 
-@pytest.mark.spec("PRJ-6", "REP-3a")
+@pytest.mark.spec("PRJ-9", "REP-3a")
 def test_the_old_name_fig2_is_read_as_fig2_closed_with_a_warning_and_kept_in_digests():
     with pytest.warns(FutureWarning, match="fig2-closed"):
         assert check_mark("fig2") == "fig2-closed"
