@@ -113,14 +113,14 @@ def test_selection(rational, penalty, weights, levels, mode):
 
 
 @st.composite
-def _prj_fig2_inputs(draw):
+def _prj_closed_inputs(draw):
     T, penalized, irrational = draw(S.prj_inputs())
     rewarded = draw(S.subset_of(list(T) + draw(st.lists(S.rules, max_size=2))))
     return T, penalized, irrational, rewarded
 
 
 @pytest.mark.spec("PRJ-7", "PEN-1")
-@given(_prj_fig2_inputs())
+@given(_prj_closed_inputs())
 def test_prj_closed(args):
     assert xol.prj_closed(*args) == spec_forms.prj_closed(*args)
 

@@ -27,7 +27,7 @@ small = st.tuples(small_prj_inputs, st.frozensets(st.tuples(st.sampled_from("xyz
 
 @pytest.mark.spec("PRJ-7")
 @given(small)
-def test_prj_fig2_is_the_least_fixpoint_by_brute_force(args):
+def test_prj_closed_is_the_least_fixpoint_by_brute_force(args):
     # Every set of states is tried; PRJ-7's answer is a fixpoint of its state
     # mark and lies inside every other fixpoint.
     (T, pen, irr), won = args
@@ -102,7 +102,7 @@ def test_prj_episode_closed_judges_a_subset_of_section_2_1(args):
 
 @pytest.mark.spec("PRJE-7", "PRJ-7")
 @given(S.episodes, st.data())
-def test_prj_episode_closed_equals_prj_fig2_when_known_rules_are_the_episodes(ep, data):
+def test_prj_episode_closed_equals_prj_closed_when_known_rules_are_the_episodes(ep, data):
     irr = data.draw(S.subset_of(ep))
     own = xol.prj_closed(episode_transitions(ep), {ep[-1]}, irr)
     assert xol.prj_episode_closed(ep, set(ep), frozenset(), irr) == own.rules
