@@ -66,6 +66,10 @@ FIGURES = {
 }
 
 _CLAIM_ROW = re.compile(r"^\| (C\d)\. (.*?) \| (.*?) \| \*\*([a-z ]+)\*\* \|$", re.M)
+#: The claims table since REP-15's revision (issue 29): the id, the paper, the verdict, Holm's and the first
+#: criteria's, with the claims in words in a legend under it (``- C1: PAPS cannot learn.``).
+_CLAIM_ROW_REVISED = re.compile(r"^\| (C\d) \| (.*?) \| \*\*([a-z ]+)\*\* \| ([a-z ]*) \| ([a-z ]*) \|$", re.M)
+_CLAIM_LEGEND = re.compile(r"^- (C\d): (.*)$", re.M)
 
 
 @dataclass
@@ -115,7 +119,12 @@ class Run:
         report = self.path / "report.md"
         if not report.exists():
             return []
-        return _CLAIM_ROW.findall(report.read_text(encoding="utf-8"))
+        text = report.read_text(encoding="utf-8")
+        revised = _CLAIM_ROW_REVISED.findall(text)
+        if not revised:
+            return _CLAIM_ROW.findall(text)
+        words = dict(_CLAIM_LEGEND.findall(text))
+        return [(cid, words.get(cid, ""), paper, verdict) for cid, paper, verdict, _, _ in revised]
 
 
 #: Said of a committed run or study whose configuration digest is not the one the code makes today.
@@ -241,7 +250,8 @@ def page(run: Run) -> str:
         out += [
             "## Verdicts on the paper's claims",
             "",
-            "As the run's report computes them, by the criteria fixed before the run (REP-15):",
+            "As the run's report computes them, by REP-15's criteria as revised after the runs (issue 29; the "
+            "report gives the verdicts under Holm's procedure and by the criteria first fixed beside them):",
             "",
             "| claim | paper | verdict |",
             "|---|---|---|",

@@ -19,8 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .experiment import Experiment, gamma_text, method_label
+from .experiment import PAPER_GAMMA, PAPER_GAMMAS, Experiment, gamma_text, method_label
 from .jobs import OUTCOME_KINDS
+from .stats import Comparison, Proportions, paired
+from .verdicts import BETTER, BY_MARGIN, MARGIN, NO_BETTER, Claim, Part, adjust, combine, judge, verdict_of
 
 __all__ = [
     "RATES",
@@ -30,10 +32,18 @@ __all__ = [
     "blocks_csv",
     "late",
     "early",
+    "first",
     "paired",
     "Comparison",
+    "Proportions",
+    "learned_shares",
     "MARGIN",
+    "better",
+    "no_gain",
+    "combine",
     "CLAIMS",
+    "CLAIMS_V1",
+    "Part",
     "SeedSpread",
     "seed_spread",
     "LEARNED",
@@ -47,9 +57,6 @@ __all__ = [
 #: The rates of each block, by their name in tables and plots, and the outcome counted (REP-6).
 #: "miss" is the paper's miss of pass behaviour (Fig. 9): the ball reached the opponent.
 RATES = {"success": "success", "timeout": "timeout", "miss": "intercept", "short_pass": "short_pass"}
-
-#: δ, in percentage points: differences smaller than this do not count as "better" (REP-15).
-MARGIN = 5.0
 
 
 @dataclass
@@ -227,158 +234,93 @@ def _row_means(a: np.ndarray) -> np.ndarray:
         return np.nanmean(a, axis=1)
 
 
-@dataclass(frozen=True)
-class Comparison:
-    """A paired difference across seeds, ``d = a - b``, with its 95 % t interval."""
-
-    #: Mean of ``a`` over the seeds where both are known (NaN if there are none).
-    a: float
-    #: Mean of ``b`` over the same seeds (NaN if there are none).
-    b: float
-    #: Mean of the paired differences ``d`` (NaN if there are none).
-    mean: float
-    #: Standard error of ``mean`` (NaN with fewer than two seeds).
-    se: float
-    #: Low end of the 95 % t interval of ``mean`` (-inf with fewer than two seeds).
-    low: float
-    #: High end of the 95 % t interval of ``mean`` (+inf with fewer than two seeds).
-    high: float
-    #: Number of seeds where both ``a`` and ``b`` are known.
-    n: int
-
-    def text(self) -> str:
-        """The difference and its interval for tables, e.g. ``+3.2 [+1.0, +5.4] (n=4)``."""
-        return f"{self.mean:+.1f} [{self.low:+.1f}, {self.high:+.1f}] (n={self.n})"
+def first(a: np.ndarray) -> np.ndarray:
+    """Per seed, the rate of the first block: where a learner's own curve starts (REP-15, C1, C5, C6)."""
+    return a[:, 0].copy()
 
 
-def _t975(df: int) -> float:
-    try:
-        from scipy.stats import t
-
-        return float(t.ppf(0.975, df))
-    except ModuleNotFoundError:  # pragma: no cover - scipy is in the sim extra
-        return 1.96
-
-
-def paired(a: np.ndarray, b: np.ndarray) -> Comparison:
-    """``d = a - b`` over the seeds where both are known, with mean, SE and 95 % t interval (REP-15).
-
-    With fewer than two seeds the interval is infinite.
-    """
-    ok = ~np.isnan(a) & ~np.isnan(b)
-    a, b = a[ok], b[ok]
-    n = int(len(a))
-    if n == 0:
-        nan = float("nan")
-        return Comparison(nan, nan, nan, nan, -math.inf, math.inf, 0)
-    d = a - b
-    mean = float(d.mean())
-    if n < 2:
-        return Comparison(float(a.mean()), float(b.mean()), mean, float("nan"), -math.inf, math.inf, n)
-    se = float(d.std(ddof=1) / math.sqrt(n))
-    h = _t975(n - 1) * se
-    return Comparison(float(a.mean()), float(b.mean()), mean, se, mean - h, mean + h, n)
-
-
-def better(c: Comparison) -> str:
+def better(c) -> str:
     """Verdict on "a is better than b" (REP-15): confirmed if the interval's low end is above 0;
-    not supported if its high end is below δ; inconclusive otherwise."""
-    if c.n == 0:
-        return "not tested"
-    if c.low > 0:
-        return "confirmed"
-    if c.high < MARGIN:
-        return "not supported"
-    return "inconclusive"
+    not supported if its high end is below δ; inconclusive otherwise (too few seeds, REP-15c)."""
+    return judge(c, BETTER)
 
 
-def no_gain(c: Comparison) -> str:
+def no_gain(c) -> str:
     """Verdict on "a is no better than b" (REP-15): confirmed if the interval's high end is below δ;
-    not supported if its low end is above 0; inconclusive otherwise."""
-    if c.n == 0:
-        return "not tested"
-    if c.high < MARGIN:
-        return "confirmed"
-    if c.low > 0:
-        return "not supported"
-    return "inconclusive"
+    not supported if its low end is above 0; inconclusive otherwise (too few seeds, REP-15c)."""
+    return judge(c, NO_BETTER)
 
 
-def combine(verdicts: list[str]) -> str:
-    """All parts confirmed: confirmed; any part not supported: not supported; else inconclusive."""
-    tested = [v for v in verdicts if v != "not tested"]
-    if not tested:
-        return "not tested"
-    if all(v == "confirmed" for v in tested):
-        return "confirmed"
-    if any(v == "not supported" for v in tested):
-        return "not supported"
-    return "inconclusive"
+def learned_shares(a: np.ndarray, b: np.ndarray) -> Proportions:
+    """The seeds whose late success is at least :data:`LEARNED`, of ``a`` and of ``b`` (REP-15b).
+
+    Only the seeds where both arms are known count, as for :func:`paired`.
+    """
+    la, lb = late(a), late(b)
+    ok = ~np.isnan(la) & ~np.isnan(lb)
+    n = int(ok.sum())
+    return Proportions(int((la[ok] >= LEARNED).sum()), n, int((lb[ok] >= LEARNED).sum()), n)
 
 
-@dataclass
-class Claim:
-    """One claim of the paper, its criterion, the comparisons behind it and the verdict."""
-
-    #: The claim's key in :data:`CLAIMS`, ``"C1"`` to ``"C6"``.
-    id: str
-    #: The claim in words.
-    text: str
-    #: Where the paper makes it (section and figures).
-    source: str
-    #: How it is judged, fixed before any run.
-    criterion: str
-    #: The comparisons behind the verdict, as ``(description, Comparison, verdict)`` tuples.
-    rows: list  # (description, Comparison, verdict)
-    #: ``"confirmed"``, ``"not supported"``, ``"inconclusive"`` or ``"not tested"``.
-    verdict: str
-    #: Why the claim was not (fully) tested, or ``""``.
-    note: str = ""
-
-
-#: The paper's claims and how each is judged, fixed before any run (REP-15).
+#: The paper's claims and how each is judged (REP-15, revised after the runs: REP-15d keeps the first
+#: criteria, :data:`CLAIMS_V1`, beside).
 CLAIMS = {
     "C1": (
         "PAPS cannot learn.",
         "§4.2, Fig. 6",
-        "PAPS's late success rate minus the random walk's (the random agent's, paired by seed): "
-        "confirmed if the 95 % interval's high end is below δ = 5 pp; not supported if its low end is above 0.",
+        'two parts, each "no better" (confirmed if the 95 % interval\'s high end is below δ = 5 pp; not '
+        "supported if its low end is above 0): PAPS's late success minus the random walk's (paired by seed), and "
+        "PAPS's late success minus its own first block's; confirmed if both are, not supported if either is.",
     ),
     "C2": (
         "Improved PARP does better than PAPS.",
         "§4.2, Figs. 6-7",
-        "for each γ, Improved PARP's late success rate minus PAPS's: confirmed if the interval's low end "
-        "is above 0, not supported if its high end is below δ. The verdict is that of γ = 0.8 (the "
-        "paper's chosen value); the other γ are shown.",
+        'γ = 0.8 (the paper\'s value) against PAPS on two metrics, each "better" (confirmed if the low end is '
+        "above 0, not supported if the high end is below δ): the mean late success (paired t interval) and the "
+        "share of seeds that learned, late success ≥ 90 % (Newcombe's interval; Fisher's exact p beside); the "
+        "verdict is theirs if they agree, else inconclusive, saying so. The other γ are shown.",
     ),
     "C3": (
         "γ = 0.8 is best; γ = 0.9 and 1.0 are worse, and lower γ is worse.",
         "§4.2, Fig. 7",
         "for every other γ in the sweep, Improved PARP γ = 0.8's late success rate minus that γ's, "
-        "judged as in C2; confirmed if every part is confirmed, not supported if any part is not supported.",
+        '"better"; confirmed if every part is confirmed, not supported if any part is not supported.',
     ),
     "C4": (
         "Improved PARP learns faster than Q-learning.",
         "§5.4, Fig. 16",
         "Improved PARP γ = 0.8's early success rate (mean of the first half of the blocks, the area under "
-        "the early learning curve) minus Q-learning's, judged as in C2.",
+        'the early learning curve) minus Q-learning\'s, "better".',
     ),
     "C5": (
         "Learning shows in the TimeOut rate.",
         "§4.2, Fig. 8",
-        "the random walk's late TimeOut rate minus Improved PARP γ = 0.8's, judged as in C2.",
+        "Improved PARP γ = 0.8's TimeOut rate in its first block minus its late rate, paired by seed: confirmed "
+        "if the interval's low end is above δ (it falls by more than δ), not supported if its high end is below δ.",
     ),
     "C6": (
         "Learning does not show in the miss rate.",
         "§4.2, Fig. 9",
-        "the random walk's late miss rate minus Improved PARP γ = 0.8's, judged as in C1 "
-        "(confirmed if it does not fall by δ or more).",
+        'Improved PARP γ = 0.8\'s miss rate in its first block minus its late rate, "no better": confirmed if '
+        "the high end is below δ (it does not fall by δ or more), not supported if the low end is above 0.",
     ),
 }
 
+#: The criteria as fixed before the first run (REP-15d): kept, and their verdicts shown, beside the revision.
+CLAIMS_V1 = {
+    "C1": "PAPS's late success rate minus the random walk's, \"no better\".",
+    "C2": 'late success, Improved PARP γ = 0.8 minus PAPS, "better".',
+    "C3": "as now.",
+    "C4": "as now.",
+    "C5": "the random walk's late TimeOut rate minus Improved PARP γ = 0.8's, \"better\".",
+    "C6": "the random walk's late miss rate minus Improved PARP γ = 0.8's, \"no better\".",
+}
 
-def evaluate_claims(rates: Rates, best_gamma: float = 0.8) -> list[Claim]:
-    """Judge every claim of :data:`CLAIMS` on ``rates`` (REP-15)."""
+
+def evaluate_claims(rates: Rates, best_gamma: float = PAPER_GAMMA, *, holm: bool = True) -> list[Claim]:
+    """Judge every claim of :data:`CLAIMS` on ``rates`` (REP-15), with the verdicts by the first criteria,
+    :data:`CLAIMS_V1` (REP-15d), and, with ``holm``, Holm's verdicts across these claims (REP-15a); a study
+    adjusts across all its rows instead."""
     out = []
     ip = lambda g: rates.arm("improved_parp", g)  # noqa: E731
 
@@ -391,72 +333,97 @@ def evaluate_claims(rates: Rates, best_gamma: float = 0.8) -> list[Claim]:
 
     paps, rnd, ql = rates.arm("paps"), rates.arm("random"), rates.arm("q_learning")
     best = ip(best_gamma)
+    bt = f"γ={gamma_text(best_gamma)}"
 
-    def claim(cid, rows, verdict, note=""):
+    def claim(cid, rows, note="", rule="all", v1_rows=None):
         text, source, criterion = CLAIMS[cid]
-        out.append(Claim(cid, text, source, criterion, rows, verdict, note))
+        v1_rows = rows if v1_rows is None else v1_rows
+        verdict = verdict_of(rows, rule) if rows else "not tested"
+        v1 = _rule_v1(v1_rows) if v1_rows else "not tested"
+        out.append(Claim(cid, text, source, criterion, rows, verdict, note, rule, "", v1, v1_rows))
 
     # C1
     if paps and rnd:
-        c = paired(late(paps["success"]), late(rnd["success"]))
-        claim("C1", [("PAPS − random walk, late success (pp)", c, no_gain(c))], no_gain(c))
+        vs_random = Part(
+            "PAPS − random walk, late success (pp)", paired(late(paps["success"]), late(rnd["success"])), NO_BETTER
+        )
+        own = Part(
+            "PAPS late − PAPS first block, success (pp)",
+            paired(late(paps["success"]), first(paps["success"])),
+            NO_BETTER,
+        )
+        claim("C1", [vs_random, own], v1_rows=[vs_random])
     else:
-        claim("C1", [], "not tested", "needs PAPS and random in the sweep")
+        claim("C1", [], "needs PAPS and random in the sweep")
     # C2
     if paps and rates.exp.gammas and "improved_parp" in rates.exp.methods:
         rows = []
         for g in rates.exp.gammas:
             c = paired(late(ip_swept(g)["success"]), late(paps["success"]))
-            rows.append((f"Improved PARP γ={gamma_text(g)} − PAPS, late success (pp)", c, better(c)))
+            rows.append(
+                Part(f"Improved PARP γ={gamma_text(g)} − PAPS, mean late success (pp)", c, BETTER, g == best_gamma)
+            )
         if best:
-            v = better(paired(late(best["success"]), late(paps["success"])))
-            claim("C2", rows, v)
+            mean_row = next(p for p in rows if p.decides)
+            shares = learned_shares(best["success"], paps["success"])
+            rows.append(Part(f"Improved PARP {bt} − PAPS, seeds learned (pp)", shares, BETTER))
+            mean_v, share_v = mean_row.verdict, rows[-1].verdict
+            note = (
+                ""
+                if mean_v == share_v
+                else f"the metrics disagree: mean late success {mean_v}, seeds learned {share_v}"
+            )
+            claim("C2", rows, note, rule="agree", v1_rows=[mean_row])
         else:
-            claim("C2", rows, "not tested", f"γ = {gamma_text(best_gamma)} is not in the sweep")
+            claim("C2", [], f"γ = {gamma_text(best_gamma)} is not in the sweep")
     else:
-        claim("C2", [], "not tested", "needs PAPS and Improved PARP in the sweep")
+        claim("C2", [], "needs PAPS and Improved PARP in the sweep")
     # C3
     others = [g for g in rates.exp.gammas if g != best_gamma]
     if best and others:
-        rows = []
-        for g in others:
-            c = paired(late(best["success"]), late(ip_swept(g)["success"]))
-            rows.append((f"γ={gamma_text(best_gamma)} − γ={gamma_text(g)}, late success (pp)", c, better(c)))
-        from .experiment import PAPER_GAMMAS
-
+        rows = [
+            Part(
+                f"{bt} − γ={gamma_text(g)}, late success (pp)",
+                paired(late(best["success"]), late(ip_swept(g)["success"])),
+                BETTER,
+            )
+            for g in others
+        ]
         missing = [g for g in PAPER_GAMMAS if g != best_gamma and g not in rates.exp.gammas]
         note = ("not in this run, so not tested: γ = " + ", ".join(map(gamma_text, missing))) if missing else ""
-        claim("C3", rows, combine([r[2] for r in rows]), note)
+        claim("C3", rows, note)
     else:
-        claim("C3", [], "not tested", f"needs γ = {gamma_text(best_gamma)} and at least one other γ")
+        claim("C3", [], f"needs γ = {gamma_text(best_gamma)} and at least one other γ")
     # C4
     if best and ql:
         c = paired(early(best["success"]), early(ql["success"]))
-        claim(
-            "C4",
-            [(f"Improved PARP γ={gamma_text(best_gamma)} − Q-learning, early success (pp)", c, better(c))],
-            better(c),
-        )
+        claim("C4", [Part(f"Improved PARP {bt} − Q-learning, early success (pp)", c, BETTER)])
     else:
-        claim("C4", [], "not tested", "needs Improved PARP γ = 0.8 and Q-learning")
-    # C5, C6
-    if best and rnd:
-        c = paired(late(rnd["timeout"]), late(best["timeout"]))
-        claim(
-            "C5",
-            [(f"random walk − Improved PARP γ={gamma_text(best_gamma)}, late TimeOut rate (pp)", c, better(c))],
-            better(c),
-        )
-        c = paired(late(rnd["miss"]), late(best["miss"]))
-        claim(
-            "C6",
-            [(f"random walk − Improved PARP γ={gamma_text(best_gamma)}, late miss rate (pp)", c, no_gain(c))],
-            no_gain(c),
-        )
+        claim("C4", [], f"needs Improved PARP γ = {gamma_text(best_gamma)} and Q-learning")
+    # C5, C6: the learner's own rates, first block against late blocks; v1 set them against the random walk
+    if best:
+        for cid, rate, name, criterion, v1_criterion in (
+            ("C5", "timeout", "TimeOut", BY_MARGIN, BETTER),
+            ("C6", "miss", "miss", NO_BETTER, NO_BETTER),
+        ):
+            c = paired(first(best[rate]), late(best[rate]))
+            row = Part(f"Improved PARP {bt}, first block − late, {name} rate (pp)", c, criterion)
+            v1_rows = []
+            if rnd:
+                c1 = paired(late(rnd[rate]), late(best[rate]))
+                v1_rows = [Part(f"random walk − Improved PARP {bt}, late {name} rate (pp)", c1, v1_criterion)]
+            claim(cid, [row], v1_rows=v1_rows or [])
     else:
         for cid in ("C5", "C6"):
-            claim(cid, [], "not tested", "needs Improved PARP γ = 0.8 and random")
+            claim(cid, [], f"needs Improved PARP γ = {gamma_text(best_gamma)}")
+    if holm:
+        adjust(out)
     return out
+
+
+def _rule_v1(rows: list[Part]) -> str:
+    """The verdict by the first rules (REP-15d): no "too few seeds", parts combined as :func:`combine`."""
+    return combine([judge(p.comparison, p.criterion, v1=True) for p in rows if p.decides])
 
 
 def final_table(rates: Rates) -> list[tuple[str, int, dict]]:

@@ -16,13 +16,15 @@ The criteria are REP-15's, fixed before any run: paired by seed, 95 %
 Student-t interval, δ = 5 percentage points; "better" is confirmed when the
 interval's low end is above 0 and not supported when its high end is below
 δ; "no better" is confirmed when the high end is below δ and not supported
-when the low end is above 0.
+when the low end is above 0.  A study adjusts them across its rows by
+Holm's procedure, as it does the paper's claims (REP-15a).
 """
 
 from __future__ import annotations
 
-from .analysis import Claim, Rates, better, early, late, no_gain, paired
+from .analysis import Claim, Rates, early, late, paired
 from .experiment import gamma_text
+from .verdicts import BETTER, NO_BETTER, Part
 
 __all__ = ["BEYOND_CLAIMS", "evaluate_kinds", "evaluate_schedules", "not_tested"]
 
@@ -63,8 +65,10 @@ BEYOND_CLAIMS = {
 }
 
 
-def _claim(cid: str, suffix: str, rows: list, verdict: str, note: str = "") -> Claim:
+def _claim(cid: str, suffix: str, rows: list, note: str = "") -> Claim:
+    """The question ``cid`` at ``suffix`` judged on its one part (or not tested without one)."""
     text, source, criterion = BEYOND_CLAIMS[cid]
+    verdict = rows[0].verdict if rows else "not tested"
     return Claim(f"{cid}@{suffix}", text, source, criterion, rows, verdict, note)
 
 
@@ -73,7 +77,7 @@ def not_tested(ids: list[str], note: str) -> list[Claim]:
     out = []
     for cid in ids:
         base, _, suffix = cid.partition("@")
-        out.append(_claim(base, suffix, [], "not tested", note))
+        out.append(_claim(base, suffix, [], note))
     return out
 
 
@@ -85,12 +89,16 @@ def evaluate_kinds(base: Rates, row: Rates, gammas: tuple) -> list[Claim]:
         suffix = gamma_text(g)
         if one is None or apart is None:
             for cid in ("K1", "K2", "K3"):
-                out.append(_claim(cid, suffix, [], "not tested", f"needs Improved PARP γ = {suffix} in both rows"))
+                out.append(_claim(cid, suffix, [], f"needs Improved PARP γ = {suffix} in both rows"))
             continue
-        for cid, rate, judge in (("K1", "miss", better), ("K2", "short_pass", better), ("K3", "success", no_gain)):
+        for cid, rate, criterion in (
+            ("K1", "miss", BETTER),
+            ("K2", "short_pass", BETTER),
+            ("K3", "success", NO_BETTER),
+        ):
             c = paired(late(one[rate]), late(apart[rate]))
             what = f"one kind − kinds apart, γ={suffix}, late {rate.replace('_', '-')} rate (pp)"
-            out.append(_claim(cid, suffix, [(what, c, judge(c))], judge(c)))
+            out.append(_claim(cid, suffix, [Part(what, c, criterion)]))
     return out
 
 
@@ -103,10 +111,10 @@ def evaluate_schedules(base: Rates, row: Rates, arm: tuple, gammas: tuple) -> li
         suffix = gamma_text(g)
         if constant is None or scheduled is None:
             for cid in ("S1", "S2"):
-                out.append(_claim(cid, suffix, [], "not tested", "needs the scheduled arm and the constant γ"))
+                out.append(_claim(cid, suffix, [], "needs the scheduled arm and the constant γ"))
             continue
         c = paired(early(scheduled["success"]), early(constant["success"]))
-        out.append(_claim("S1", suffix, [(f"schedule − γ={suffix}, early success (pp)", c, better(c))], better(c)))
+        out.append(_claim("S1", suffix, [Part(f"schedule − γ={suffix}, early success (pp)", c, BETTER)]))
         c = paired(late(constant["success"]), late(scheduled["success"]))
-        out.append(_claim("S2", suffix, [(f"γ={suffix} − schedule, late success (pp)", c, no_gain(c))], no_gain(c)))
+        out.append(_claim("S2", suffix, [Part(f"γ={suffix} − schedule, late success (pp)", c, NO_BETTER)]))
     return out

@@ -13,8 +13,11 @@ import os
 from pathlib import Path
 
 from .analysis import (
+    CLAIMS_V1,
     LEARNED,
     MARGIN,
+    Claim,
+    Proportions,
     Rates,
     collect,
     evaluate_claims,
@@ -27,8 +30,9 @@ from .analysis import (
 from .experiment import PRESETS, departures, method_label
 from .figures import BAND
 from .store import finished_jobs
+from .verdicts import MIN_SEEDS, judge
 
-__all__ = ["build_report", "write_comparison"]
+__all__ = ["build_report", "claims_section", "write_comparison"]
 
 
 def _pct(mean: float, se: float) -> str:
@@ -76,30 +80,9 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
             f"`--full` uses the paper's settings ({len(PRESETS['full'].seeds)} seeds, every γ from 0.5 to "
             "1.0, a decision every 3 ms).",
         ]
-    lines += [
-        "",
-        "## The paper's claims",
-        "",
-        f"Each claim is judged by a criterion fixed before the run (REP-15). *Late* is a seed's mean over the "
-        f"last quarter of the blocks (at least one), *early* its mean over the first half; differences are "
-        f"paired by seed, in percentage points (pp), shown as mean [95 % t interval] (n seeds); "
-        f"δ = {MARGIN:g} pp. A claim the run does not support is reported as not supported.",
-        "",
-    ]
+    lines += ["", "## The paper's claims", ""]
     claims = evaluate_claims(rates)
-    lines += ["| claim | paper | verdict |", "|---|---|---|"]
-    for c in claims:
-        lines.append(f"| {c.id}. {c.text} | {c.source} | **{c.verdict}** |")
-    lines.append("")
-    for c in claims:
-        lines += [f"### {c.id}. {c.text} ({c.source}) — {c.verdict}", "", f"Criterion: {c.criterion}", ""]
-        if c.rows:
-            lines += ["| comparison | a | b | a − b | verdict |", "|---|---|---|---|---|"]
-            for desc, comp, verdict in c.rows:
-                lines.append(f"| {desc} | {comp.a:.1f} | {comp.b:.1f} | {comp.text()} | {verdict} |")
-            lines.append("")
-        if c.note:
-            lines += [f"Note: {c.note}.", ""]
+    lines += claims_section(claims)
     lines += [
         "## Rates by method",
         "",
@@ -194,6 +177,77 @@ def build_report(rates: Rates, figures: list[Path], out: Path, run: dict | None 
         "",
     ]
     return "\n".join(lines)
+
+
+def _p(p: float) -> str:
+    """A p-value for a table: three significant digits, "< 0.0001" below that, "–" without one."""
+    if math.isnan(p):
+        return "–"
+    return "< 0.0001" if p < 1e-4 else f"{p:.3g}"
+
+
+def claims_section(claims: list[Claim]) -> list[str]:
+    """The claims: a summary table (raw, Holm and first-criterion verdicts), then each claim's parts (REP-15)."""
+    family = sum(1 for c in claims for p in c.rows if p.decides and not math.isnan(p.p))
+    lines = [
+        f"Each claim is judged by the criteria of REP-15 as revised after the runs (issue 29: two of the first "
+        f"criteria could not fail, C5 and C6 against a random walk that almost never misses; C1 and C2 now "
+        f"read two measures each). *Late* is a seed's mean over the last quarter of the blocks (at least one), "
+        f"*early* its mean over the first half, *first* its first block; differences are paired by seed, in "
+        f"percentage points (pp), shown as mean [95 % interval, clipped to ±100] (n seeds); δ = {MARGIN:g} pp. "
+        f"*Holm*: the verdict when the {family} tests of this report are taken as one family (Holm's step-down "
+        "procedure on the p-value of the side that decided each test, at the one-sided 2.5 % of an interval's "
+        "end; a test that does not survive is inconclusive, REP-15a). *First criteria*: the verdict by the "
+        "criteria fixed before the first run, kept beside for the record (REP-15d). A claim the run does not "
+        "support is reported as not supported; a difference whose seeds all agree, with fewer than "
+        f"{MIN_SEEDS} seeds, decides nothing (*too few seeds*, REP-15c).",
+        "",
+        "| claim | paper | verdict | under Holm | first criteria |",
+        "|---|---|---|---|---|",
+    ]
+    for c in claims:
+        lines.append(f"| {c.id} | {c.source} | **{c.verdict}** | {c.holm} | {c.v1} |")
+    lines += ["", *(f"- {c.id}: {c.text}" for c in claims), ""]
+    for c in claims:
+        lines += [
+            f"### {c.id}. {c.text} ({c.source}) — {c.verdict}",
+            "",
+            f"Under Holm: {c.holm}. By the first criteria: {c.v1}.",
+            "",
+            f"Criterion: {c.criterion}",
+            "",
+        ]
+        if c.rows:
+            lines += [
+                "| comparison | a | b | a − b [95 %] | verdict (p) | Holm (adjusted p) |",
+                "|---|---|---|---|---|---|",
+            ]
+            for part in c.rows:
+                comp = part.comparison
+                holm = f"{part.holm} ({_p(part.p_holm)})" if part.decides else "shown, not a test of the claim"
+                lines.append(
+                    f"| {part.description} | {comp.a:.1f} | {comp.b:.1f} | {comp.text()} | "
+                    f"{part.verdict} ({_p(part.p)}) | {holm} |"
+                )
+            lines.append("")
+            shares = [p.comparison for p in c.rows if isinstance(p.comparison, Proportions)]
+            for sh in shares:
+                lines += [
+                    f"Seeds learned (late success ≥ {LEARNED:g} %): {sh.xa} of {sh.na} against {sh.xb} of {sh.nb}; "
+                    f"Newcombe's hybrid score interval (method 10); Fisher's exact test, two-sided: "
+                    f"p = {_p(sh.fisher())}.",
+                    "",
+                ]
+        if c.note:
+            lines += [f"Note: {c.note}.", ""]
+        if c.v1_rows and c.v1_rows is not c.rows:
+            lines += [f"First criteria (REP-15d): {CLAIMS_V1[c.id]}", ""]
+            for part in c.v1_rows:
+                lines.append(
+                    f"- {part.description}: {part.comparison.text()}, {judge(part.comparison, part.criterion, v1=True)}"
+                )
+            lines.append("")
+    return lines
 
 
 def _diagnosis_section(out: Path) -> list[str]:

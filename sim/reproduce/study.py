@@ -357,6 +357,11 @@ def _sensitivity() -> Study:
             "Improved PARP and PAPS know only the rules selected at a state (KNOW-3; the default, every action, L-9)",
             learner=(("improved_parp", "known", "selected"), ("paps", "known", "selected")),
         ),
+        Variant(
+            "q-discount-0.999",
+            "Q-learning discounts 0.999 per decision, a long horizon (the default 0.9; C4's baseline, RI-16)",
+            learner=(("q_learning", "discount", 0.999),),
+        ),
         _sim(
             "opponent-fast+reaction-fast",
             "opponent top speed 0.5 m/s and gain 20 /s",

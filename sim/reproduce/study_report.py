@@ -24,16 +24,18 @@ import json
 import math
 import textwrap
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .analysis import CLAIMS, Claim, Comparison, Rates, collect, early, evaluate_claims, late, seed_spread
+from .analysis import CLAIMS, Claim, Proportions, Rates, collect, early, evaluate_claims, late, seed_spread
 from .beyond_claims import BEYOND_CLAIMS, evaluate_kinds, evaluate_schedules, not_tested
 from .experiment import PAPER_GAMMA, gamma_text, method_label
 from .store import finished_jobs, write_text_atomic
 from .study import Study, Variant, borrowed_methods, variant_experiment
+from .verdicts import MIN_SEEDS, Part, adjust
 
 __all__ = [
     "VERDICT_MARKS",
@@ -49,7 +51,7 @@ __all__ = [
 ]
 
 #: Short marks of the verdicts, for the table.
-VERDICT_MARKS = {"confirmed": "✔", "not supported": "✘", "inconclusive": "?", "not tested": "–"}
+VERDICT_MARKS = {"confirmed": "✔", "not supported": "✘", "inconclusive": "?", "too few seeds": "∅", "not tested": "–"}
 
 #: The study's figures: file name -> what it shows.
 STUDY_FIGURES = {
@@ -101,25 +103,19 @@ def variant_rates(st: Study, out: Path | str, v: Variant) -> tuple[Rates, int, f
     return collect(variant_experiment(st, v, borrowed=False), results), len(results), cpu
 
 
-def key_comparison(claim: Claim) -> tuple[str, Comparison] | None:
-    """The comparison that decides ``claim``'s verdict: the paper's γ's for C2, the deciding part for C3."""
-    if not claim.rows:
+def key_comparison(claim: Claim) -> Part | None:
+    """The part that decides ``claim``'s verdict: γ = 0.8's mean late success for C2; for a claim of several
+    parts, the first not supported, else the first inconclusive, else the one with the lowest interval end."""
+    deciding = [p for p in claim.rows if p.decides]
+    if not deciding:
         return None
     if claim.id == "C2":
-        mark = f"γ={gamma_text(PAPER_GAMMA)} "
-        for desc, c, _ in claim.rows:
-            if mark in desc:
-                return desc, c
-        return None
-    if claim.id == "C3":
-        for wanted in ("not supported", "inconclusive"):
-            for desc, c, verdict in claim.rows:
-                if verdict == wanted:
-                    return desc, c
-        desc, c, _ = min(claim.rows, key=lambda r: r[1].low)
-        return desc, c
-    desc, c, _ = claim.rows[0]
-    return desc, c
+        return deciding[0]
+    for wanted in ("not supported", "inconclusive"):
+        for p in deciding:
+            if p.verdict == wanted:
+                return p
+    return min(deciding, key=lambda p: p.comparison.low)
 
 
 def late_means(arm: dict | None) -> dict[str, float]:
@@ -198,7 +194,7 @@ def study_rows(st: Study, out: Path | str) -> list[Row]:
             continue
         rates, finished, cpu = variant_rates(st, out, v)
         total = len(variant_experiment(st, v, borrowed=False).jobs())
-        claims = evaluate_claims(rates) if st.claims == "paper" else []
+        claims = evaluate_claims(rates, holm=False) if st.claims == "paper" else []
         rows.append(Row(v, rates, claims, borrowed_methods(st, v), diagnostics(rates), finished, total, cpu))
     if st.claims != "paper" and rows and rows[0].variant.changes_nothing:
         base = rows[0].rates
@@ -210,7 +206,13 @@ def study_rows(st: Study, out: Path | str) -> list[Row]:
                 r.claims = evaluate_schedules(base, r.rates, arm, st.base.gammas)
         ids = [c.id for c in rows[1].claims] if len(rows) > 1 else []
         rows[0].claims = not_tested(ids, NOTE_BASELINE)
+    adjust([c for r in rows for c in r.claims])  # one family: every test of the study (REP-15a)
     return rows
+
+
+def family_size(rows: list[Row]) -> int:
+    """The tests that Holm's procedure took as one family: every deciding part with a p-value (REP-15a)."""
+    return sum(1 for r in rows for c in r.claims for p in c.rows if p.decides and math.isfinite(p.p))
 
 
 #: The note of the baseline row's claims in a study that sets every row against the baseline.
@@ -229,23 +231,55 @@ def claim_texts(st: Study, rows: list[Row]) -> dict[str, tuple[str, str]]:
 
 
 def _num(x: float) -> str:
-    return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.4f}"
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return ""
+    return f"{x:.4g}" if 0 < abs(x) < 1e-3 else f"{x:.4f}"
 
 
 def study_csv(rows: list[Row]) -> str:
-    """One line per variant and claim: verdict, the key difference, its interval and seeds (STU-5)."""
+    """One line per variant, claim and deciding part: the claim's raw, Holm and first-criteria verdicts, and
+    the part's difference, interval, seeds, verdict and p-values (STU-5, REP-15a, REP-15d)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["variant", "claim", "verdict", "comparison", "difference", "low", "high", "n_seeds"])
+    w.writerow(
+        [
+            "variant",
+            "claim",
+            "verdict",
+            "verdict_holm",
+            "verdict_first_criteria",
+            "comparison",
+            "difference",
+            "low",
+            "high",
+            "n_seeds",
+            "part_verdict",
+            "p",
+            "part_verdict_holm",
+            "p_holm",
+        ]
+    )
     for r in rows:
         for c in r.claims:
-            k = key_comparison(c)
-            if k is None:
-                w.writerow([r.variant.name, c.id, c.verdict, "", "", "", "", 0])
-            else:
-                desc, cmp = k
+            head = [r.variant.name, c.id, c.verdict, c.holm, c.v1 or ""]
+            parts = [p for p in c.rows if p.decides]
+            if not parts:
+                w.writerow([*head, "", "", "", "", 0, "", "", "", ""])
+            for p in parts:
+                cmp = p.comparison
                 w.writerow(
-                    [r.variant.name, c.id, c.verdict, desc, _num(cmp.mean), _num(cmp.low), _num(cmp.high), cmp.n]
+                    [
+                        *head,
+                        p.description,
+                        _num(cmp.mean),
+                        _num(cmp.low),
+                        _num(cmp.high),
+                        cmp.n,
+                        p.verdict,
+                        _num(p.p),
+                        p.holm,
+                        _num(p.p_holm),
+                    ]
                 )
     return buf.getvalue()
 
@@ -262,13 +296,99 @@ def _seeds(spread: dict, key: str) -> str:
     return "–" if key not in spread else " / ".join(str(x) for x in spread[key])
 
 
-def _cell(c: Claim) -> str:
-    k = key_comparison(c)
-    mark = VERDICT_MARKS[c.verdict]
-    if k is None or not math.isfinite(k[1].mean):
-        return f"{mark} {c.verdict}"
-    cmp = k[1]
-    return f"{mark} {cmp.mean:+.1f} [{cmp.low:+.1f}, {cmp.high:+.1f}]"
+def _marks(c: Claim) -> str:
+    """The raw verdict's mark, Holm's, and the first criteria's where they changed: ``✘ ? (✘)``."""
+    text = f"{VERDICT_MARKS[c.verdict]} {VERDICT_MARKS[c.holm or c.verdict]}"
+    return text + (f" ({VERDICT_MARKS[c.v1]})" if c.v1 is not None else "")
+
+
+def _difference(p: Part | None) -> str:
+    """A part's difference and clipped interval, ``-8.4 [-24.1, +7.3]``, or a dash."""
+    if p is None or not math.isfinite(p.comparison.mean):
+        return "–"
+    cmp = p.comparison
+    return f"{cmp.mean:+.1f} [{cmp.low:+.1f}, {cmp.high:+.1f}]"
+
+
+def _groups(verdicts: dict[str, str]) -> str:
+    """``{variant: verdict}`` in words, the commonest verdict last: "inconclusive in a, b; confirmed in the
+    other 19" (or "confirmed in every variant")."""
+    by: dict[str, list[str]] = {}
+    for name, v in verdicts.items():
+        by.setdefault(v, []).append(name)
+    if len(by) == 1:
+        return f"{next(iter(by))} in every variant"
+    kinds = sorted(by, key=lambda k: (-len(by[k]), k))
+    most, rest = kinds[0], kinds[1:]
+    said = [f"{k} in {', '.join(by[k])}" for k in sorted(rest, key=lambda k: len(by[k]))]
+    return "; ".join(said) + f"; {most} in the other {len(by[most])}"
+
+
+def _words(st: Study, rows: list[Row], texts: dict) -> list[str]:
+    """Every claim's verdicts over the variants, in words: raw, under Holm, and by the first criteria."""
+    judged = [r for r in rows if not all(c.note == NOTE_BASELINE for c in r.claims)]
+    full = [r.variant.name for r in judged if r.claims and all(c.verdict == "confirmed" for c in r.claims)]
+    holm_full = [r.variant.name for r in judged if r.claims and all(c.holm == "confirmed" for c in r.claims)]
+    lead = (
+        "Variants that reproduce every claim of the paper" if st.claims == "paper" else "Rows that confirm every claim"
+    )
+    lines = [
+        f"**{lead}:** "
+        + (", ".join(full) if full else "none")
+        + "; under Holm: "
+        + (", ".join(holm_full) if holm_full else "none")
+        + ".",
+        "",
+    ]
+    for cid, (text, _) in texts.items():
+        claims = {r.variant.name: next(c for c in r.claims if c.id == cid) for r in judged}
+        if not claims:
+            continue
+        raw = _groups({n: c.verdict for n, c in claims.items()})
+        holm = _groups({n: c.holm for n, c in claims.items()})
+        line = f"- {cid} ({text.rstrip('.')}): {raw}. Under Holm: {holm}."
+        if all(c.v1 is not None for c in claims.values()):
+            line += " By the first criteria: " + _groups({n: str(c.v1) for n, c in claims.items()}) + "."
+        lines.append(line)
+    return lines
+
+
+def _seeds_part(claim: Claim) -> Part | None:
+    """C2's second metric: the share of seeds that learned (REP-15b)."""
+    return next((p for p in claim.rows if isinstance(p.comparison, Proportions)), None)
+
+
+def _differences(st: Study, rows: list[Row]) -> list[str]:
+    """The differences behind the verdicts, in tables of at most four columns, so that they fit a page."""
+    columns: list[tuple[str, str, Callable[[Claim], Part | None]]] = []
+    for c in rows[0].claims if rows else []:
+        if c.id == "C2" and st.claims == "paper":
+            columns += [("C2 mean", "C2", key_comparison), ("C2 seeds", "C2", _seeds_part)]
+        else:
+            columns.append((c.id, c.id, key_comparison))
+    if not columns:
+        return []
+    what = (
+        "C1 and C3: the part that decides; C2 mean: γ = 0.8 − PAPS, mean late success; C2 seeds: the share of "
+        "seeds that learned, Newcombe's interval; C4: early success, γ = 0.8 − Q-learning; C5, C6: γ = 0.8's "
+        "first block − its late blocks"
+        if st.claims == "paper"
+        else "each row against the baseline; `K1@0.8` is K1 at γ = 0.8"
+    )
+    lines = [
+        f"The differences behind the verdicts, in percentage points, with their 95 % intervals clipped to ±100 "
+        f"({what}):",
+        "",
+    ]
+    for i in range(0, len(columns), 4):
+        chunk = columns[i : i + 4]
+        lines += ["| variant | " + " | ".join(h for h, _, _ in chunk) + " |", "|---|" + "---|" * len(chunk)]
+        for r in rows:
+            by_id = {c.id: c for c in r.claims}
+            cells = [_difference(pick(by_id[cid])) if cid in by_id else "–" for _, cid, pick in chunk]
+            lines.append(f"| {r.variant.name} | " + " | ".join(cells) + " |")
+        lines.append("")
+    return lines
 
 
 def _diagnostics_section(rows: list[Row]) -> list[str]:
@@ -355,8 +475,9 @@ def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: lis
         f"{len(base.seeds)} seeds; {base.job.trials} trials per job in blocks of {base.job.block} "
         f"(late = the last {max(1, math.ceil(base.job.blocks / 4))} blocks, early = the first "
         f"{max(1, math.ceil(base.job.blocks / 2))}). Each variant changes what its row says and nothing else. "
-        "The verdicts follow REP-15's criteria, fixed before the run: paired by seed, 95 % Student-t interval, "
-        "δ = 5 percentage points.",
+        "The verdicts follow REP-15's criteria as revised after the runs (issue 29; the criteria first fixed are "
+        "kept beside, REP-15d): paired by seed, 95 % interval clipped to ±100 pp, δ = 5 percentage points; and "
+        f"under Holm's procedure, with the study's {family_size(rows)} tests as one family (REP-15a).",
         "",
     ]
     incomplete = [r for r in rows if r.finished < r.total]
@@ -367,53 +488,30 @@ def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: lis
             "each row that reads them); their verdicts are on the seeds finished so far.",
             "",
         ]
-    lines += ["## Verdicts", ""]
-    if st.claims == "paper":
-        how = "(C2: Improved PARP γ = 0.8 − PAPS; C3: the part of γ = 0.8 − other γ that decides)"
-    else:
-        how = "(each row against the baseline; `K1@0.8` is K1 at γ = 0.8)"
-    lines += [
-        "Each cell: the verdict (✔ confirmed, ✘ not supported, ? inconclusive, – not tested) and the key "
-        f"difference in percentage points with its 95 % interval {how}. The claims:",
-        "",
-    ]
     texts = claim_texts(st, rows)
-    for cid, (text, source) in texts.items():
-        lines.append(f"- **{cid}** {text} ({source})")
+    legend = "; ".join(f"**{cid}** {text.rstrip('.')} ({source})" for cid, (text, source) in texts.items()) + "."
+    lines += ["## Verdicts in words", ""]
+    lines += _words(st, rows, texts)
+    lines += ["", "## Verdicts", ""]
     if st.claims != "paper":
-        lines += [
-            "",
-            "Criteria, fixed before the run (spec/beyond.md BEX-3, BEX-4), each row against the baseline:",
-            "",
-        ]
+        lines += ["Criteria, fixed before the run (spec/beyond.md BEX-3, BEX-4), each row against the baseline:", ""]
         for cid, (_, _, criterion) in BEYOND_CLAIMS.items():
             if any(k.startswith(cid + "@") for k in texts):
                 lines.append(f"- {cid}: {criterion}")
-    lines += ["", "| variant | seeds | " + " | ".join(texts) + " |", "|---|---|" + "---|" * len(texts)]
+        lines.append("")
+    lines += ["| variant | seeds | " + " | ".join(texts) + " |", "|---|---|" + "---|" * len(texts)]
     for r in rows:
         seeds = len({j.seed for j in r.rates.results})
-        lines.append(f"| {r.variant.name} | {seeds} | " + " | ".join(_cell(c) for c in r.claims) + " |")
-    lines.append("")
-    judged = [r for r in rows if not all(c.note == NOTE_BASELINE for c in r.claims)]
-    full = [r.variant.name for r in judged if r.claims and all(c.verdict == "confirmed" for c in r.claims)]
-    lead = (
-        "Variants that reproduce every claim of the paper" if st.claims == "paper" else "Rows that confirm every claim"
-    )
-    lines.append(f"**{lead}:** " + (", ".join(full) if full else "none") + ".")
-    for cid in texts:
-        verdicts = {r.variant.name: next(c.verdict for c in r.claims if c.id == cid) for r in judged}
-        kinds = sorted(set(verdicts.values()))
-        if kinds == ["confirmed"]:
-            lines.append(f"- {cid} is confirmed in every variant.")
-        elif kinds == ["not supported"]:
-            lines.append(f"- {cid} is not supported in any variant.")
-        else:
-            parts = []
-            for k in ("confirmed", "not supported", "inconclusive", "not tested"):
-                names = [n for n, vv in verdicts.items() if vv == k]
-                if names:
-                    parts.append(f"{k} in {', '.join(names)}")
-            lines.append(f"- {cid}: " + "; ".join(parts) + ".")
+        lines.append(f"| {r.variant.name} | {seeds} | " + " | ".join(_marks(c) for c in r.claims) + " |")
+    first = " and in brackets the verdict by the first criteria (REP-15d)" if st.claims == "paper" else ""
+    lines += [
+        "",
+        f"Each cell: the verdict, then the verdict under Holm{first}. ✔ confirmed, ✘ not supported, ? inconclusive, "
+        f"∅ too few seeds (every seed's difference alike, fewer than {MIN_SEEDS} seeds, REP-15c), – not tested. "
+        + legend,
+        "",
+    ]
+    lines += _differences(st, rows)
     lines += [
         "",
         "## The variants",
@@ -466,6 +564,7 @@ _VERDICT_COLOURS = {
     "confirmed": "#4c9a4c",
     "not supported": "#c8553d",
     "inconclusive": "#e0c060",
+    "too few seeds": "#8fb3d9",
     "not tested": "#cccccc",
 }
 
@@ -507,23 +606,26 @@ def write_study_figures(st: Study, rows: list[Row], folder: Path) -> list[Path]:
         return paths
     grid = np.array([[order.index(c.verdict) for c in r.claims] for r in rows])
     cap_lines = textwrap.wrap(
-        "Green: confirmed, red: not supported, yellow: inconclusive, grey: not tested (REP-15). Each cell: the "
-        "key difference in percentage points and its 95 % interval (see study.md).",
+        "Green: confirmed, red: not supported, yellow: inconclusive, blue: too few seeds, grey: not tested "
+        "(REP-15). Each cell: the key difference in percentage points and its 95 % interval, and the verdict "
+        "under Holm where it differs (H: …; see study.md).",
         110,
     )
     cap = "\n".join(cap_lines)
     h = 0.42 * len(rows) + 1.6
     fig, ax = plt.subplots(figsize=(11, h))
-    ax.imshow(grid, cmap=ListedColormap(list(_VERDICT_COLOURS.values())), vmin=0, vmax=3, aspect="auto")
+    ax.imshow(grid, cmap=ListedColormap(list(_VERDICT_COLOURS.values())), vmin=0, vmax=len(order) - 1, aspect="auto")
     for i, r in enumerate(rows):
         for j, c in enumerate(r.claims):
             k = key_comparison(c)
-            text = (
-                ""
-                if k is None or not math.isfinite(k[1].mean)
-                else f"{k[1].mean:+.0f} [{k[1].low:+.0f}, {k[1].high:+.0f}]"
-            )
-            ax.text(j, i, text, ha="center", va="center", fontsize=7)
+            if k is not None and math.isfinite(k.comparison.mean):
+                cmp = k.comparison
+                text = f"{cmp.mean:+.0f} [{cmp.low:+.0f}, {cmp.high:+.0f}]"
+            else:
+                text = ""
+            if c.holm and c.holm != c.verdict:
+                text += f"\nH: {VERDICT_MARKS[c.holm]}"
+            ax.text(j, i, text, ha="center", va="center", fontsize=7 if "\n" not in text else 6)
     ids = [c.id for c in rows[-1].claims]
     ax.set_xticks(range(len(ids)), ids, fontsize=8 if len(ids) > 6 else 10)
     names = [r.variant.name for r in rows]

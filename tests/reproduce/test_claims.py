@@ -1,7 +1,5 @@
 """The verdict rules and the claims, on hand-made rates (REP-15)."""
 
-import math
-
 import numpy as np
 import pytest
 
@@ -31,12 +29,12 @@ def rows(v, blocks=4):
 @pytest.mark.spec("REP-15")
 def test_verdict_rules():
     assert better(paired(np.array([50, 52, 48.0]), np.array([10, 12, 11.0]))) == "confirmed"
-    assert better(paired(np.array([10, 11, 12.0]), np.array([10, 11, 12.0]))) == "not supported"  # equal
+    assert better(paired(np.array([10, 12, 11.0]), np.array([10, 11, 12.0]))) == "not supported"  # 0, 1, -1
     assert better(paired(np.array([0, 90, 10.0]), np.array([50, 40, 30.0]))) == "inconclusive"
-    assert no_gain(paired(np.array([10, 11, 12.0]), np.array([10, 11, 12.0]))) == "confirmed"
+    assert no_gain(paired(np.array([10, 12, 11.0]), np.array([10, 11, 12.0]))) == "confirmed"
     assert no_gain(paired(np.array([50, 52, 48.0]), np.array([10, 12, 11.0]))) == "not supported"
     one = paired(np.array([50.0]), np.array([10.0]))
-    assert math.isinf(one.high) and better(one) == "inconclusive"  # one seed decides nothing
+    assert (one.low, one.high) == (-100.0, 100.0) and better(one) == "too few seeds"  # one seed decides nothing
     assert combine(["confirmed", "confirmed"]) == "confirmed"
     assert combine(["confirmed", "not supported", "inconclusive"]) == "not supported"
     assert combine(["confirmed", "inconclusive"]) == "inconclusive"
@@ -48,28 +46,6 @@ def test_late_and_early_blocks():
     a = np.array([[0, 10, 20, 30, 40, 50, 60, 70.0]])
     assert late(a).tolist() == [65.0]  # last ceil(8/4) = 2 blocks
     assert early(a).tolist() == [15.0]  # first ceil(8/2) = 4 blocks
-
-
-@pytest.mark.spec("REP-15")
-def test_the_papers_story_is_confirmed_when_the_numbers_tell_it():
-    s = {
-        ("improved_parp", 0.5): {"success": rows([40, 42, 38, 41])},
-        ("improved_parp", 0.8): {
-            "success": rows([80, 82, 78, 81]),
-            "timeout": rows([5, 4, 6, 5]),
-            "miss": rows([15, 14, 16, 14]),
-        },
-        ("improved_parp", 1.0): {"success": rows([50, 52, 48, 49])},
-        ("paps", None): {"success": rows([1, 2, 1, 0])},
-        ("q_learning", None): {"success": rows([20, 22, 19, 21])},
-        ("random", None): {
-            "success": rows([1, 1, 2, 1]),
-            "timeout": rows([80, 82, 79, 81]),
-            "miss": rows([15, 16, 14, 15]),
-        },
-    }
-    verdicts = {c.id: c.verdict for c in evaluate_claims(rates_from(s))}
-    assert verdicts == dict.fromkeys(["C1", "C2", "C3", "C4", "C5", "C6"], "confirmed")
 
 
 @pytest.mark.spec("REP-15")
@@ -85,12 +61,21 @@ def test_claims_the_numbers_contradict_are_not_supported():
             ("q_learning", None),
         ]
     }
+    noisy = rows([100, 99, 100, 98])  # every seed learns; the differences spread, so they decide (REP-15c)
+    s[("improved_parp", 0.8)] = {
+        "success": noisy,
+        "timeout": np.array([[3, 3, 3, 3], [3, 2, 2, 2], [3, 3, 3, 3], [3, 1, 1, 1.0]]),  # no fall: C5 not supported
+        "miss": np.array([[40, 0, 0, 0], [41, 1, 1, 1], [42, 0, 0, 0], [40, 2, 2, 2.0]]),  # falls by about 40 pp
+    }
     s[("random", None)] = {"success": rows([10, 12, 11, 9]), "miss": rows([40, 41, 42, 40])}
     claims = {c.id: c for c in evaluate_claims(rates_from(s))}
     assert claims["C1"].verdict == "not supported"  # PAPS learns
-    assert claims["C2"].verdict == "not supported"  # no better than PAPS
+    # no better than PAPS on the mean; 4 of 4 seeds learn in both, which four seeds cannot rule below δ (REP-15b)
+    assert [p.verdict for p in claims["C2"].rows if p.decides] == ["not supported", "inconclusive"]
+    assert claims["C2"].verdict == "inconclusive" and "the metrics disagree" in claims["C2"].note
     assert claims["C3"].verdict == "not supported"
     assert claims["C4"].verdict == "not supported"
+    assert claims["C5"].verdict == "not supported"  # the TimeOut rate did not fall
     assert claims["C6"].verdict == "not supported"  # the miss rate fell
     assert "0.6" in claims["C3"].note  # gammas not in the sweep are named
 
@@ -104,4 +89,12 @@ def test_claims_without_their_arms_are_not_tested():
         {("improved_parp", 0.8): {k: np.zeros((2, 2)) for k in ("success", "timeout", "miss", "short_pass")}},
         {},
     )
-    assert {c.verdict for c in evaluate_claims(r)} == {"not tested"}
+    claims = {c.id: c for c in evaluate_claims(r)}
+    assert {claims[cid].verdict for cid in ("C1", "C2", "C3", "C4")} == {"not tested"}
+    # C5 and C6 read Improved PARP alone: two seeds of zeros have no spread (REP-15c); the first criteria
+    # needed the random walk (REP-15d)
+    assert (claims["C5"].verdict, claims["C5"].v1, claims["C6"].verdict) == (
+        "too few seeds",
+        "not tested",
+        "too few seeds",
+    )

@@ -221,38 +221,67 @@ def _late_rate(path, kind):
 
 
 def _table(out):
+    """``(variant, claim)`` -> its first line of ``study.csv`` (a claim of several parts has a line for each)."""
+    table: dict = {}
     with open(out / "study.csv", newline="") as f:
-        return {(r["variant"], r["claim"]): r for r in csv.DictReader(f)}
+        for r in csv.DictReader(f):
+            table.setdefault((r["variant"], r["claim"]), r)
+    return table
 
 
-@pytest.mark.spec("STU-5", "REP-15")
+def _first_rate(path, kind):
+    b = json.loads(path.read_text())["blocks"][0]
+    return 100.0 * b[kind] / b["trials"]
+
+
+def _by_hand(d, judge_low, judge_high):
+    """REP-15's verdict on the paired differences ``d`` (two seeds), as the report must compute it."""
+    half = student_t.ppf(0.975, len(d) - 1) * d.std(ddof=1) / math.sqrt(len(d))
+    low, high = max(-100.0, d.mean() - half), min(100.0, d.mean() + half)  # clipped (REP-15c)
+    if d.std() == 0:
+        return low, high, "too few seeds"  # no spread with fewer than 20 seeds (REP-15c)
+    return (
+        low,
+        high,
+        "confirmed" if judge_low(low, high) else ("not supported" if judge_high(low, high) else "inconclusive"),
+    )
+
+
+@pytest.mark.spec("STU-5", "REP-15", "REP-15c", "REP-15d")
 def test_the_table_is_computed_from_the_job_files(tiny_study):
     st, out = tiny_study
     table = _table(out)
     assert {v for v, _ in table} == {"default", "opponent-fast", "counting-once"}
-    # C6 by hand (random walk − Improved PARP γ=0.8, late miss rate), counting-once reading the
-    # random walk from the baseline's folder (STU-4).
+    no_better = (lambda lo, hi: hi < 5, lambda lo, hi: lo > 0)
+    # C6 by hand: Improved PARP γ=0.8's miss rate, first block − late; and by the first criteria, the random
+    # walk's late miss rate − Improved PARP's, counting-once reading the random walk from the baseline's
+    # folder (STU-4).
     for variant, rnd_folder in (
         ("default", "default"),
         ("opponent-fast", "opponent-fast"),
         ("counting-once", "default"),
     ):
-        d = np.array(
-            [
-                _late_rate(out / rnd_folder / "jobs" / f"random-s{s:04d}.json", "intercept")
-                - _late_rate(out / variant / "jobs" / f"improved_parp-g0.8-s{s:04d}.json", "intercept")
-                for s in (0, 1)
-            ]
-        )
-        half = student_t.ppf(0.975, 1) * d.std(ddof=1) / math.sqrt(2)
+        ip = [out / variant / "jobs" / f"improved_parp-g0.8-s{s:04d}.json" for s in (0, 1)]
+        d = np.array([_first_rate(p, "intercept") - _late_rate(p, "intercept") for p in ip])
+        low, high, want = _by_hand(d, *no_better)
         row = table[(variant, "C6")]
         assert float(row["difference"]) == pytest.approx(d.mean(), abs=1e-4)
-        assert float(row["high"]) == pytest.approx(d.mean() + half, abs=1e-4)
-        want = "confirmed" if d.mean() + half < 5 else ("not supported" if d.mean() - half > 0 else "inconclusive")
+        assert float(row["high"] or "nan") == pytest.approx(high, abs=1e-4, nan_ok=True)
         assert row["verdict"] == want
+        d1 = np.array(
+            [
+                _late_rate(out / rnd_folder / "jobs" / f"random-s{s:04d}.json", "intercept")
+                - _late_rate(p, "intercept")
+                for s, p in zip((0, 1), ip)
+            ]
+        )
+        low1, high1, want1 = _by_hand(d1, *no_better)
+        if want1 == "too few seeds":  # the first rules had no such case: the point interval decided
+            want1 = "confirmed" if high1 < 5 else ("not supported" if low1 > 0 else "inconclusive")
+        assert row["verdict_first_criteria"] == want1
 
 
-@pytest.mark.spec("STU-5")
+@pytest.mark.spec("STU-5", "REP-15c")
 def test_changing_a_job_file_changes_the_verdict(tiny_study, tmp_path):
     import shutil
 
@@ -270,9 +299,12 @@ def test_changing_a_job_file_changes_the_verdict(tiny_study, tmp_path):
             path.write_text(json.dumps(data))
     write_study_outputs(st, out)
     table = _table(out)
-    assert table[("default", "C1")]["verdict"] == "not supported"
+    # Both seeds give PAPS − random walk = 100: by the first criteria not supported; by REP-15c two seeds
+    # without spread decide nothing.
+    assert table[("default", "C1")]["verdict_first_criteria"] == "not supported"
+    assert table[("default", "C1")]["verdict"] == "too few seeds"
     assert float(table[("default", "C1")]["difference"]) == pytest.approx(100.0)
-    assert table[("counting-once", "C1")]["verdict"] == "not supported"  # it reads PAPS from default
+    assert table[("counting-once", "C1")]["verdict_first_criteria"] == "not supported"  # it reads PAPS from default
     text = (out / "study.md").read_text()
     assert "borrowed from default" in text and "paps, q_learning, random" in text
 
@@ -288,6 +320,29 @@ def test_the_report_names_rows_claims_figures_and_cost(tiny_study):
         assert (out / "figures" / name).stat().st_size > 1000
         assert name in text
     assert "CPU-hours" in text and "--variant" in text
+
+
+@pytest.mark.spec("REP-15a", "REP-15d")
+def test_the_study_report_says_its_verdicts_in_words_before_tables_that_fit_the_page(tiny_study):
+    st, out = tiny_study
+    text = (out / "study.md").read_text()
+    words, table, figures = text.index("## Verdicts in words"), text.index("## Verdicts\n"), text.index("## Figures")
+    assert words < table < figures
+    assert "Under Holm:" in text[words:table] and "By the first criteria:" in text[words:table]
+    assert "tests as one family" in text[:words]
+    tables = [line for line in text[table:figures].splitlines() if line.startswith("|")]
+    assert tables and max(line.count("|") for line in tables) - 1 <= 8  # at most 8 columns per table
+    assert "**C1** PAPS cannot learn" in text[table:figures]  # the legend under the table
+    with open(out / "study.csv", newline="") as f:
+        lines = list(csv.DictReader(f))
+    assert {"verdict_holm", "verdict_first_criteria", "p", "p_holm"} <= set(lines[0])
+    assert {r["part_verdict_holm"] for r in lines} <= {
+        "confirmed",
+        "not supported",
+        "inconclusive",
+        "too few seeds",
+        "",
+    }
 
 
 @pytest.mark.spec("STU-5")
