@@ -497,7 +497,7 @@ def _marks() -> Study:
     Fig. 2 as written, borrowing Q-learning and the random walk, which take
     no mark (STU-4).
     """
-    from .experiment import PRESETS
+    from .experiment import PRESETS, marked
 
     return Study(
         "marks",
