@@ -277,14 +277,21 @@ def _sim(name: str, label: str, parameter: str = "", value: float | None = None,
     return Variant(name, label, soccer=tuple(soccer.items()), parameter=parameter, value=value)
 
 
-def _sensitivity() -> Study:
-    """The sensitivity study of the paper's claims (spec/reproduce.md STU-7, RI-14)."""
+def _sensitivity(mark: str = "s2.1") -> Study:
+    """The sensitivity study of the paper's claims (spec/reproduce.md STU-7, RI-14), under the state mark ``mark``.
+
+    ``sensitivity`` is the study under §2.1's mark, run and committed before the reproduction took Fig. 2 as
+    written (RI-17); ``sensitivity-fig2-literal`` is the same study under the reproduction's mark (REP-20).
+    """
+    from .experiment import marked
+
+    name = "sensitivity" if mark == "s2.1" else f"sensitivity-{mark}"
     base = Experiment(
-        "sensitivity",
+        name,
         _PAPER_SIDE,
         (0.5, 0.8, 1.0),
         tuple(range(20)),
-        JobConfig(trials=500, block=50, diagnostics=True),
+        JobConfig(trials=500, block=50, diagnostics=True, learner=marked(mark)),
     )
     deg = math.pi / 180.0
     variants = (
@@ -348,8 +355,8 @@ def _sensitivity() -> Study:
         ),
         Variant(
             "mark-fig2",
-            "Improved PARP and PAPS mark penalty states by Fig. 2's second clause alone (PRJ-7; the default is "
-            "§2.1's, I-3)",
+            "Improved PARP and PAPS mark penalty states by Fig. 2's second clause alone (PRJ-7; this study's "
+            f"default is {'§2.1' if mark == 's2.1' else 'Fig. 2 as written'}, I-3)",
             learner=(("improved_parp", "mark", "fig2-closed"), ("paps", "mark", "fig2-closed")),
         ),
         Variant(
@@ -376,7 +383,7 @@ def _sensitivity() -> Study:
         ),
     )
     return Study(
-        "sensitivity",
+        name,
         base,
         variants,
         purpose=(
@@ -520,6 +527,7 @@ def _marks() -> Study:
 
 STUDIES: dict[str, Any] = {
     "sensitivity": _sensitivity,
+    "sensitivity-fig2-literal": lambda: _sensitivity("fig2-literal"),
     "kinds": _kinds,
     "schedules": _schedules,
     "marks": _marks,

@@ -68,3 +68,17 @@ def test_the_marks_study_is_the_full_run_beside_the_full_preset():
     # its row is the full preset's job, borrowing the two methods that take no mark
     assert variant_experiment(st, literal).job.digest() == PRESETS["full"].job.digest()
     assert borrowed_methods(st, literal) == ("q_learning", "random")
+
+
+@pytest.mark.spec("STU-7", "REP-20")
+def test_the_sensitivity_study_has_a_twin_under_fig2_literal_and_keeps_its_digest():
+    s21, literal = study("sensitivity"), study("sensitivity-fig2-literal")
+    assert s21.base.job.digest() == "5ef5e2624399edec"  # the committed study's, unchanged
+    assert s21.names() == literal.names()
+    assert marks_of(s21.base.job, s21.base.methods) == {"improved_parp": "s2.1", "paps": "s2.1"}
+    assert marks_of(literal.base.job, literal.base.methods) == {"improved_parp": "fig2-literal", "paps": "fig2-literal"}
+    # every row inherits the baseline's mark but the row that changes it
+    counting = variant_experiment(literal, literal.variant("counting-once")).job
+    assert marks_of(counting)["improved_parp"] == "fig2-literal"
+    closed = variant_experiment(literal, literal.variant("mark-fig2")).job
+    assert marks_of(closed, ("improved_parp", "paps")) == {"improved_parp": "fig2-closed", "paps": "fig2-closed"}
