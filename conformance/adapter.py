@@ -122,7 +122,7 @@ class ReferenceAdapter:
         if cmd == "set_gamma":  # PROTO-13
             set_gamma = getattr(agent, "set_gamma", None)
             if set_gamma is None:
-                return {"error": {"message": f"{type(agent).__name__} has no set_gamma"}}
+                return {"error": {"message": f"{type(agent).__name__} has no gamma to set", "clause": "PROTO-13"}}
             set_gamma(message["gamma"])
             return {"result": {}}
         return {"error": {"message": f"unknown command {cmd!r}"}}

@@ -151,14 +151,14 @@ RUNS: tuple[Run, ...] = (
         schedule=((2, 0, 0.0), (4, 1, {"crash": 0.5}), (5, 2, 1.0), (7, 0, 1.25), (8, 0, 0.4)),
         clauses=tuple(GAMMA_CLAUSES),
     ),
-    Run("kinds-rpm", TWO, 0.5, options={"selection": "rpm"}, clauses=("SEL-4",)),
+    Run("kinds-rpm", TWO, 0.5, options={"selection": "rpm"}, clauses=("SEL-4a",)),
     Run(
         "kinds-count-once",
         THREE,
         {"crash": 0.2, "fall": 0.6, "timeout": 0.9},
         options={"counting": "once"},
         state_kinds=("crash", "fall"),
-        clauses=("PL-7",),
+        clauses=("PL-7a",),
     ),
 )
 

@@ -23,8 +23,9 @@ __all__ = ["GENERATOR_NAME", "FORMAT_VERSION", "CORE_GENERATORS", "make_vector",
 
 #: The ``generator`` name recorded in every vector generated from the reference (VEC-1).
 GENERATOR_NAME = "xol.conformance.generate"
-#: The ``format_version`` written in generated vector files and their vectors (VEC-1, VEC-2).
-FORMAT_VERSION = "1.0"
+#: The ``format_version`` written in generated vector files and their vectors (VEC-1, VEC-2); 1.2 added the
+#: state marks' inputs of ``prj`` and ``prj_episode`` (``mark``, ``rational``, ``rewarded``, VEC-14).
+FORMAT_VERSION = "1.2"
 #: One seed per family; changing one changes that family's file only.
 SEEDS = {
     "detours": 4101,
@@ -147,20 +148,30 @@ def _transitions_json(T: dict) -> list:
     return [[k, encode_set(v)] for k, v in encode_map(T)]
 
 
+def _prj_input(rng, k: int) -> tuple[list, dict, list, list]:
+    """Known rules, transitions, penalised and irrational rules of one random PRJ input."""
+    states, actions = _pools(rng, (3, 5), (1, 2))
+    extra = ["t"] if isinstance(states[0], str) else [99]  # a state with no known rule (PEN-3)
+    rules = _subset(rng, _all_rules(states, actions), 0.6) or [(states[0], actions[0])]
+    # One or two successors per rule, mostly known states, so that penalties propagate.
+    T = {}
+    for r in rules:
+        if rng.random() < 0.9:
+            pool = states + extra
+            T[r] = {pool[rng.integers(len(pool))] for _ in range(int(rng.integers(1, 3)))}
+    n_pen = int(rng.integers(1, 3)) if k % 5 else 0
+    penalized = sorted({rules[rng.integers(len(rules))] for _ in range(n_pen)}, key=repr)
+    irrational = [r for r in _subset(rng, rules, 0.25) if r not in penalized]
+    return rules, T, penalized, irrational
+
+
+#: The marks of Fig. 2 (PRJ-6) the generated mark vectors take in turn, with the clauses each tests.
+FIG2_MARKS = (("fig2-literal", "PRJ-8", "PRJE-8"), ("fig2-closed", "PRJ-7", "PRJE-7"))
+
+
 def _prj(rng) -> Iterator[tuple]:
     for k in range(40):
-        states, actions = _pools(rng, (3, 5), (1, 2))
-        extra = ["t"] if isinstance(states[0], str) else [99]  # a state with no known rule (PEN-3)
-        rules = _subset(rng, _all_rules(states, actions), 0.6) or [(states[0], actions[0])]
-        # One or two successors per rule, mostly known states, so that penalties propagate.
-        T = {}
-        for r in rules:
-            if rng.random() < 0.9:
-                pool = states + extra
-                T[r] = {pool[rng.integers(len(pool))] for _ in range(int(rng.integers(1, 3)))}
-        n_pen = int(rng.integers(1, 3)) if k % 5 else 0
-        penalized = sorted({rules[rng.integers(len(rules))] for _ in range(n_pen)}, key=repr)
-        irrational = [r for r in _subset(rng, rules, 0.25) if r not in penalized]
+        rules, T, penalized, irrational = _prj_input(rng, k)
         yield (
             f"random-{k:03d}",
             ["PRJ-1", "PRJ-2", "PRJ-3", "PEN-1", "PEN-2", "PEN-3", "PEN-4"],
@@ -171,16 +182,42 @@ def _prj(rng) -> Iterator[tuple]:
                 "irrational": encode_set(irrational),
             },
         )
+    # Drawn after the default mark's, so that those stay as they were (format 1.2 added the marks).
+    for k in range(24):
+        mark, clause, _ = FIG2_MARKS[k % 2]
+        rules, T, penalized, irrational = _prj_input(rng, k + 1)
+        others = [r for r in rules if r not in irrational]
+        chosen = _subset(rng, others, 0.5)
+        field, what = ("rational", "rational") if mark == "fig2-literal" else ("rewarded", "rewarded")
+        yield (
+            f"{mark}-{k:03d}",
+            ["PRJ-1", "PRJ-3", "PRJ-6", clause, "PEN-1", "PEN-3"],
+            f"mark {mark}: {len(rules)} known rules, {len(penalized)} penalised, {len(irrational)} irrational, "
+            f"{len(chosen)} {what}",
+            {
+                "mark": mark,
+                "transitions": _transitions_json(T),
+                "penalized": encode_set(penalized),
+                "irrational": encode_set(irrational),
+                field: encode_set(chosen),
+            },
+        )
+
+
+def _prj_episode_input(rng) -> tuple[list, list, list, list]:
+    """Episode, known, prior penalty and irrational rules of one random PRJ[episode] input."""
+    states, actions = _pools(rng)
+    ep = _episode(rng, states, actions, 10)
+    others = _subset(rng, _all_rules(states, actions), 0.4)
+    known = sorted(set(ep) | set(others), key=repr)
+    penalty = _subset(rng, known, 0.2)
+    irrational = [r for r in _subset(rng, known, 0.2) if r not in penalty]
+    return ep, known, penalty, irrational
 
 
 def _prj_episode(rng) -> Iterator[tuple]:
     for k in range(40):
-        states, actions = _pools(rng)
-        ep = _episode(rng, states, actions, 10)
-        others = _subset(rng, _all_rules(states, actions), 0.4)
-        known = sorted(set(ep) | set(others), key=repr)
-        penalty = _subset(rng, known, 0.2)
-        irrational = [r for r in _subset(rng, known, 0.2) if r not in penalty]
+        ep, known, penalty, irrational = _prj_episode_input(rng)
         yield (
             f"random-{k:03d}",
             ["PRJE-1", "PRJE-2", "PRJE-3", "PRJE-4", "PRJE-5"],
@@ -190,6 +227,25 @@ def _prj_episode(rng) -> Iterator[tuple]:
                 "known_rules": encode_set(known),
                 "penalty_rules": encode_set(penalty),
                 "irrational": encode_set(irrational),
+            },
+        )
+    for k in range(24):  # drawn after the default mark's (format 1.2)
+        mark, _, clause = FIG2_MARKS[k % 2]
+        ep, known, penalty, irrational = _prj_episode_input(rng)
+        extra: dict = {}
+        if mark == "fig2-literal":
+            extra["rational"] = encode_set(_subset(rng, [r for r in known if r not in irrational], 0.5))
+        yield (
+            f"{mark}-{k:03d}",
+            ["PRJE-1", "PRJE-2", "PRJE-4", "PRJ-6", clause],
+            f"mark {mark}: penalty-ended episode of {len(ep)} rules, {len(known)} known rules",
+            {
+                "mark": mark,
+                "episode": _ep_json(ep),
+                "known_rules": encode_set(known),
+                "penalty_rules": encode_set(penalty),
+                "irrational": encode_set(irrational),
+                **extra,
             },
         )
 
@@ -215,7 +271,7 @@ def _penalty_level(rng) -> Iterator[tuple]:
         ep = _episode(rng, states, actions, 10)
         judged = _subset(rng, set(ep), 0.5)
         counting = "once" if j % 5 == 4 else "selections"
-        clauses = ["PL-5", "PL-6"] if counting == "selections" else ["PL-5", "PL-7"]
+        clauses = ["PL-5", "PL-6", "PL-7"] if counting == "selections" else ["PL-5", "PL-7", "PL-7a"]
         yield (
             f"counts-{j:03d}",
             clauses,
@@ -244,7 +300,7 @@ def _selection(rng) -> Iterator[tuple]:
         candidates = [a for a in rational if a not in penalty]
         clauses = ["SEL-1", "SEL-6"] + (["SEL-2", "SEL-3"] if candidates else ["SEL-2", "SEL-5", "PL-1"])
         if mode == "rpm":
-            clauses.append("SEL-4")
+            clauses.append("SEL-4a")
         yield (
             f"policy-{k:03d}",
             clauses,

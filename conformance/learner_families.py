@@ -17,6 +17,7 @@ that any distribution within the vector's tolerance samples the same action.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from typing import Any
 
@@ -24,6 +25,7 @@ import numpy as np
 
 import xol
 from xol.agent import stated_fields
+from xol.errors import ConfigError
 
 from .generate import FORMAT_VERSION, GENERATOR_NAME, vector_file
 from .operations import sample_walk
@@ -111,24 +113,40 @@ WORLDS: tuple[tuple[str, dict[str, Any], int, int, int], ...] = (
     ),
 )
 
+#: The runs under the two Fig. 2 marks (PRJ-6), after the others so that their seeds stay as they were:
+#: PARP's PRJ (PRJ-7, PRJ-8), and PAPS's and Improved PARP's PRJ[episode] (PRJE-7, PRJE-8).
+FIG2_RUNS = {
+    kind: [
+        ("fig2-literal", {"mark": "fig2-literal"}, ["PRJ-6", f"{kind}-8", "KNOW-2"]),
+        ("fig2-closed", {"mark": "fig2-closed"}, ["PRJ-6", f"{kind}-7", "KNOW-2"]),
+    ]
+    for kind in ("PRJ", "PRJE")
+}
+
 #: family -> [(run name, config overrides, clauses added)], one run per world each.
 RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
     "learner_profit_sharing": [("default", {}, [])],
     "learner_rpm": [("default", {}, [])],
     "learner_parp": [
         ("default", {}, []),
-        ("rpm-selection", {"selection": "rpm"}, ["SEL-4"]),
-        ("known-selected", {"known": "selected"}, ["KNOW-3"]),
+        ("rpm-selection", {"selection": "rpm"}, ["SEL-4a"]),
+        ("known-selected", {"known": "selected"}, ["KNOW-3a"]),
+        *FIG2_RUNS["PRJ"],
     ],
-    "learner_paps": [("default", {}, []), ("known-selected", {"known": "selected"}, ["KNOW-3"])],
+    "learner_paps": [
+        ("default", {}, []),
+        ("known-selected", {"known": "selected"}, ["KNOW-3a"]),
+        *FIG2_RUNS["PRJE"],
+    ],
     "learner_improved_parp": [
         ("default", {}, []),
         ("gamma-0", {"gamma": 0.0}, []),
         ("gamma-0.5", {"gamma": 0.5}, []),
         ("gamma-1", {"gamma": 1.0}, []),
-        ("rpm-selection", {"selection": "rpm"}, ["SEL-4"]),
-        ("count-once", {"counting": "once"}, ["PL-7"]),
-        ("known-selected", {"known": "selected"}, ["KNOW-3"]),
+        ("rpm-selection", {"selection": "rpm"}, ["SEL-4a"]),
+        ("count-once", {"counting": "once"}, ["PL-7a"]),
+        ("known-selected", {"known": "selected"}, ["KNOW-3a"]),
+        *FIG2_RUNS["PRJE"],
     ],
     "learner_q_learning": [("default", {}, []), ("step-reward", {"step_reward": -0.1}, ["QL-2"])],
     "learner_random": [("default", {}, [])],
@@ -138,10 +156,10 @@ RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
 def run_clauses(name: str, extra: list[str]) -> list[str]:
     """The clauses a run of learner ``name`` cites: the common ones, the learner's, and ``extra``.
 
-    A run under the variant ``known="selected"`` (KNOW-3) does not test the default reading, KNOW-1.
+    A run under the variant ``known="selected"`` (KNOW-3a) does not test the default reading, KNOW-1.
     """
     clauses = COMMON_CLAUSES + LEARNER_CLAUSES[name] + extra
-    if "KNOW-3" in extra:
+    if "KNOW-3a" in extra:
         clauses = [c for c in clauses if c != "KNOW-1"]
     return list(dict.fromkeys(clauses))
 
@@ -156,9 +174,25 @@ def reference_learners() -> dict[str, Callable]:
 
 def _maker(cls) -> Callable:
     def make(actions, config: dict):
+        check_config_fields(cls, config)
         return cls(list(actions), cls.Config(**config))
 
     return make
+
+
+def check_config_fields(cls, config: dict) -> None:
+    """Refuse a ``config`` field that learner ``cls`` does not have, citing AG-9b.
+
+    The fields are those of the learner's row of the configuration table
+    (``spec/learners.md`` section 1), which are its configuration
+    dataclass's fields; ``kinds`` is Improved PARP's alone (KIND-2).
+    """
+    have = {f.name for f in dataclasses.fields(cls.Config)}
+    unknown = sorted(set(config) - have)
+    if unknown:
+        raise ConfigError(
+            "AG-9b", f"{cls.__name__} has no configuration field {unknown[0]!r}; its fields are {sorted(have)}", config
+        )
 
 
 def _safe_u(rng: np.random.Generator, distribution: dict) -> float:

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 import xol
+from xol.marks import check_mark
 
 from .encoding import (
     decode_atom,
@@ -65,22 +66,39 @@ def _classify(core, x: dict) -> dict:
     return {"rational": encode_set(c.rational), "irrational": encode_set(c.irrational)}
 
 
+def _mark(x: dict) -> str:
+    """The input's state mark (PRJ-6): ``"s2.1"`` when absent; any other name than the three is rejected."""
+    return check_mark(x.get("mark", "s2.1"))
+
+
 def _prj(core, x: dict) -> dict:
-    j = core.prj(
-        decode_transitions(x["transitions"], "$.input.transitions"),
-        decode_rules(x["penalized"], "$.input.penalized"),
-        decode_rules(x.get("irrational", []), "$.input.irrational"),
-    )
+    mark = _mark(x)
+    T = decode_transitions(x["transitions"], "$.input.transitions")
+    penalized = decode_rules(x["penalized"], "$.input.penalized")
+    irrational = decode_rules(x.get("irrational", []), "$.input.irrational")
+    if mark == "fig2-literal":  # PRJ-8: Fig. 2 as written reads the rational rules
+        j = core.prj_literal(T, penalized, irrational, decode_rules(x.get("rational", []), "$.input.rational"))
+    elif mark == "fig2-closed":  # PRJ-7: Fig. 2's second clause reads the rewarded rules
+        j = core.prj_closed(T, penalized, irrational, decode_rules(x.get("rewarded", []), "$.input.rewarded"))
+    else:
+        j = core.prj(T, penalized, irrational)
     return {"rules": encode_set(j.rules), "states": encode_set(j.states)}
 
 
 def _prj_episode(core, x: dict) -> dict:
-    judged = core.prj_episode(
+    mark = _mark(x)
+    args = (
         decode_episode(x["episode"], "$.input.episode"),
         decode_rules(x["known_rules"], "$.input.known_rules"),
         decode_rules(x.get("penalty_rules", []), "$.input.penalty_rules"),
         decode_rules(x.get("irrational", []), "$.input.irrational"),
     )
+    if mark == "fig2-literal":  # PRJE-8
+        judged = core.prj_episode_literal(*args, decode_rules(x.get("rational", []), "$.input.rational"))
+    elif mark == "fig2-closed":  # PRJE-7
+        judged = core.prj_episode_closed(*args)
+    else:
+        judged = core.prj_episode(*args)
     return {"judged": encode_set(judged)}
 
 
@@ -196,7 +214,11 @@ def reference_core():
         "rational_rules",
         "classify_outcomes",
         "prj",
+        "prj_literal",
+        "prj_closed",
         "prj_episode",
+        "prj_episode_literal",
+        "prj_episode_closed",
         "penalty_level",
         "is_penalty_rule",
         "np_increments",

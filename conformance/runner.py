@@ -456,6 +456,8 @@ def run_suite(
                     _run_core(session, vector)
             except _Fail as f:
                 res.status, res.message, res.path = f.status, clip(f.message, limits.echo), clip(f.path, limits.echo)
+                if f.status == "fail" and f.path.startswith("$.result."):  # a value failure names its vector (CONF-8)
+                    res.message += f" [{', '.join(vector['clauses'])}: {vector['description']}]"
             except Exception as exc:  # noqa: BLE001 - a reply the checks did not foresee
                 res.status, res.message = "error", clip(f"the runner could not check the reply: {exc!r}", limits.echo)
             res.seconds = time.perf_counter() - t

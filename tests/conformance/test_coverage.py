@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
 
 from xol import clauses
+from xol.conformance.vectors import is_optional
 
 from .helpers import SUITE
 
@@ -80,3 +82,44 @@ def test_an_optional_spec_file_is_covered_by_its_optional_family():
         assert not missing, f"MUST clauses of {spec_file} with no vector of {family} and no exemption: {missing}"
     marked = set(SUITE.optional)
     assert marked == set(optional.values()), "every optional family belongs to an in-scope spec file"
+
+
+@pytest.mark.spec("CONF-11", "VEC-7")
+def test_every_in_scope_must_clause_has_a_required_vector():
+    """A MUST clause cited only by vectors that also cite a MAY clause is never required of anyone (VEC-7).
+
+    Each in-scope MUST clause that is not exempt must be cited by at least one
+    vector that cites no MAY clause, so that a run without ``--strict`` fails
+    on a misreading of it.
+    """
+    index = _index()
+    required = {c for _, v in SUITE.vectors if not is_optional(v) for c in v["clauses"]}
+    missing = sorted(
+        cid
+        for cid, c in index.items()
+        if c["level"] == "MUST"
+        and c["file"] in SCOPE["in_scope"]
+        and cid not in SCOPE["exempt"]
+        and cid not in required
+    )
+    assert not missing, f"MUST clauses cited by optional vectors only (split the MAY clause, add a vector): {missing}"
+
+
+@pytest.mark.spec("CONF-11", "VEC-7")
+def test_no_must_sits_inside_a_may_clause():
+    """A MAY clause states a variant only: a requirement inside it would make every vector citing it optional.
+
+    Split such a clause: the requirement (a refusal of other values, say) in a
+    MUST clause of its own, the variant in the MAY clause (PL-7 and PL-7a,
+    SEL-4 and SEL-4a, KNOW-3 and KNOW-3a).
+    """
+    inside = sorted(cid for cid, c in _index().items() if c["level"] == "MAY" and re.search(r"\bMUST\b", c["text"]))
+    assert not inside, f"MAY clauses that hold a MUST: {inside}"
+
+
+@pytest.mark.spec("CONF-11")
+def test_a_may_clause_with_a_must_is_caught():
+    """The check above can fail: a MAY clause with a MUST in it is found (the shape of the old KNOW-3)."""
+    text = 'A learner MAY offer `known="selected"`.  Any other value MUST be rejected citing KNOW-3.'
+    (clause,) = clauses.parse(f"(KNOW-9)=\n**KNOW-9** (MAY). {text}\n", "spec/x.md")
+    assert clause["level"] == "MAY" and re.search(r"\bMUST\b", clause["text"])

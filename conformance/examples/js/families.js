@@ -7,7 +7,7 @@ const { SpecError, require: need, isReal, isCount, show } = require("./errors");
 const enc = require("./encoding");
 const { detourFreePath, detours, rationalRules } = require("./detours");
 const { classify } = require("./classes");
-const { prj, prjEpisode } = require("./prj");
+const { checkMark, prjUnder, prjEpisodeUnder } = require("./prj");
 const { penaltyLevel, checkGamma, isPenaltyRule, checkCounting, episodeCounts } = require("./penalty_level");
 const { actionIndex, checkMode, penaltyAvoidingPolicy, sampleIndex } = require("./selection");
 const { checkReward, checkRatio, psCredits, reinforce, satisfiesRationality } = require("./profit_sharing");
@@ -47,7 +47,11 @@ function opClassify({ episodes }) {
 
 // --- prj, prj_episode (PEN-*, PRJ-*, PRJE-*) ---
 
-function opPrj({ transitions, penalized, irrational }) {
+// PRJ-6: the mark (absent: "s2.1", VEC-18) and the rule sets it reads.
+const orEmpty = (x) => (x === undefined ? [] : x);
+
+function opPrj({ transitions, penalized, irrational, mark, rational, rewarded }) {
+  const how = checkMark(mark === undefined ? "s2.1" : mark);
   const where = `${IN}.transitions`;
   need(Array.isArray(transitions), "PRJ-1", `${where}: expected an array of [rule, [state, ...]], not ${show(transitions)}`);
   const known = new Map();
@@ -63,17 +67,24 @@ function opPrj({ transitions, penalized, irrational }) {
   const pen = ruleSet(penalized, `${IN}.penalized`, "PRJ-1");
   const irr = ruleSet(irrational === undefined ? [] : irrational, `${IN}.irrational`, "PRJ-1");
   for (const m of [pen, irr]) for (const [k, r] of m) known.set(k, r); // PRJ-3
-  const judgment = prj(known, successors, pen, irr);
+  const extra = {
+    rational: ruleSet(orEmpty(rational), `${IN}.rational`, "PRJ-8"),
+    rewarded: ruleSet(orEmpty(rewarded), `${IN}.rewarded`, "PRJ-7"),
+  };
+  const judgment = prjUnder(how, known, successors, pen, irr, extra);
   return { rules: values(judgment.rules), states: values(judgment.states) };
 }
 
-function opPrjEpisode({ episode: e, known_rules: known, penalty_rules: prior, irrational }) {
+function opPrjEpisode({ episode: e, known_rules: known, penalty_rules: prior, irrational, mark, rational }) {
+  const how = checkMark(mark === undefined ? "s2.1" : mark);
   const ep = episode(e, `${IN}.episode`);
-  const judged = prjEpisode(
+  const judged = prjEpisodeUnder(
+    how,
     ep,
     ruleSet(known, `${IN}.known_rules`, "PRJE-3"),
     ruleSet(prior === undefined ? [] : prior, `${IN}.penalty_rules`, "PRJE-3"),
     ruleSet(irrational === undefined ? [] : irrational, `${IN}.irrational`, "PRJE-3"),
+    ruleSet(orEmpty(rational), `${IN}.rational`, "PRJE-8"),
   );
   return { judged: values(judged) };
 }

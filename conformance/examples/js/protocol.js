@@ -67,7 +67,9 @@ class Session {
         return {};
       case "set_gamma": {
         const agent = this.agent(request.agent);
-        if (typeof agent.setGamma !== "function") throw new Error(`${agent.constructor.name} has no set_gamma`);
+        if (typeof agent.setGamma !== "function") {
+          throw new SpecError("PROTO-13", `${agent.constructor.name} has no gamma to set`); // PROTO-13
+        }
         agent.setGamma(request.gamma); // PROTO-13, GAM-1
         return {};
       }

@@ -10,6 +10,7 @@ against each and names any mutant the suite lets through; the score is
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import defaultdict
 from collections.abc import Callable
@@ -35,11 +36,18 @@ __all__ = ["Mutant", "MUTANTS", "BEYOND_MUTANTS"]
 
 @dataclass(frozen=True)
 class Mutant:
-    """A named bug and the factory of the adapter that has it."""
+    """A named bug and the factory of the adapter that has it.
+
+    ``killers``, when given, are the vectors (ids, or id prefixes ending in
+    ``-``) written to catch this bug: the suite must catch it by a wrong
+    answer in one of them, and in no other required vector, which shows
+    that the suite did not catch it before they were added.
+    """
 
     name: str
     bug: str
     factory: Callable[[], ReferenceAdapter]
+    killers: tuple[str, ...] = ()
 
 
 def core_mutant(**replacements) -> Callable[[], ReferenceAdapter]:
@@ -464,6 +472,142 @@ class _QLearningUpdatesAtTheEnd(xol.QLearning):
         super()._learn(outcome, kind)
 
 
+# --- issue 30: the state marks, the refusals MUST clauses ask for, learner corners -----------
+
+
+def config_mutant(learner: str, rewrite: Callable[[dict], dict]) -> Callable[[], ReferenceAdapter]:
+    """A factory of the reference adapter whose learner ``learner`` reads its ``config`` through ``rewrite``."""
+
+    def factory() -> ReferenceAdapter:
+        learners = reference_learners()
+        make = learners[learner]
+        learners[learner] = lambda actions, config: make(actions, rewrite(dict(config)))
+        return ReferenceAdapter(learners=learners, name="mutant")
+
+    return factory
+
+
+def _mark_as(mapping: dict) -> Callable[[dict], dict]:
+    """A config rewrite that reads the mark ``m`` as ``mapping.get(m, m)``."""
+    return lambda config: {**config, "mark": mapping.get(config.get("mark", "s2.1"), config.get("mark", "s2.1"))}
+
+
+def _default_if_unknown(field: str, names: tuple, default: str) -> Callable[[dict], dict]:
+    """A config rewrite that takes a value of ``field`` outside ``names`` for ``default``, refusing nothing."""
+    return lambda config: {**config, field: default} if field in config and config[field] not in names else config
+
+
+def _drop_unknown_fields(learner: str) -> Callable[[dict], dict]:
+    """A config rewrite that drops the fields ``learner`` does not have instead of refusing them (AG-9b)."""
+    cls = next(e.cls for e in xol.LEARNERS.values() if e.cls.__name__ == learner)
+    have = {f.name for f in dataclasses.fields(cls.Config)}
+    return lambda config: {k: v for k, v in config.items() if k in have}
+
+
+def _prj_literal_as_s2_1(transitions, penalized, irrational=frozenset(), rational=frozenset()):
+    """Fig. 2 as written computed as s2.1: the rational rules ignored (PRJ-8)."""
+    return xol.prj({**{r: () for r in rational}, **transitions}, penalized, irrational)
+
+
+def _prj_literal_any_rational(transitions, penalized, irrational=frozenset(), rational=frozenset()):
+    """Fig. 2's first clause read as "no rational rule at all": a state with a rational rule, marked or not, is safe."""
+    rational, irrational = frozenset(rational), frozenset(irrational)
+    known = set(transitions) | set(penalized) | irrational | rational
+    safe = {r[0] for r in rational}
+    fakes = {(s, "__rational__") for s in safe}  # one live rule at each state with a rational rule
+    dead = {r for r in known if r not in rational}
+    j = xol.prj({**{r: () for r in known}, **transitions, **{f: () for f in fakes}}, penalized, dead)
+    return xol.Judgment(j.rules - fakes, j.states)
+
+
+def _prj_literal_drops_overlap(transitions, penalized, irrational=frozenset(), rational=frozenset()):
+    """A rule given as rational and irrational taken for irrational, not refused (PRJ-8)."""
+    return xol.prj_literal(transitions, penalized, irrational, frozenset(rational) - frozenset(irrational))
+
+
+def _prj_closed_ignores_rewarded(transitions, penalized, irrational=frozenset(), rewarded=frozenset()):
+    """Fig. 2's second clause with a rewarded rule taken for closed: rewarded ignored (PRJ-7)."""
+    T = {**{r: () for r in rewarded}, **transitions}
+    return xol.prj_closed(T, penalized, irrational, frozenset())
+
+
+def _prj_episode_closed_as_s2_1(episode, known_rules, penalty_rules=frozenset(), irrational=frozenset()):
+    """PRJ[episode] under fig2-closed judging with PRJE-3's state mark (PRJE-7)."""
+    return xol.prj_episode(episode, known_rules, penalty_rules, irrational)
+
+
+def _prj_episode_literal_as_s2_1(episode, known_rules, penalty_rules=frozenset(), irrational=frozenset(), rational=()):
+    """PRJ[episode] under fig2-literal judging with PRJE-3's state mark, the rational rules ignored (PRJE-8)."""
+    return xol.prj_episode(episode, set(known_rules) | set(rational), penalty_rules, irrational)
+
+
+class _MarkUnchecked(ReferenceAdapter):
+    """The reference adapter taking a mark of no known name for "s2.1" (PRJ-6)."""
+
+    def handle(self, message):
+        lax = lambda mark: mark if mark in xol.marks.PRJ_MARKS else "s2.1"  # noqa: E731
+        with mock.patch.object(operations, "check_mark", lax):
+            return super().handle(message)
+
+
+def _np_counting_unchecked(episode, judged, counting="selections"):
+    """A counting of no known name taken for "selections" (PL-7)."""
+    return xol.np_increments(episode, judged, counting if counting in ("selections", "once") else "selections")
+
+
+def _np_judged_outside_dropped(episode, judged, counting="selections"):
+    """A judged rule outside the episode dropped instead of refused (PL-6)."""
+    return xol.np_increments(episode, set(judged) & set(episode), counting)
+
+
+def _rationality_competing_floored(credits, n_competing):
+    """A fractional or negative number of competing rules rounded into range, not refused (PS-3)."""
+    return xol.satisfies_rationality(credits, max(0, int(n_competing)))
+
+
+def _policy_mode_unchecked(actions, rational, penalty, weights, levels, *, mode="ps"):
+    """A selection mode of no known name taken for "ps" (SEL-4)."""
+    mode = mode if mode in ("ps", "rpm") else "ps"
+    return xol.penalty_avoiding_policy(actions, rational, penalty, weights, levels, mode=mode)
+
+
+class _RpmFallbackSkipsIrrational(xol.RPM):
+    """RPM whose fallback (RPM-2) leaves the irrational rules out, uniform over the others when there are any."""
+
+    def _distribution(self, row):
+        classes = self.cls[row].tolist()
+        if RATIONAL in classes:
+            return super()._distribution(row)
+        others = [a for a, c in zip(self.actions, classes) if c != IRRATIONAL]
+        if not others:
+            return super()._distribution(row)
+        return {a: (1 / len(others) if a in others else 0.0) for a in self.actions}
+
+
+class _ParpRewardedClosed(xol.PARP):
+    """PARP under fig2-closed passing no rewarded rules to prj_closed: a rewarded rule taken for closed (PRJ-7)."""
+
+    def rewarded_rules(self):
+        return set()
+
+
+class _ParpUntriedClosed(xol.PARP):
+    """PARP under fig2-closed taking its never-selected known rules for closed (KNOW-2)."""
+
+    def untried_rules(self):
+        return set()
+
+
+class _SetGammaWithoutGammaAccepted(ReferenceAdapter):
+    """The reference adapter answering a set_gamma to a learner without gamma with an empty result (PROTO-13)."""
+
+    def handle(self, message):
+        agent = self.agents.get(message.get("agent")) if message.get("cmd") == "set_gamma" else None
+        if agent is not None and not hasattr(agent, "set_gamma"):
+            return {"seq": message.get("seq", 0), "result": {}}
+        return super().handle(message)
+
+
 # --- penalty kinds and set_gamma (the optional family beyond, spec/beyond.md) -------------
 
 
@@ -714,10 +858,151 @@ MUTANTS: list[Mutant] = [
         "every kind cut at the most important kind's gamma, the per-kind cuts ignored",
         learner_mutant("ImprovedPARP", _OneCutForAllKinds),
     ),
+    # issue 30: the state marks through the core operations and the learners
+    Mutant(
+        "prj_literal_as_s2_1",
+        "PRJ under fig2-literal computed under s2.1",
+        core_mutant(prj_literal=_prj_literal_as_s2_1),
+        ("prj/three-marks-fig2-literal", "prj/fig2-literal-", "prj/rational-and-irrational"),
+    ),
+    Mutant(
+        "prj_literal_any_rational",
+        'Fig. 2 as written read as "no rational rule at all"',
+        core_mutant(prj_literal=_prj_literal_any_rational),
+        ("prj/fig2-literal-", "prj/three-marks-fig2-literal", "prj/rational-and-irrational"),
+    ),
+    Mutant(
+        "prj_literal_overlap_accepted",
+        "a rule both rational and irrational taken for irrational, not refused",
+        core_mutant(prj_literal=_prj_literal_drops_overlap),
+        ("prj/rational-and-irrational",),
+    ),
+    Mutant(
+        "prj_closed_ignores_rewarded",
+        "PRJ under fig2-closed taking a rewarded rule for closed",
+        core_mutant(prj_closed=_prj_closed_ignores_rewarded),
+        ("prj/three-marks-fig2-closed", "prj/two-marks-of-0.1-closed", "prj/fig2-closed-"),
+    ),
+    Mutant(
+        "prj_episode_closed_as_s2_1",
+        "PRJ[episode] under fig2-closed judging with PRJE-3's mark",
+        core_mutant(prj_episode_closed=_prj_episode_closed_as_s2_1),
+        ("prj_episode/three-marks-fig2-closed", "prj_episode/fig2-closed-"),
+    ),
+    Mutant(
+        "prj_episode_literal_as_s2_1",
+        "PRJ[episode] under fig2-literal judging with PRJE-3's mark",
+        core_mutant(prj_episode_literal=_prj_episode_literal_as_s2_1),
+        ("prj_episode/three-marks-fig2-literal", "prj_episode/fig2-literal-", "prj_episode/rational-and-irrational"),
+    ),
+    Mutant(
+        "mark_unchecked",
+        "a mark of no known name taken for s2.1",
+        _MarkUnchecked,
+        ("prj/mark-name-fig2", "prj_episode/mark-name-literal"),
+    ),
+    *(
+        Mutant(
+            f"{key}_{name}",
+            f"{learner} {bug}",
+            config_mutant(learner, _mark_as(mapping)),
+            (f"learner_{key}/fig2-",),
+        )
+        for learner, key in (("PARP", "parp"), ("PAPS", "paps"), ("ImprovedPARP", "improved_parp"))
+        for name, bug, mapping in (
+            (
+                "marks_read_as_s2_1",
+                "judging under s2.1 whatever its mark",
+                {"fig2-literal": "s2.1", "fig2-closed": "s2.1"},
+            ),
+            (
+                "fig2_marks_swapped",
+                "taking fig2-literal for fig2-closed and back",
+                {"fig2-literal": "fig2-closed", "fig2-closed": "fig2-literal"},
+            ),
+        )
+    ),
+    Mutant(
+        "parp_rewarded_closed",
+        "PARP under fig2-closed taking a rewarded rule for closed",
+        learner_mutant("PARP", _ParpRewardedClosed),
+        ("learner_parp/fig2-closed-",),
+    ),
+    Mutant(
+        "parp_untried_closed",
+        "PARP under fig2-closed taking a never-selected known rule for closed",
+        learner_mutant("PARP", _ParpUntriedClosed),
+        ("learner_parp/fig2-closed-",),
+    ),
+    # issue 30: refusals that MUST be made, each of them once a MAY clause's
+    *(
+        Mutant(
+            f"{key}_{field}_unchecked",
+            f"{learner} taking a {field} of no known name for {default!r}",
+            config_mutant(learner, _default_if_unknown(field, names, default)),
+            tuple(f"learner_{key}/{vid}" for vid in killers),
+        )
+        for learner, key, field, names, default, killers in (
+            ("PARP", "parp", "known", ("actions", "selected"), "actions", ("known-all",)),
+            ("PAPS", "paps", "mark", ("s2.1", "fig2-literal", "fig2-closed"), "s2.1", ("mark-s2",)),
+            ("ImprovedPARP", "improved_parp", "counting", ("selections", "once"), "selections", ("counting-twice",)),
+        )
+    ),
+    *(
+        Mutant(
+            f"{key}_unknown_fields_dropped",
+            f"{learner} dropping a configuration field it does not have instead of refusing it",
+            config_mutant(learner, _drop_unknown_fields(learner)),
+            (f"learner_{key}/field-",),
+        )
+        for learner, key in (("RPM", "rpm"), ("PARP", "parp"), ("ImprovedPARP", "improved_parp"))
+    ),
+    Mutant(
+        "np_counting_unchecked",
+        "episode_counts taking a counting of no known name for selections",
+        core_mutant(np_increments=_np_counting_unchecked),
+        ("penalty_level/counting-twice",),
+    ),
+    Mutant(
+        "np_judged_outside_dropped",
+        "episode_counts dropping a judged rule outside the episode",
+        core_mutant(np_increments=_np_judged_outside_dropped),
+        ("penalty_level/judged-outside-episode",),
+    ),
+    Mutant(
+        "rationality_competing_floored",
+        "a fractional or negative number of competing rules rounded, not refused",
+        core_mutant(satisfies_rationality=_rationality_competing_floored),
+        ("ps_credits/fractional-competing", "ps_credits/negative-competing"),
+    ),
+    Mutant(
+        "policy_mode_unchecked",
+        "a selection mode of no known name taken for ps",
+        core_mutant(penalty_avoiding_policy=_policy_mode_unchecked),
+        ("selection/mode-greedy",),
+    ),
+    Mutant(
+        "set_gamma_without_gamma_accepted",
+        "a set_gamma to a learner without gamma answered as if it had one",
+        _SetGammaWithoutGammaAccepted,
+        ("beyond/set-gamma-rpm",),
+    ),
+    Mutant(
+        "rpm_fallback_skips_irrational",
+        "RPM's fallback leaving the irrational rules out",
+        learner_mutant("RPM", _RpmFallbackSkipsIrrational),
+        ("learner_rpm/irrational-only-state-uniform",),
+    ),
 ]
 
 #: The mutants of the optional family beyond: each must fail a vector of that family (CONF-12, CONF-18).
-BEYOND_MUTANTS = ("kinds_order_reversed", "np_grown_for_every_kind", "set_gamma_resets_counts", "one_cut_for_all_kinds")
+BEYOND_MUTANTS = (
+    "kinds_order_reversed",
+    "np_grown_for_every_kind",
+    "set_gamma_resets_counts",
+    "one_cut_for_all_kinds",
+    "set_gamma_without_gamma_accepted",
+)
 
 # ``xol conform --python tests.conformance.mutants:<name>``
 globals().update({m.name: m.factory for m in MUTANTS})

@@ -88,15 +88,15 @@ class Agent {
 }
 
 // AG-9: a configuration from `given`, every field checked; a field not
-// given takes its default, a field not known is refused.
+// given takes its default, a field the learner does not have is refused (AG-9b).
 //   fields  {name: [default, check]}, check(value) -> value or throws
 function configure(fields, given, learner) {
   if (given === null || typeof given !== "object" || Array.isArray(given)) {
-    throw new SpecError("AG-9", `$.config: a configuration must be an object, not ${show(given)}`);
+    throw new SpecError("AG-9b", `$.config: a configuration must be an object, not ${show(given)}`);
   }
   for (const name of Object.keys(given)) {
     if (!Object.prototype.hasOwnProperty.call(fields, name)) {
-      throw new SpecError("AG-9", `$.config.${name}: ${learner} has no such field (it has ${Object.keys(fields).join(", ") || "none"})`);
+      throw new SpecError("AG-9b", `$.config.${name}: ${learner} has no such field (it has ${Object.keys(fields).join(", ") || "none"})`);
     }
   }
   const config = {};

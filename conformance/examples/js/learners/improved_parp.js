@@ -11,7 +11,7 @@
 const { SpecError, show } = require("../errors");
 const { key } = require("../encoding");
 const { Classes } = require("../classes");
-const { prjEpisode } = require("../prj");
+const { checkMark, prjEpisodeUnder } = require("../prj");
 const { checkGamma, checkCounting, episodeCounts, isPenaltyRule, penaltyLevel } = require("../penalty_level");
 const { checkMode, penaltyAvoidingPolicy } = require("../selection");
 const { isMapping, checkKinds, kindCuts, lexicographicLeast } = require("../kinds");
@@ -28,6 +28,7 @@ class ImprovedPARP extends Agent {
         selection: ["ps", (x) => checkMode(x, "IPARP-4", "$.config.selection")],
         counting: ["selections", checkCounting],
         kinds: [null, checkKinds], // KIND-2
+        mark: ["s2.1", (x) => checkMark(x, "$.config.mark")], // PRJ-6
         known: ["actions", checkKnown], // KNOW-1, KNOW-3
       },
       given,
@@ -98,7 +99,9 @@ class ImprovedPARP extends Agent {
     const j = this.kinds === null ? 0 : this.kinds.indexOf(kind);
     const prior = new Map();
     for (const [k, r] of this.rules) if (isPenaltyRule(this.level(k, j), this.cuts[j])) prior.set(k, r);
-    const judged = prjEpisode(ep, this.knownAt(ep, this.config.known, this.rules), prior, this.classes.irrational());
+    const known = this.knownAt(ep, this.config.known, this.rules); // KNOW-1, KNOW-3a; with kinds too (B-1)
+    const { mark } = this.config; // PRJ-6: Fig. 2 as written reads the rational rules (PRJE-8)
+    const judged = prjEpisodeUnder(mark, ep, known, prior, this.classes.irrational(), this.classes.rational);
     const np = this.np[j];
     for (const [k, [, increment]] of episodeCounts(ep, judged, this.config.counting).np) {
       np.set(k, (np.get(k) || 0) + increment);

@@ -5,7 +5,7 @@
 
 const { key } = require("../encoding");
 const { Classes } = require("../classes");
-const { prjEpisode } = require("../prj");
+const { checkMark, prjEpisodeUnder } = require("../prj");
 const { roulette, uniformOverLeast } = require("../selection");
 const { Agent, configure, checkKnown } = require("./agent");
 const { PS_FIELDS, ratioOf, Weights, positive } = require("./weights");
@@ -14,7 +14,12 @@ class PAPS extends Agent {
   constructor(actions, given) {
     super(actions);
     this.config = configure(
-      { ...PS_FIELDS, penalty: [1.0, positive("penalty")], known: ["actions", checkKnown] }, // KNOW-1, KNOW-3
+      {
+        ...PS_FIELDS,
+        penalty: [1.0, positive("penalty")],
+        mark: ["s2.1", (x) => checkMark(x, "$.config.mark")], // PRJ-6
+        known: ["actions", checkKnown], // KNOW-1, KNOW-3
+      },
       given,
       "PAPS",
     );
@@ -40,7 +45,9 @@ class PAPS extends Agent {
   // PS[-] with the penalty magnitude.
   learnPenalty(ep) {
     const known = this.knownAt(ep, this.config.known, this.known); // KNOW-1, KNOW-3
-    for (const [k, r] of prjEpisode(ep, known, this.marked, this.classes.irrational())) this.marked.set(k, r);
+    const { mark } = this.config; // PRJ-6: Fig. 2 as written reads the rational rules (PRJE-8)
+    const judged = prjEpisodeUnder(mark, ep, known, this.marked, this.classes.irrational(), this.classes.rational);
+    for (const [k, r] of judged) this.marked.set(k, r);
     this.minus.reinforce(ep, this.config.penalty);
   }
 

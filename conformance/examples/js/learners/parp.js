@@ -6,7 +6,7 @@
 
 const { key } = require("../encoding");
 const { Classes } = require("../classes");
-const { prj } = require("../prj");
+const { checkMark, prjUnder } = require("../prj");
 const { checkMode, penaltyAvoidingPolicy } = require("../selection");
 const { checkConfidence, wilsonInterval } = require("../wilson");
 const { Agent, configure, checkKnown } = require("./agent");
@@ -30,6 +30,7 @@ class PARP extends Agent {
         ...PS_FIELDS,
         confidence: [0.95, checkConfidence],
         selection: ["ps", (x) => checkMode(x, "PARP-3", "$.config.selection")],
+        mark: ["s2.1", (x) => checkMark(x, "$.config.mark")], // PRJ-6
         known: ["actions", checkKnown], // KNOW-1, KNOW-3
       },
       given,
@@ -65,11 +66,20 @@ class PARP extends Agent {
     this.outcomes.get(last)[outcome] += 1;
   }
 
-  // PARP-2: judge everything stored again.
+  // PARP-2: judge everything stored again, under the configured mark
+  // (PRJ-6): Fig. 2 as written reads the rational rules (PRJ-8); Fig. 2's
+  // second clause the rules that are not closed, the rewarded ones and,
+  // never selected, the untried ones (PRJ-7, KNOW-2).
   judge() {
     const successors = new Map();
     for (const [k, counts] of this.next) successors.set(k, [...counts.keys()]);
-    this.judgment = prj(this.known, successors, this.penalized, this.classes.irrational());
+    const open = new Map();
+    for (const [k, r] of this.known) {
+      const outcomes = this.outcomes.get(k);
+      if ((outcomes && outcomes.reward > 0) || (!outcomes && !this.next.has(k))) open.set(k, r);
+    }
+    const extra = { rational: this.classes.rational, rewarded: open };
+    this.judgment = prjUnder(this.config.mark, this.known, successors, this.penalized, this.classes.irrational(), extra);
   }
 
   learnReward(ep) {
