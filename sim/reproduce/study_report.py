@@ -321,7 +321,22 @@ def _groups(verdicts: dict[str, str]) -> str:
     kinds = sorted(by, key=lambda k: (-len(by[k]), k))
     most, rest = kinds[0], kinds[1:]
     said = [f"{k} in {', '.join(by[k])}" for k in sorted(rest, key=lambda k: len(by[k]))]
-    return "; ".join(said) + f"; {most} in the other {len(by[most])}"
+    rest_of = f"the other {len(by[most])}" if len(by[most]) > 3 else ", ".join(by[most])
+    return "; ".join(said) + f"; {most} in {rest_of}"
+
+
+def _legend(texts: dict[str, tuple[str, str]]) -> str:
+    """The claims in words under a table: the ids of one question together, a source said once if shared."""
+    by: dict[tuple[str, str], list[str]] = {}
+    for cid, key in texts.items():
+        by.setdefault(key, []).append(cid)
+    sources = {source for _, source in by}
+    shared = len(sources) == 1 and len(by) > 1
+    said = [
+        f"**{', '.join(ids)}** {text.rstrip('.')}" + ("" if shared else f" ({source})")
+        for (text, source), ids in by.items()
+    ]
+    return "; ".join(said) + (f" ({sources.pop()})." if shared else ".")
 
 
 def _words(st: Study, rows: list[Row], texts: dict) -> list[str]:
@@ -489,7 +504,7 @@ def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: lis
             "",
         ]
     texts = claim_texts(st, rows)
-    legend = "; ".join(f"**{cid}** {text.rstrip('.')} ({source})" for cid, (text, source) in texts.items()) + "."
+    legend = _legend(texts)
     lines += ["## Verdicts in words", ""]
     lines += _words(st, rows, texts)
     lines += ["", "## Verdicts", ""]
