@@ -64,7 +64,8 @@ class Game:
             collision_slop=config.collision_slop,
             iterations=config.solver_iterations,
         )
-        self._grid = skills.grid(config)
+        self._grid = [tuple(p) for p in skills.grid(config).tolist()]
+        self._factors = skills.path_factors(config)
         self._width = 2 * self.n + 2 + 2 * self.n
         self.field: Field | None = None
         self.cycles = 0
@@ -173,9 +174,7 @@ class Game:
                     order.insert(0, h)
                 kicks.append(skills.pass_velocity(ball, keepers[order[a]], cfg))
                 self._last_pass = (h, self.cycles, a)
-        P = np.array(pos)
-        all_cycles, all_points = skills.intercepts(P, ball, bv, cfg)
-        self._intercepts = all_cycles.tolist(), all_points.tolist()
+        self._intercepts = skills.intercepts(pos, ball, bv, cfg, self._factors)
         kc = self._intercepts[0][:K]
         first = min(range(K), key=lambda i: (kc[i], i))  # the fastest keeper; ties by index
         point = self._intercepts[1][first]
@@ -186,7 +185,7 @@ class Game:
                 commands[first] = skills.move_velocity(keepers[first], point, cfg)
         if getting_open:
             pass_from = tuple(point)
-            spots = skills.open_spots(getting_open, P, takers, pass_from, cfg, self._grid)
+            spots = skills.open_spots(getting_open, pos, takers, pass_from, cfg, self._grid)
             for i, spot in zip(getting_open, spots):
                 if math.hypot(spot[0] - keepers[i][0], spot[1] - keepers[i][1]) >= cfg.get_open_buffer:
                     commands[i] = skills.move_velocity(keepers[i], spot, cfg)
@@ -266,8 +265,7 @@ class Game:
         for i, k in enumerate(keepers):
             if i == with_ball:
                 continue
-            lane = np.array([k])
-            count = sum(not skills.lane_is_open(start, lane, [t], cfg.cone_width)[0] for t in takers)
+            count = sum(not skills.lane_is_open(start, [k], [t], cfg.cone_width)[0] for t in takers)
             if fewest is None or count < fewest:
                 best, fewest = i, count
         assert best is not None

@@ -35,6 +35,7 @@ __all__ = [
     "mark_target",
     "coast",
     "intercepts",
+    "path_factors",
     "open_spots",
 ]
 
@@ -81,45 +82,78 @@ def fastest(players: Sequence[XY], ball: XY, v: XY, config: KeepawayConfig) -> t
     return best[1], min(best[0], config.intercept_horizon), best[2]
 
 
-def intercepts(players: np.ndarray, ball: XY, v: XY, config: KeepawayConfig) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`intercept` for every row of ``players`` (``(n, 2)``) at once: ``(cycles, points)``.
-
-    The ball's path is computed once for the horizon; the same rule and
-    the same horizon as :func:`intercept` (the tests hold them equal).
-    """
-    h = config.intercept_horizon
-    i = np.arange(h + 1)
+def path_factors(config: KeepawayConfig) -> list[float]:
+    """``(1 - exp(-k c i)) / k`` for ``i = 0 … intercept_horizon``: a free ball moving at ``v`` is at
+    ``B + v * factors[i]`` after ``i`` cycles (for :func:`intercepts`)."""
+    i = np.arange(config.intercept_horizon + 1)
     k = config.decay_rate
-    f = (1.0 - np.exp(-k * config.cycle * i)) / k
-    path = np.empty((h + 1, 2))
-    path[:, 0] = ball[0] + v[0] * f
-    path[:, 1] = ball[1] + v[1] * f
-    d = np.hypot(path[:, None, 0] - players[None, :, 0], path[:, None, 1] - players[None, :, 1])
-    ok = d - config.kickable_distance <= config.player_speed * config.cycle * i[:, None]
-    cycles = np.where(ok.any(axis=0), ok.argmax(axis=0), h)
-    return cycles, path[cycles]
+    return ((1.0 - np.exp(-k * config.cycle * i)) / k).tolist()
+
+
+def intercepts(
+    players: Sequence[XY], ball: XY, v: XY, config: KeepawayConfig, factors: Sequence[float] | None = None
+) -> tuple[list[int], list[XY]]:
+    """:func:`intercept` for every player at once: ``(cycles, points)``.
+
+    The ball's path is computed once, as far as the players need it, from
+    ``factors`` (:func:`path_factors`, computed here if not given); the same
+    rule and the same horizon as :func:`intercept` (the tests hold them equal).
+    Plain floats: a simulator calls this every cycle.
+    """
+    f = path_factors(config) if factors is None else factors
+    h = config.intercept_horizon
+    reach, step = config.kickable_distance, config.player_speed * config.cycle
+    bx, by = ball
+    vx, vy = v
+    hyp = math.hypot
+    path = [(bx + vx * fi, by + vy * fi) for fi in f]
+    cycles: list[int] = []
+    points: list[XY] = []
+    for px, py in players:
+        found = h
+        for i, (qx, qy) in enumerate(path):
+            if hyp(qx - px, qy - py) - reach <= step * i:
+                found = i
+                break
+        cycles.append(found)
+        points.append(path[found])
+    return cycles, points
 
 
 def open_spots(
-    getting_open: Sequence[int], players: np.ndarray, takers: Sequence[XY], pass_from: XY, config, points
+    getting_open: Sequence[int],
+    players: Sequence[XY],
+    takers: Sequence[XY],
+    pass_from: XY,
+    config: KeepawayConfig,
+    points: Sequence[XY],
 ) -> list[XY]:
-    """:func:`get_open_point` for each player of ``getting_open`` at once, the lanes and distances shared."""
-    dx = points[:, None, 0] - players[None, :, 0]
-    dy = points[:, None, 1] - players[None, :, 1]
-    d = np.hypot(dx, dy)
-    inv = np.divide(1.0, d, out=np.zeros_like(d), where=d > 0.0)
-    total = inv.sum(axis=1)
-    closed = ~lane_is_open(pass_from, points, takers, config.cone_width)
-    out = []
-    for me in getting_open:
-        congestion = total - inv[:, me]
-        congestion[closed] = np.inf
-        best = int(np.argmin(congestion))
-        if not math.isfinite(congestion[best]):
-            out.append((0.0, 0.0))
-        else:
-            out.append((float(points[best, 0]), float(points[best, 1])))
-    return out
+    """:func:`get_open_point` for each player of ``getting_open`` at once, the lanes and distances shared.
+
+    Plain floats, the congestion of a point summed over the players in their
+    order and the player's own share taken off after, as numpy sums a row of
+    :func:`get_open_point`'s table; only the points with an open lane are
+    scored.  A simulator calls this every cycle.
+    """
+    hyp = math.hypot
+    sx, sy = pass_from
+    lanes = _lanes_from(pass_from, takers)
+    w2 = config.cone_width * config.cone_width
+    best = [-1] * len(getting_open)
+    least = [math.inf] * len(getting_open)
+    for p, (gx, gy) in enumerate(points):
+        if not _lane_open_to(gx - sx, gy - sy, lanes, w2):
+            continue
+        row = [hyp(gx - px, gy - py) for px, py in players]
+        total = 0.0
+        for k, d in enumerate(row):
+            row[k] = x = 1.0 / d if d > 0.0 else 0.0
+            total += x
+        for j, me in enumerate(getting_open):
+            c = total - row[me]
+            if c < least[j]:
+                best[j], least[j] = p, c
+    return [(0.0, 0.0) if b < 0 else (float(points[b][0]), float(points[b][1])) for b in best]
 
 
 def grid(config: KeepawayConfig) -> np.ndarray:
@@ -134,26 +168,40 @@ def grid(config: KeepawayConfig) -> np.ndarray:
     return np.array([(x, y) for x in xs for y in ys], dtype=float)
 
 
-def lane_is_open(start: XY, points: np.ndarray, takers: Sequence[XY], width: float) -> np.ndarray:
+def _lanes_from(start: XY, takers: Sequence[XY]) -> list[tuple[float, float, float]]:
+    """Each taker relative to ``start``: ``(ux, uy, ux² + uy²)``, for :func:`_lane_open_to`."""
+    sx, sy = start
+    out = []
+    for tx, ty in takers:
+        ux, uy = tx - sx, ty - sy
+        out.append((ux, uy, ux * ux + uy * uy))
+    return out
+
+
+def _lane_open_to(dx: float, dy: float, lanes: Sequence[tuple[float, float, float]], w2: float) -> bool:
+    """:func:`lane_is_open` for the one point ``start + (dx, dy)``, in plain floats; ``w2`` the width squared."""
+    length2 = dx * dx + dy * dy
+    safe = length2 if length2 > 0.0 else 1.0
+    for ux, uy, u2 in lanes:
+        if u2 < length2:
+            t = (ux * dx + uy * dy) / safe
+            if 0.0 <= t <= 1.0:
+                qx, qy = t * dx, t * dy  # the foot, relative to start
+                ex, ey = ux - qx, uy - qy
+                if ex * ex + ey * ey < w2 * (qx * qx + qy * qy):
+                    return False
+    return True
+
+
+def lane_is_open(start: XY, points: Sequence[XY], takers: Sequence[XY], width: float) -> np.ndarray:
     """Whether no taker lies in the cone from ``start`` to each of ``points`` (framework ``getNrInSetInCone``).
 
     A taker ``T`` is in the cone to ``P`` when its foot ``Q`` on the line
     ``start``–``P`` lies between the two, ``dist(Q, T) < width * dist(Q,
     start)``, and ``dist(start, T) < dist(start, P)``.
     """
-    if len(takers) == 0:
-        return np.ones(len(points), dtype=bool)
-    sx, sy = start
-    dx, dy = points[:, 0] - sx, points[:, 1] - sy  # (P,)
-    length2 = dx * dx + dy * dy
-    safe = np.where(length2 > 0.0, length2, 1.0)
-    tk = np.asarray(takers, dtype=float)
-    ux, uy = tk[:, 0:1] - sx, tk[:, 1:2] - sy  # (T, 1)
-    t = (ux * dx + uy * dy) / safe  # (T, P)
-    qx, qy = t * dx, t * dy  # the feet, relative to start
-    off2 = (ux - qx) ** 2 + (uy - qy) ** 2
-    inside = (off2 < width * width * (qx * qx + qy * qy)) & (t >= 0.0) & (t <= 1.0) & (ux * ux + uy * uy < length2)
-    return np.asarray(~inside.any(axis=0))
+    lanes, (sx, sy) = _lanes_from(start, takers), start
+    return np.array([_lane_open_to(float(x) - sx, float(y) - sy, lanes, width * width) for x, y in points], dtype=bool)
 
 
 def get_open_point(

@@ -14,7 +14,7 @@ import hashlib
 import numpy as np
 import pytest
 
-from xol.sim.keepaway import POLICIES, Game, KeepawayConfig
+from xol.sim.keepaway import POLICIES, Game, KeepawayConfig, skills
 
 
 def _record(config: KeepawayConfig, policy: str, seed: int, episodes: int) -> tuple[list[int], str]:
@@ -46,3 +46,18 @@ CONFIGS = {"3v2": KeepawayConfig(), "4v3": KeepawayConfig(n_keepers=4, n_takers=
 def test_fixed_seed_episodes_replay_the_record(task, policy):
     cycles, digest = RECORD[task, policy]
     assert _record(CONFIGS[task], policy, 3, len(cycles)) == (cycles, digest)
+
+
+@pytest.mark.spec("KEEP-9")
+def test_plain_float_get_open_agrees_with_the_numpy_form_on_random_layouts():
+    cfg = KeepawayConfig()
+    points = [tuple(p) for p in skills.grid(cfg).tolist()]
+    rng = np.random.default_rng(4)
+    closed_somewhere = 0
+    for _ in range(300):
+        players = [tuple(p) for p in rng.uniform(-10, 10, size=(5, 2)).tolist()]
+        takers, start = players[3:], tuple(rng.uniform(-10, 10, size=2).tolist())
+        spots = skills.open_spots([0, 1, 2], players, takers, start, cfg, points)
+        assert spots == [skills.get_open_point(me, players, takers, start, cfg) for me in (0, 1, 2)]
+        closed_somewhere += not skills.lane_is_open(start, points, takers, cfg.cone_width).all()
+    assert closed_somewhere > 30  # the lanes' test was exercised, not only the congestion
