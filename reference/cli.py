@@ -33,6 +33,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "vectors": ("xol.conformance.vectors_cli:main", "generate or check the conformance vectors"),
     "conform": ("xol.conformance.runner:main", "validate an implementation against the vectors"),
     "soccer": ("xol.sim.soccer.cli:main", "run and render trials of the soccer pass task"),
+    "keepaway": ("xol.sim.keepaway.cli:main", "run and report the keepaway experiment (3 vs 2, learners against time)"),
     "reproduce": ("xol.sim.reproduce.cli:main", "reproduce the paper's experiments"),
 }
 
