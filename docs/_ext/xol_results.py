@@ -157,18 +157,15 @@ def stale_lines(exp: dict) -> list[str]:
 
 def runs(root: Path = EXAMPLES) -> list[Run]:
     """Every committed run under ``root``, the largest (most decisions) first; a study's rows are not runs here."""
+    from xol.sim.reproduce.store import stored_results
+
     found = []
     for exp in sorted(root.rglob("experiment.json")):
         folder = exp.parent
         if (folder.parent / "study.json").exists():
             continue  # one row of a study: shown on the study's page (:func:`study_page`)
         run_json = folder / "run.json"
-        jobs = []
-        for job in sorted((folder / "jobs").glob("*.json")):
-            try:
-                jobs.append(json.loads(job.read_text(encoding="utf-8")))
-            except (OSError, ValueError):
-                continue  # a damaged file is not a result (REP-10)
+        jobs = list(stored_results(folder).values())  # loose and packed (REP-10b); a damaged file is no result
         found.append(
             Run(
                 folder,

@@ -36,7 +36,7 @@ from .diagnose import diagnose_folder
 from .experiment import METHODS, PRESETS, REPRODUCTION_MARK, Experiment, camera_sweep, marked, marks_of, preset
 from .report import write_comparison
 from .run import Terminated, load_experiment, run_experiment, write_outputs
-from .store import FolderLock, check_digest, claim_folder, describe, finished_jobs, invalid_jobs
+from .store import PACK, FolderLock, check_digest, claim_folder, describe, finished_jobs, invalid_jobs, pack_folder
 from .study import STUDIES, read_study, study
 from .study_report import VERDICT_MARKS
 from .study_run import claim_study, invalid_study_jobs, run_study, write_study_outputs
@@ -114,6 +114,12 @@ def build_parser() -> argparse.ArgumentParser:
         "the simulated camera (xol.sim.vision), beside the true-state run",
     )
     p.add_argument("--report-only", action="store_true", help="only regenerate summary, figures and report")
+    p.add_argument(
+        "--pack",
+        action="store_true",
+        help="pack OUT's job files (a study's: every row's) into jobs.jsonl.gz, then regenerate the outputs "
+        "(REP-10b; a finished run packs itself); implies --report-only",
+    )
     p.add_argument(
         "--diagnose",
         nargs="?",
@@ -243,6 +249,8 @@ def _main(args: argparse.Namespace) -> int:
         raise ConfigError("REP-13", "--workers must be at least 1", args.workers)
     if args.variant is not None and args.study is None:
         raise ConfigError("STU-6", "--variant needs --study", args.variant)
+    if args.pack:
+        args.report_only = True  # REP-10b: packing regenerates the outputs, as --report-only does
     if args.study is not None:
         return _study(args)
     if args.ray_address is not None:
@@ -289,6 +297,8 @@ def _main(args: argparse.Namespace) -> int:
     try:
         if args.report_only:
             _report_invalid(exp, out)
+            if args.pack:
+                _packed(out, pack_folder(out, lock=False))
             if args.diagnose is not None:
                 diagnose_folder(out, exp, finished_jobs(out, exp), args.diagnose, progress=not args.no_progress)
             made = write_outputs(exp, out)
@@ -346,6 +356,10 @@ def _study(args: argparse.Namespace) -> int:
         with FolderLock(out):  # REP-18, STU-6a: as a sweep's --report-only
             claim_study(out, st)
             _name_invalid(invalid_study_jobs(st, out))
+            if args.pack:
+                for v in st.variants:
+                    if (out / v.name).is_dir():
+                        _packed(out / v.name, pack_folder(out / v.name))
             made = write_study_outputs(st, out, lock=False)
     else:
         executor = "ray" if (args.ray is not None or args.ray_address is not None) else "pool"
@@ -381,6 +395,11 @@ def _study(args: argparse.Namespace) -> int:
     print(f"report:  {made['report']}")
     print(f"table:   {made['csv']}")
     return 0
+
+
+def _packed(out: Path, counts: tuple[int, int]) -> None:
+    """Say what :func:`~xol.sim.reproduce.store.pack_folder` did (REP-10b)."""
+    print(f"{out}: {counts[0]} results in {PACK} ({counts[1]} job files packed)", file=sys.stderr)
 
 
 def _report_invalid(exp: Experiment, out: Path) -> None:

@@ -3,7 +3,8 @@
 Layout of ``OUT`` (default ``results/reproduce/<preset>``)::
 
     experiment.json        the sweep (Experiment.as_dict), written first
-    jobs/<job.name>.json   one result per (method, gamma, seed)
+    jobs/<job.name>.json   one result per (method, gamma, seed), as each job finishes
+    jobs.jsonl.gz          the packed results: the job files of a finished sweep (REP-10b)
     summary.csv            block rates, mean and spread across seeds
     blocks.csv             block rates per seed
     figures/*.png          Figs. 6-9 and 16 in the paper's style
@@ -15,11 +16,21 @@ Layout of ``OUT`` (default ``results/reproduce/<preset>``)::
 A result file is written to a temporary file in the same folder, flushed
 and fsynced, then renamed over its final name with :func:`os.replace`, so a
 reader sees either no file or a whole one, even after ``kill -9`` (REP-10).
+
+A finished sweep's job files are *packed* (REP-10b, :func:`pack_folder`):
+one gzip file of one JSON line per job, sorted by job name and written
+byte for byte the same for the same results, so that a committed run is
+one file that does not change when nothing in it does.  Every reader
+(:func:`stored`, and through it :func:`finished_jobs`, :func:`invalid_jobs`,
+a resumed run) reads both: a loose file, written later, stands before the
+packed copy of the same job.
 """
 
 from __future__ import annotations
 
 import fcntl
+import gzip
+import io
 import json
 import os
 import shutil
@@ -35,6 +46,8 @@ from .experiment import JOB_FORMAT, Experiment, Job
 __all__ = [
     "write_json_atomic",
     "write_text_atomic",
+    "write_bytes_atomic",
+    "pack_bytes",
     "job_path",
     "load_result",
     "check_result",
@@ -49,6 +62,10 @@ __all__ = [
     "claim_folder",
     "read_experiment",
     "set_aside",
+    "PACK",
+    "stored",
+    "stored_results",
+    "pack_folder",
 ]
 
 #: Prefix of the temporary files of :func:`write_json_atomic`; never a result.
@@ -65,7 +82,12 @@ def write_json_atomic(path: Path | str, data: Any) -> Path:
 
 
 def write_text_atomic(path: Path | str, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically (REP-10).
+    """Write ``text`` to ``path`` atomically, UTF-8 (REP-10): :func:`write_bytes_atomic`."""
+    return write_bytes_atomic(path, text.encode("utf-8"))
+
+
+def write_bytes_atomic(path: Path | str, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically (REP-10).
 
     To a temporary file in the same folder, flushed and fsynced, renamed
     over ``path`` with :func:`os.replace`; then the folder is fsynced so the
@@ -85,8 +107,8 @@ def write_text_atomic(path: Path | str, text: str) -> Path:
     except OSError as exc:
         raise _naming(exc, path) from exc
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -190,41 +212,162 @@ def check_result(data: Any, job: Job) -> str | None:
     return None
 
 
+#: The packed results of a folder (REP-10b): gzip, one ``{"name": ..., "result": ...}`` JSON line per job.
+PACK = "jobs.jsonl.gz"
+
+#: ``{pack path: ((mtime_ns, size), {name: result or the reason it is unreadable})}``: a pack is read once.
+_PACKS: dict[str, tuple[tuple[int, int], dict[str, Any]]] = {}
+
+
+class _Unreadable(str):
+    """Why an entry of a pack could not be read (kept in place of its result)."""
+
+
+def _pack(out: Path | str) -> dict[str, Any]:
+    """The entries of ``out``'s pack by job name ({} without one); an unreadable pack is one entry, ``""``."""
+    path = Path(out) / PACK
+    try:
+        st = path.stat()
+    except OSError:
+        return {}
+    key = (st.st_mtime_ns, st.st_size)
+    cached = _PACKS.get(str(path))
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    entries: dict[str, Any] = {}
+    try:
+        with gzip.open(path, "rt", encoding="utf-8") as fh:
+            for n, line in enumerate(fh, 1):
+                try:
+                    item = json.loads(line)
+                    name = item["name"]
+                    if not isinstance(name, str):
+                        raise TypeError(name)
+                    entries[name] = item["result"]
+                except (ValueError, KeyError, TypeError, RecursionError) as exc:
+                    entries[f"{PACK}:{n}"] = _Unreadable(f"unreadable line {n} ({type(exc).__name__})")
+    except (OSError, EOFError, ValueError) as exc:  # a damaged gzip stream
+        entries[""] = _Unreadable(f"unreadable pack ({type(exc).__name__})")
+    _PACKS[str(path)] = (key, entries)
+    return entries
+
+
+def stored(out: Path | str, job: Job) -> tuple[Any, str | None]:
+    """What ``out`` holds for ``job``: ``(data, None)``, ``(None, why unreadable)``, or ``(None, None)`` (REP-10b).
+
+    The loose file ``jobs/<name>.json`` stands before the pack's entry of the
+    same name; the data is not yet checked (:func:`check_result`).
+    """
+    path = job_path(out, job)
+    if path.exists():
+        try:
+            return json.loads(path.read_text(encoding="utf-8")), None
+        except (OSError, ValueError, RecursionError) as exc:
+            return None, f"unreadable ({type(exc).__name__})"
+    data = _pack(out).get(job.name)
+    if isinstance(data, _Unreadable):
+        return None, str(data)
+    return data, None
+
+
+def stored_results(out: Path | str) -> dict[str, Any]:
+    """Every result ``out`` holds, by job name, packed and loose (a loose file first), unchecked (REP-10b).
+
+    An unreadable loose file or pack line is left out; for the docs and other
+    readers that take a folder as it is.
+    """
+    found = {k: v for k, v in _pack(out).items() if not isinstance(v, _Unreadable)}
+    jobs = Path(out) / "jobs"
+    if jobs.is_dir():
+        for path in sorted(jobs.glob("*.json")):
+            try:
+                found[path.stem] = json.loads(path.read_text(encoding="utf-8"))
+            except (OSError, ValueError, RecursionError):
+                continue
+    return dict(sorted(found.items()))
+
+
 def is_finished(out: Path | str, job: Job) -> bool:
-    """Whether ``job`` has a valid result in ``out`` (REP-11)."""
-    return load_result(job_path(out, job), job) is not None
+    """Whether ``job`` has a valid result in ``out``, loose or packed (REP-11, REP-10b)."""
+    data, _ = stored(out, job)
+    return data is not None and check_result(data, job) is None
 
 
 def finished_jobs(out: Path | str, exp: Experiment) -> dict[Job, dict]:
-    """The jobs of ``exp`` with a valid result in ``out``, with their results."""
+    """The jobs of ``exp`` with a valid result in ``out`` (loose or packed), with their results."""
     found = {}
     for job in exp.jobs():
-        data = load_result(job_path(out, job), job)
-        if data is not None:
+        data, _ = stored(out, job)
+        if data is not None and check_result(data, job) is None:
             found[job] = data
     return found
 
 
 def invalid_jobs(out: Path | str, exp: Experiment) -> dict[Job, str]:
-    """The jobs of ``exp`` whose file exists but is not a valid result, with the reason (REP-11).
+    """The jobs of ``exp`` whose stored result (loose or packed) is not a valid one, with the reason (REP-11).
 
     They are run again; the CLI names them, so a corrupt file is reported
     and never counted.
     """
     bad = {}
     for job in exp.jobs():
-        path = job_path(out, job)
-        if not path.exists():
-            continue
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError, RecursionError) as exc:
-            bad[job] = f"unreadable ({type(exc).__name__})"
-            continue
-        why = check_result(data, job)
+        data, why = stored(out, job)
+        if why is None and data is not None:
+            why = check_result(data, job)
         if why is not None:
             bad[job] = why
+    broken = _pack(out).get("")
+    if broken is not None and exp.jobs():
+        bad.setdefault(exp.jobs()[0], str(broken))
     return bad
+
+
+def pack_bytes(results: dict[str, Any]) -> bytes:
+    """The pack of ``results`` (job name -> result): the same bytes for the same results (REP-10b).
+
+    Lines sorted by name, keys sorted, no gzip time stamp or file name.
+    """
+    buf = io.BytesIO()
+    with gzip.GzipFile(fileobj=buf, mode="wb", mtime=0, filename="", compresslevel=9) as gz:
+        for name in sorted(results):
+            line = json.dumps({"name": name, "result": results[name]}, sort_keys=True, separators=(",", ":"))
+            gz.write(line.encode("utf-8") + b"\n")
+    return buf.getvalue()
+
+
+def pack_folder(out: Path | str, *, lock: bool = True) -> tuple[int, int]:
+    """Pack ``out``'s loose job files into ``out/jobs.jsonl.gz``; return ``(packed, loose files removed)`` (REP-10b).
+
+    The pack is the old pack's entries with every readable loose file
+    merged in (a loose file replaces the entry of its name), written
+    atomically (:func:`write_bytes_atomic`); only then are the loose files
+    it holds removed, so a crash at any point loses nothing.  An unreadable
+    loose file is left where it is.  With ``lock`` it takes the folder's lock
+    (REP-18); False if the caller holds it.
+    """
+    out = Path(out)
+    if lock:
+        with FolderLock(out):
+            return pack_folder(out, lock=False)
+    results = {k: v for k, v in _pack(out).items() if not isinstance(v, _Unreadable)}
+    loose: list[Path] = []
+    jobs = out / "jobs"
+    if jobs.is_symlink():  # another folder's job files (a study's borrowed baseline): never moved from here
+        return len(results), 0
+    for path in sorted(jobs.glob("*.json")) if jobs.is_dir() else []:
+        try:
+            results[path.stem] = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError, RecursionError):
+            continue
+        loose.append(path)
+    if not loose:
+        return len(results), 0
+    write_bytes_atomic(out / PACK, pack_bytes(results))
+    for path in loose:
+        path.unlink()
+    if jobs.is_dir() and not any(jobs.iterdir()):
+        jobs.rmdir()
+    return len(results), len(loose)
 
 
 def remove_partial(out: Path | str) -> list[Path]:
