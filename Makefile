@@ -6,21 +6,34 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 EXTRAS ?= test,sim,conformance,docs,ray
 
-.PHONY: demo test lint bench docs docs-check vectors spec-index clean venv
+.PHONY: demo test wheel-test lint bench docs docs-check vectors spec-index clean venv
 
 venv: $(STAMP)
 
-$(STAMP): pyproject.toml setup.py
+# The install's own output (pip -v: the build backend's too) goes to $(INSTALL_LOG), which
+# tests/packaging reads: it must hold no packaging warning.  A SOURCES.txt left in xol.egg-info/
+# by an older install would still list files that are no longer package data: it goes first.
+INSTALL_LOG := $(VENV)/install.log
+$(STAMP): pyproject.toml setup.py MANIFEST.in
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	@echo "installing xol with the extras $(EXTRAS) into $(VENV) (the first time takes minutes; log: $(INSTALL_LOG))"
+	rm -rf xol.egg-info
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[$(EXTRAS)]"
+	$(PY) -m pip install -v -e ".[$(EXTRAS)]" > $(INSTALL_LOG) 2>&1 || { tail -n 40 $(INSTALL_LOG); exit 1; }
 	touch $(STAMP)
 
 demo: $(STAMP)
 	$(PY) -m xol.demo
 
+# The times are measured on 2 cores (README, Quick start); pytest's last line says how long it took.
 test: lint
-	$(PY) -m pytest -q -n 2 --dist loadgroup
+	@echo "make test: about 5 minutes on an idle 2-core machine, 20 or more on a busy one"
+	$(PY) -m pytest -q -n 2 --dist loadgroup -m "not wheel"
+
+# The built wheel installed into a fresh venv runs `xol demo --no-reproduce` and `xol conform`
+# (tests/packaging; a few minutes, and the package registry for the wheel's dependencies).
+wheel-test: $(STAMP)
+	$(PY) -m pytest -q -n 0 -m wheel tests/packaging
 
 # Lint and format check (ruff) over the whole tree, and a type check (mypy) of
 # reference/, sim/ and conformance/ seen as the one package `xol`.

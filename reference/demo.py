@@ -77,10 +77,13 @@ def prj_example(out=print) -> None:
     out("")
 
 
+#: The quick reproduction, the one part that ``--no-reproduce`` skips.
+REPRODUCE = "xol.sim.reproduce.cli:run_demo"
+
 #: Further demo parts: (title, "module:function"), run if importable.
 PARTS = [
     ("conformance suite against the reference adapter", "xol.conformance.runner:run_demo"),
-    ("quick reproduction of the paper's experiments", "xol.sim.reproduce.cli:run_demo"),
+    ("quick reproduction of the paper's experiments", REPRODUCE),
 ]
 
 
@@ -91,12 +94,17 @@ def main(argv: list[str] | None = None) -> int:
         description="Print the worked examples of spec/core.md, then run the conformance suite "
         "against the reference and the quick reproduction (minutes; it writes results/ in the current folder).",
     )
-    parser.parse_args(sys.argv[1:] if argv is None else argv)
+    parser.add_argument(
+        "--no-reproduce", action="store_true", help="skip the quick reproduction (it needs the sim extra and minutes)"
+    )
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     print("xol demo: the worked examples of spec/core.md\n")
     fig1()
     prj_example()
     status = 0
     for title, target in PARTS:
+        if args.no_reproduce and target == REPRODUCE:
+            continue
         module_name, func = target.split(":")
         try:
             module = importlib.import_module(module_name)

@@ -138,7 +138,6 @@ def test_every_option_has_a_bad_value_case(name):
     assert not missing, f"xol {name}: options without a bad-value case: {sorted(missing)}"
 
 
-@pytest.mark.xfail(reason="conform branch", strict=False)
 @pytest.mark.parametrize(
     "args",
     [
@@ -146,7 +145,9 @@ def test_every_option_has_a_bad_value_case(name):
         "--family nope --python xol.conformance.reference:make",
         "--vectors /nonexistent --python xol.conformance.reference:make",
         "--junit /dev/null/x --python xol.conformance.reference:make",
-        "vectors check --dir /dev/null/x",
+        # still open: `xol vectors check --dir` with a folder that cannot exist reports every family stale
+        # (exit 1, a diff per file) instead of one line with status 2
+        pytest.param("vectors check --dir /dev/null/x", marks=pytest.mark.xfail(reason="conform branch", strict=True)),
     ],
 )
 def test_conform_options_later(args, capsys):

@@ -1,0 +1,1 @@
+"""Packaging: the wheel, its contents and the install logs (issue 31)."""
