@@ -139,12 +139,26 @@ class Game:
             if self.holder is not None:
                 if action is None:
                     return
-                decision: tuple[int, int] | None = (self.holder, int(action))
+                self.cycle(action)
                 action = None
             else:
-                decision = self._follow
-            self._cycle(decision)
-            self._sense()
+                self.cycle()
+
+    def cycle(self, action: int | None = None) -> None:
+        """Run one cycle: the holder's ``action`` if a decision is due (else ignored), then sense (KEEP-4, KEEP-7).
+
+        For drawing every cycle of an episode; :meth:`advance` runs cycles to the next decision.
+        """
+        if self.outcome is not None:
+            return
+        if self.holder is not None:
+            if action is None:
+                raise ValueError("a decision is due: cycle() needs the holder's action")
+            decision: tuple[int, int] | None = (self.holder, int(action))
+        else:
+            decision = self._follow
+        self._cycle(decision)
+        self._sense()
 
     # --- one cycle ----------------------------------------------------------------------
     def _cycle(self, decision: tuple[int, int] | None) -> None:
