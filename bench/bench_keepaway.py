@@ -4,8 +4,10 @@
 cycles per CPU second under the hand-coded, random and always-hold keepers
 (resets counted in), bare pymunk stepping the same bodies, the cost of the
 issue's experiment (10 seeds x 30 simulated hours = 1.08 M cycles a seed, 10.8 M in all) at
-the measured rate, and a profile of the hand-coded run.  Figures are
-printed, never asserted; the target is 10,000 cycles per CPU second.
+the measured rate, the CPU seconds per simulated hour of every arm of ``xol keepaway``
+(its learner's decisions counted in) and the full experiment's cost from them, and a
+profile of the hand-coded run.  Figures are printed, never asserted; the target is
+10,000 cycles per CPU second.
 """
 
 from __future__ import annotations
@@ -18,10 +20,13 @@ import time
 import numpy as np
 
 from xol.sim.keepaway import POLICIES, Game, KeepawayConfig
+from xol.sim.keepaway.experiment import PRESETS, run_job
 
 CYCLES = 20_000
 TARGET = 10_000
 EXPERIMENT_CYCLES = 10 * 30 * 3600 * 10  # 10 seeds x 30 h x 3600 s x 10 cycles/s
+#: Simulated hours of each arm's timing run (the learners start from scratch: an early-training rate).
+ARM_HOURS = 0.1
 
 
 def _one_core() -> None:
@@ -70,6 +75,15 @@ def main() -> None:
     )
     hours = EXPERIMENT_CYCLES / rates["hand"] / 3600
     print(f"the experiment, 10 seeds x 30 simulated h ({EXPERIMENT_CYCLES / 1e6:.0f} M cycles): {hours:.1f} CPU-hours")
+    full = PRESETS["full"]
+    total = 0.0
+    for arm in full.arms:
+        record = run_job(arm, 0, ARM_HOURS)
+        per_hour = record["cpu_seconds"] / (sum(record["cycles"]) * cfg.cycle / 3600)
+        total += per_hour * full.hours * full.seeds
+        print(f"xol keepaway arm {arm:22s} {per_hour:7.1f} CPU s per simulated hour")
+    what = f"{full.seeds} seeds x {full.hours:g} h x {len(full.arms)} arms"
+    print(f"xol keepaway --preset full ({what}): {total / 3600:.1f} CPU-hours")
     profile = cProfile.Profile()
     profile.runcall(cycle_rate, "hand", 5_000)
     pstats.Stats(profile).sort_stats("tottime").print_stats(8)
