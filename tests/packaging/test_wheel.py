@@ -111,7 +111,11 @@ def test_the_wheel_has_the_size_of_a_library(built):
 
 def test_the_wheel_holds_no_committed_results(built):
     wheel, _ = built
-    results = [n for n in names(wheel) if n.startswith(RESULTS) or n.endswith((".gif", ".png", ".csv", ".jsonl"))]
+    results = [
+        n
+        for n in names(wheel)
+        if n.startswith(RESULTS) or "/example/" in n or n.endswith((".gif", ".png", ".csv", ".jsonl"))
+    ]
     assert results == []
 
 
