@@ -56,7 +56,8 @@ WINDOW = 1000
 #: Format of a job file.
 VERSION = 1
 
-_PARP_KINDS = {"kinds": ("taken", "out")}
+#: Improved PARP's penalty kinds, in order of importance: the two ways an episode ends.
+_KINDS = ("taken", "out")
 
 #: Arm name -> (what it is, builder ``(config, rng) -> decider``).
 ARMS: dict[str, tuple[str, Callable[[KeepawayConfig, np.random.Generator], Any]]] = {
@@ -66,11 +67,11 @@ ARMS: dict[str, tuple[str, Callable[[KeepawayConfig, np.random.Generator], Any]]
     "sarsa": ("SMDP Sarsa on tile coding (KEEP-14)", lambda c, r: SarsaKeeper(c, r)),
     "improved_parp": (
         "Improved PARP, mapping pass, kinds taken and out",
-        lambda c, r: XolKeeper("improved_parp", c, r, mapping="pass", **_PARP_KINDS),
+        lambda c, r: XolKeeper("improved_parp", c, r, mapping="pass", kinds=_KINDS),
     ),
     "improved_parp_survive": (
         "Improved PARP, mapping survive (4 s), kinds taken and out",
-        lambda c, r: XolKeeper("improved_parp", c, r, mapping="survive", **_PARP_KINDS),
+        lambda c, r: XolKeeper("improved_parp", c, r, mapping="survive", kinds=_KINDS),
     ),
     "paps": ("PAPS, mapping pass", lambda c, r: XolKeeper("paps", c, r, mapping="pass")),
     "q_learning": (

@@ -198,8 +198,7 @@ class Game:
             if math.hypot(keepers[first][0] - bx, keepers[first][1] - by) >= reach:
                 commands[first] = skills.move_velocity(keepers[first], point, cfg)
         if getting_open:
-            pass_from = tuple(point)
-            spots = skills.open_spots(getting_open, pos, takers, pass_from, cfg, self._grid)
+            spots = skills.open_spots(getting_open, pos, takers, point, cfg, self._grid)
             for i, spot in zip(getting_open, spots):
                 if math.hypot(spot[0] - keepers[i][0], spot[1] - keepers[i][1]) >= cfg.get_open_buffer:
                     commands[i] = skills.move_velocity(keepers[i], spot, cfg)

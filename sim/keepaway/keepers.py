@@ -33,7 +33,7 @@ import bisect
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -156,7 +156,7 @@ class SarsaKeeper:
         from .sarsa import SarsaConfig
 
         cfg = SarsaConfig(**sarsa)
-        coder = TileCoder(keepaway_widths(config.n_keepers), observation_space(config).high, cfg.tilings)
+        coder = TileCoder(keepaway_widths(config.n_keepers), observation_space(config).high.tolist(), cfg.tilings)
         self.agent = TileSarsa(config.n_actions, coder, cfg, seed=rng)
         self._last: float | None = None
 
@@ -241,7 +241,7 @@ class XolKeeper:
                 self._pending = False
         if not self._pending:
             self._began = now
-        a = int(self.agent.act(self.discretise(state)))
+        a = cast(int, self.agent.act(self.discretise(state)))  # the actions are 0 .. n_keepers - 1
         self._pending = True
         self._passer = holder if a != 0 else None
         return a

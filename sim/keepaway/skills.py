@@ -193,7 +193,7 @@ def _lane_open_to(dx: float, dy: float, lanes: Sequence[tuple[float, float, floa
     return True
 
 
-def lane_is_open(start: XY, points: Sequence[XY], takers: Sequence[XY], width: float) -> np.ndarray:
+def lane_is_open(start: XY, points: Sequence[XY] | np.ndarray, takers: Sequence[XY], width: float) -> np.ndarray:
     """Whether no taker lies in the cone from ``start`` to each of ``points`` (framework ``getNrInSetInCone``).
 
     A taker ``T`` is in the cone to ``P`` when its foot ``Q`` on the line
