@@ -451,9 +451,43 @@ def _print_summary(rates, made, out: Path, wall: float | None = None) -> None:
         print(f"wall time: {wall:.1f} s")
 
 
+#: What ``make demo`` says after the quick reproduction (REP-21): what 4 seeds can decide, and what to try next.
+DEMO_AFTER = """
+What this quick run can and cannot decide.  It has 4 seeds per arm and 400
+trials at a coarser decision (30 ms).  A seed's late success is nearly all or
+nothing, so 4 seeds give intervals tens of points wide: its verdicts are mostly
+"inconclusive" or "too few seeds", and it can neither confirm nor refute the
+paper.  It shows that everything runs, and what the learning curves look like.
+
+What the committed 100-seed runs find (sim/reproduce/example/marks/), one
+sentence per reading of PRJ's "penalty state" (spec/core.md I-3):
+{sentences}
+
+Next:
+  1. Read the results with their figures: sim/reproduce/example/marks/study.md,
+     or the docs (make docs; docs/_build/html/reproduction/index.html).
+  2. Continue the full protocol under Fig. 2 as written (it resumes; hours):
+     xol reproduce --study marks --out sim/reproduce/example/marks
+  3. Train a learner on a task of your own: docs/howto/train-your-own-env.md,
+     and docs/howto/which-learner.md for which learner to use when.
+"""
+
+
+def demo_sentences() -> str:
+    """The per-reading sentences of :mod:`~xol.sim.reproduce.headline`, or where they live when absent (REP-21)."""
+    from .headline import readings, sentence
+
+    try:
+        return "\n".join(f"- {sentence(r)}" for r in readings())
+    except FileNotFoundError:
+        return "- (an installed package carries no results: they are in the repository's sim/reproduce/example/)"
+
+
 def run_demo() -> int:
-    """``make demo``'s part: the ``--quick`` reproduction, its summary table and the paths of its outputs."""
-    return main(["--quick"])
+    """``make demo``'s part: the ``--quick`` reproduction, its summary, what it can decide and what to try next."""
+    code = main(["--quick"])
+    print(DEMO_AFTER.format(sentences=demo_sentences()))
+    return code
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -62,3 +62,14 @@ def test_the_committed_readings_read():
     s21 = reading("default")
     assert s21.complete == 100 and s21.seeds == 100
     assert sentence(s21).startswith("Under §2.1's definition (the learners' default), on 100 seeds:")
+
+
+@pytest.mark.spec("REP-21")
+def test_the_demo_ends_with_what_four_seeds_cannot_decide_and_the_two_sentences():
+    from xol.sim.reproduce.cli import DEMO_AFTER, demo_sentences
+
+    lines = demo_sentences().splitlines()
+    assert len(lines) == 2 and lines[0].startswith("- Under Fig. 2 as written") and "§2.1" in lines[1]
+    text = DEMO_AFTER.format(sentences=demo_sentences())
+    assert "4 seeds" in text and "neither confirm nor refute" in text
+    assert text.count("xol reproduce --study marks") == 1 and "which-learner" in text
