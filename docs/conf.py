@@ -75,6 +75,7 @@ exclude_patterns = [
     "**/README.md",
     # included by reproduction/index.md, written by _ext/xol_results.py
     "reproduction/runs.md",
+    "reproduction/headline.md",
 ]
 nitpicky = True
 suppress_warnings = [

@@ -411,8 +411,20 @@ def _write_pages(folder: Path, pages: dict[str, str]) -> None:
             stale.unlink()
 
 
+#: The per-reading sentences of what the reproduction finds (REP-21), included by the front page and the results.
+HEADLINE = DOCS / "reproduction" / "headline.md"
+
+
+def write_headline() -> None:
+    """Write :data:`HEADLINE` from the ``marks`` study's job files (``xol.sim.reproduce.headline``)."""
+    from xol.sim.reproduce.headline import markdown
+
+    _write(HEADLINE, markdown() + "\n")
+
+
 def write_result_pages(app=None) -> list[Run]:
     """Write a page per committed run and study and their tables; remove pages of runs that are gone."""
+    write_headline()
     all_runs = runs()
     _write_pages(OUT, {f"{run.slug}.md": page(run) for run in all_runs})
     _write(TABLE, table(all_runs))

@@ -73,3 +73,15 @@ def test_the_demo_ends_with_what_four_seeds_cannot_decide_and_the_two_sentences(
     text = DEMO_AFTER.format(sentences=demo_sentences())
     assert "4 seeds" in text and "neither confirm nor refute" in text
     assert text.count("xol reproduce --study marks") == 1 and "which-learner" in text
+
+
+@pytest.mark.spec("REP-21")
+def test_the_readme_gives_the_sentences_of_the_committed_job_files():
+    from pathlib import Path
+
+    from xol.sim.reproduce.headline import BEGIN, END, markdown
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    block = readme.split(BEGIN, 1)[1].split(END, 1)[0].strip()
+    # run `python -m xol.sim.reproduce.headline --write README.md` after committing job files
+    assert block == markdown().strip()
