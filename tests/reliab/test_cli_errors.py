@@ -66,6 +66,8 @@ CASES = [
     ("reproduce", "--preset test --gammas 2"),
     ("reproduce", "--preset test --methods bogus"),
     ("reproduce", "--preset test --decision-period 0"),
+    ("reproduce", "--preset test --mark fig3 --out {T}/r"),
+    ("reproduce", "--pack --out {F}/x"),
     ("reproduce", "--preset test --ray nowhere"),
     ("reproduce", "--preset test --ray-address 127.0.0.1:1 --out {T}/r"),
     ("reproduce", "--preset test --ray a:1 --ray-address b:2"),
