@@ -334,14 +334,15 @@ def summarize(records: list[dict]) -> list[dict]:
 def table(rows: list[dict]) -> str:
     """The Markdown table of :func:`summarize`'s rows: the best final success of each task in bold."""
     lines = [
-        "| task (episodes) | learner | final success (95 % interval) | level | episodes to level: median "
+        "| task | learner | final success (95 % interval) | level | episodes to level: median "
         "(seeds reached) | penalties per episode, final |",
         "|---|---|---|---|---|---|",
     ]
     last = None
+    seeds = {t: max(r["seeds"] for r in rows if r["task"] == t) for t in {r["task"] for r in rows}}
     for r in rows:
         task = TASKS[r["task"]]
-        cell = "" if r["task"] == last else f"{task.title} ({task.episodes})"
+        cell = "" if r["task"] == last else f"{task.title} ({task.episodes} episodes, {seeds[r['task']]} seeds)"
         last = r["task"]
         success = f"{r['final_success']:.2f} ({r['low']:.2f}–{r['high']:.2f})"
         if r["best"]:
