@@ -66,7 +66,9 @@ JS = "node conformance/examples/xol_adapter.js"
 PY = "python3 conformance/examples/python/detours_adapter.py"
 SAMPLES: dict[str, Sample] = {
     "js-strict": Sample(("conform", "--impl", JS, "--strict")),
-    "old-adapter": Sample(("conform", "--python", "docs.samples:old_adapter", "--family", "prj,beyond,learner_rpm", "--strict")),
+    "old-adapter": Sample(
+        ("conform", "--python", "docs.samples:old_adapter", "--family", "prj,beyond,learner_rpm", "--strict")
+    ),
     "js-broken-detours": Sample(
         ("conform", "--impl", "node {dir}/broken/xol_adapter.js", "--family", "detours", "--failures", "3"), _broken_js
     ),

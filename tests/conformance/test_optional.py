@@ -182,14 +182,14 @@ class WrongPolicyOf(ReferenceAdapter):
 
 
 @pytest.mark.spec("CONF-18", "VEC-7")
-@pytest.mark.parametrize("clause", ["SEL-4", "KIND-5"])
+@pytest.mark.parametrize("clause", ["SEL-4a", "KIND-5"])
 def test_a_may_variant_of_the_optional_family_stays_optional(clause):
-    """A failed vector citing a MAY clause (here SEL-4) is optional; one citing none fails the run."""
+    """A failed vector citing a MAY clause (here SEL-4a, RPM mode) is optional; one citing none fails the run."""
     target = next(v["id"] for v in BEYOND if clause in v["clauses"] and v["generator"]["name"] != "hand")
     run = run_suite(in_process(lambda: WrongPolicyOf(target)), families=["beyond"], suite=SUITE)
     r = by_id(run)[target]
-    assert r.status == "fail" and r.required == (clause != "SEL-4")
-    assert report.exit_code(run) == (0 if clause == "SEL-4" else 1)
+    assert r.status == "fail" and r.required == (clause != "SEL-4a")
+    assert report.exit_code(run) == (0 if clause == "SEL-4a" else 1)
 
 
 @pytest.mark.spec("VEC-19", "CONF-9", "VEC-14")
@@ -221,7 +221,11 @@ def test_rejected_events_are_end_or_set_gamma_events_and_the_rest_succeed():
         for r in v["expected"]["output"]["rejected"]:
             event = trace[r["event"]]
             assert "observation" not in event, v["id"]
-            assert r["clause"] == ("GAM-1" if "set_gamma" in event else "KIND-3"), v["id"]
+            # a set_gamma to a learner without gamma is refused citing PROTO-13 (beyond/set-gamma-rpm)
+            no_gamma = v["input"]["learner"] != "ImprovedPARP"
+            assert r["clause"] == ("KIND-3" if "set_gamma" not in event else "PROTO-13" if no_gamma else "GAM-1"), v[
+                "id"
+            ]
     rejected = {r["event"] for v in BEYOND for r in v["expected"].get("output", {}).get("rejected", [])}
     assert rejected
 
@@ -298,7 +302,7 @@ def test_the_reference_answers_set_gamma_and_names_gam_1():
     rpm = {**create, "seq": 4, "agent": "y", "learner": "RPM", "config": {}}
     adapter.handle(rpm)
     none = adapter.handle({"cmd": "set_gamma", "seq": 5, "agent": "y", "gamma": 0.5})
-    assert "error" in none and "clause" not in none["error"]
+    assert none["error"]["clause"] == "PROTO-13", "a learner without gamma refuses set_gamma citing PROTO-13"
 
 
 @pytest.mark.spec("KIND-1")

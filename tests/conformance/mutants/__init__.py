@@ -598,6 +598,22 @@ class _ParpUntriedClosed(xol.PARP):
         return set()
 
 
+class _RejectedEndClearsEpisode(xol.ImprovedPARP):
+    """Improved PARP with kinds that drops the episode under way when it refuses a penalty's kind (KIND-3)."""
+
+    def end_episode(self, outcome, kind=None):
+        try:
+            super().end_episode(outcome, kind)
+        except xol.SpecError:
+            self._trace.clear()
+            raise
+
+
+def _kinds_know_selected(config: dict) -> dict:
+    """KIND-3 read to the letter: with kinds, the known rules those of N > 0 whatever ``known`` says (B-1)."""
+    return {**config, "known": "selected"} if config.get("kinds") else config
+
+
 class _SetGammaWithoutGammaAccepted(ReferenceAdapter):
     """The reference adapter answering a set_gamma to a learner without gamma with an empty result (PROTO-13)."""
 
@@ -988,6 +1004,16 @@ MUTANTS: list[Mutant] = [
         ("beyond/set-gamma-rpm",),
     ),
     Mutant(
+        "rejected_end_clears_episode",
+        "with kinds, a refused penalty end drops the episode under way",
+        learner_mutant("ImprovedPARP", _RejectedEndClearsEpisode),
+    ),
+    Mutant(
+        "kinds_know_only_selected",
+        "with kinds, the known rules those of N > 0 (KIND-3 read to the letter, not B-1)",
+        config_mutant("ImprovedPARP", _kinds_know_selected),
+    ),
+    Mutant(
         "rpm_fallback_skips_irrational",
         "RPM's fallback leaving the irrational rules out",
         learner_mutant("RPM", _RpmFallbackSkipsIrrational),
@@ -1002,6 +1028,8 @@ BEYOND_MUTANTS = (
     "set_gamma_resets_counts",
     "one_cut_for_all_kinds",
     "set_gamma_without_gamma_accepted",
+    "rejected_end_clears_episode",
+    "kinds_know_only_selected",
 )
 
 # ``xol conform --python tests.conformance.mutants:<name>``
