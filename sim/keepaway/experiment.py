@@ -268,14 +268,15 @@ def _at(hours: np.ndarray, means: np.ndarray, h: float) -> float:
     return float(means[i]) if i >= 0 else math.nan
 
 
-def summarise(jobs: dict[str, dict[int, dict]], reference: str = "hand") -> dict:
+def summarise(jobs: dict[str, dict[int, dict]], reference: str = "hand", window: int = WINDOW) -> dict:
     """The report's numbers (KEEP-18).
 
     For every arm: the seeds; the window mean at each whole simulated hour
     and at the end, across seeds as mean and 95 % t half-width; the
     episodes' mean duration over the whole run; and the first simulated
-    hour at which the window mean reached the ``reference`` arm's duration
-    (its episodes pooled over seeds), per seed (None if never).
+    hour at which a full window (from the ``window``-th episode on) reached
+    the ``reference`` arm's duration (its episodes pooled over seeds), per
+    seed (None if never): a window of a few lucky episodes does not count.
     """
     ref = None
     if reference in jobs:
@@ -284,7 +285,7 @@ def summarise(jobs: dict[str, dict[int, dict]], reference: str = "hand") -> dict
     arms = {}
     for arm in [a for a in ARMS if a in jobs] + sorted(set(jobs) - set(ARMS)):
         records = jobs[arm]
-        curves = {s: window_means(r) for s, r in sorted(records.items())}
+        curves = {s: window_means(r, window) for s, r in sorted(records.items())}
         top = min(r["hours"] for r in records.values())
         marks = list(range(1, int(math.floor(top)) + 1))
         by_hour = {h: _interval([_at(hs, ms, h) for hs, ms in curves.values()]) for h in marks}
@@ -293,7 +294,7 @@ def summarise(jobs: dict[str, dict[int, dict]], reference: str = "hand") -> dict
         reached: dict[int, float | None] = {}
         if ref is not None:
             for s, (hs, ms) in curves.items():
-                hit = np.flatnonzero(ms >= ref)
+                hit = np.flatnonzero(ms[window - 1 :] >= ref) + window - 1
                 reached[s] = round(float(hs[hit[0]]), 3) if len(hit) else None
         arms[arm] = {
             "what": next(iter(records.values()))["what"],
@@ -310,7 +311,7 @@ def summarise(jobs: dict[str, dict[int, dict]], reference: str = "hand") -> dict
             "reached_reference_at_hours": reached,
             "xol_outcomes": [r.get("xol_outcomes") for _, r in sorted(records.items())],
         }
-    return {"question": QUESTION, "window": WINDOW, "reference": reference, "reference_seconds": ref, "arms": arms}
+    return {"question": QUESTION, "window": window, "reference": reference, "reference_seconds": ref, "arms": arms}
 
 
 def _fmt(pair: tuple[float, float]) -> str:

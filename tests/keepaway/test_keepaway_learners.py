@@ -156,15 +156,20 @@ def test_window_means_and_the_report_on_hand_built_records():
         "hand": {0: job("hand", 0, [50] * 40), 1: job("hand", 1, [50] * 40)},  # 5 s, pooled reference 5 s
         "sarsa": {0: job("sarsa", 0, [20] * 4 + [100] * 30), 1: job("sarsa", 1, [20] * 90)},
     }
-    s = summarise(jobs)
+    s = summarise(jobs, window=5)
     assert s["reference_seconds"] == 5.0 and s["question"] == QUESTION
     sarsa = s["arms"]["sarsa"]
-    # seed 0, 2 s x 4 then 10 s: (8 + 20) / 6 = 4.67 < 5 after 6 episodes, (8 + 30) / 7 = 5.43 after 7, at 38
-    # simulated seconds; seed 1 stays at 2 s
-    assert sarsa["reached_reference_at_hours"] == {0: round(38 / 3600, 3), 1: None}
-    assert sarsa["per_seed_end"] == [round((8 + 300) / 34, 3), 2.0]
+    # seed 0, 2 s x 4 then 10 s: the first full window (episodes 1-5) is 18 / 5 = 3.6 < 5, the next (2-6)
+    # 26 / 5 = 5.2, at 28 simulated seconds; seed 1 stays at 2 s
+    assert sarsa["reached_reference_at_hours"] == {0: round(28 / 3600, 3), 1: None}
+    assert sarsa["per_seed_end"] == [10.0, 2.0]
     m, h = sarsa["window_at_end"]
-    assert m == pytest.approx(((8 + 300) / 34 + 2.0) / 2) and h > 0
+    assert m == pytest.approx(6.0) and h > 0
+    # a window that is full from the first episode: the hand-coded arm reaches its own mean at once
+    assert summarise(jobs, window=1)["arms"]["hand"]["reached_reference_at_hours"] == {
+        0: round(5 / 3600, 3),
+        1: round(5 / 3600, 3),
+    }
 
 
 @pytest.mark.spec("KEEP-18", "CLI-1")
