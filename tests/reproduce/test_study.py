@@ -402,3 +402,6 @@ def test_the_sensitivity_study_is_as_specified():
     speeds = sorted(dict(v.soccer)["opponent_speed"] for v in st.variants if set(dict(v.soccer)) == {"opponent_speed"})
     assert speeds[0] < 0.3 < speeds[-1]  # both sides of the default
     assert sum(len(v.soccer) > 1 and "opponent_speed" in dict(v.soccer) for v in st.variants) >= 2  # combinations
+    fair = st.variant("q-discount-0.999")  # C4 against a long-horizon Q-learning (RI-16)
+    assert fair.learner == (("q_learning", "discount", 0.999),) and not fair.soccer
+    assert borrowed_methods(st, fair) == ("improved_parp", "paps", "random")

@@ -346,3 +346,27 @@ def test_the_report_gives_raw_holm_and_first_verdicts_with_a_legend():
     assert "First criteria (REP-15d)" in text and "random walk − Improved PARP γ=0.8, late TimeOut rate" in text
     family = sum(1 for c in claims for p in c.rows if p.decides and not math.isnan(p.p))
     assert f"the {family} tests of this report" in text
+
+
+@pytest.mark.spec("REP-15a", "REP-15d")
+def test_holm_on_the_first_criteria_gives_the_issues_count_on_the_committed_study():
+    """Issue 29: under Holm, 25 of the 93 decided cells of the sensitivity study's 20 rows (first criteria)
+    become inconclusive, every C3 "not supported" among them; recomputed here from the committed job files."""
+    from pathlib import Path
+
+    from xol.sim.reproduce.study import study
+    from xol.sim.reproduce.study_report import study_rows
+
+    out = Path(__file__).resolve().parents[2] / "sim/reproduce/example/sensitivity"
+    rows = [r for r in study_rows(study("sensitivity"), out) if r.variant.name != "q-discount-0.999"]
+    assert len(rows) == 20
+    first = []
+    for r in rows:
+        for c in r.claims:
+            parts = [Part(p.description, p.comparison, p.criterion) for p in c.v1_rows]
+            first.append(Claim(c.id, "", "", "", parts, c.v1 or "not tested"))
+    adjust(first)
+    decided = [c for c in first if c.verdict in ("confirmed", "not supported")]
+    lost = [c for c in decided if c.holm == "inconclusive"]
+    assert (len(first), len(decided), len(lost)) == (120, 93, 25)
+    assert all(c.holm == "inconclusive" for c in first if c.id == "C3")
