@@ -21,7 +21,7 @@ TINY = JobConfig(trials=6, block=3, soccer=(("decision_period", 40),))
 def test_the_baseline_is_the_full_runs_improved_parp(name):
     st = study(name)
     base = variant_experiment(st, st.variants[0])
-    assert base.job.digest() == PRESETS["full"].job.digest()  # the full run's job files serve as they are
+    assert base.job.digest() == PRESETS["full-s2.1"].job.digest()  # the full run's job files serve as they are
     assert base.seeds == tuple(range(20)) and base.methods == ("improved_parp",)
     assert set(base.gammas) <= set(PRESETS["full"].gammas)
     assert st.claims == name
