@@ -107,6 +107,13 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
             "xol.sim.soccer.*",
         ],
     ),
+    "keepaway": (
+        "Keepaway: `xol.sim.keepaway` on `xol.sim.field`",
+        "3 vs 2 keepaway on pymunk without a RoboCup server (`spec/keepaway.md`): the shared field of round "
+        "players, the referee, the state variables, the fixed policies, the envs, Sarsa, the XoL learners on a "
+        "discretised state and the experiment (`xol keepaway`).",
+        ["xol.sim.field", "xol.sim.field.*", "xol.sim.keepaway", "xol.sim.keepaway.*"],
+    ),
     "vision": (
         "Camera in the loop: `xol.sim.vision`",
         "The simulated camera of the paper's §5 (`spec/vision.md`): images of the field, the colour "
