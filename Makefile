@@ -27,7 +27,7 @@ demo: $(STAMP)
 
 # The times are measured on 2 cores (README, Quick start); pytest's last line says how long it took.
 test: lint
-	@echo "make test: about 5 minutes on an idle 2-core machine, 20 or more on a busy one"
+	@echo "make test: about 2,000 tests on 2 workers: about 5 minutes on an idle 2-core machine, 20 or more on a busy one"
 	$(PY) -m pytest -q -n 2 --dist loadgroup -m "not wheel"
 
 # The built wheel installed into a fresh venv runs `xol demo --no-reproduce` and `xol conform`

@@ -48,16 +48,29 @@ def packaging_warnings(log: str) -> list[str]:
     return [line.strip() for line in log.splitlines() if any(w in line for w in PACKAGING_WARNINGS)]
 
 
+#: Left out of the copy when ``root`` is no git checkout: what installs, builds and test runs write.
+NOT_SOURCE = {".git", ".venv", "build", "dist", "results", "_build", "__pycache__", ".pytest_cache", ".hypothesis"}
+
+
 def source_files(root: Path = ROOT) -> list[str]:
-    """The files a fresh clone of ``root`` would hold once committed: tracked or untracked, not ignored."""
+    """The files a fresh clone of ``root`` would hold once committed: tracked or untracked, not ignored.
+
+    Outside a git checkout (an unpacked archive), every file but those under :data:`NOT_SOURCE` and
+    ``*.egg-info`` folders."""
     proc = subprocess.run(
         ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
         cwd=root,
         capture_output=True,
         text=True,
-        check=True,
     )
-    return [name for name in proc.stdout.split("\0") if name and (root / name).is_file()]
+    if proc.returncode == 0 and (root / ".git").exists():
+        return [name for name in proc.stdout.split("\0") if name and (root / name).is_file()]
+    return [
+        path.relative_to(root).as_posix()
+        for path in root.rglob("*")
+        if path.is_file()
+        and not any(part in NOT_SOURCE or part.endswith(".egg-info") for part in path.relative_to(root).parts)
+    ]
 
 
 def copy_checkout(target: Path, root: Path = ROOT) -> Path:
