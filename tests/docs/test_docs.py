@@ -99,7 +99,9 @@ def test_results_pages_are_read_from_the_committed_runs():
     exp = quick.experiment
     others = [m for m in exp["methods"] if m != "improved_parp"]
     assert quick.expected == len(exp["seeds"]) * (len(exp["gammas"]) + len(others))
-    assert len(quick.jobs) == len(list((example / "jobs").glob("*.json")))
+    from xol.sim.reproduce.store import stored_results
+
+    assert len(quick.jobs) == len(stored_results(example)) == quick.expected  # loose or packed (REP-10b)
     for run in runs:
         page = results.page(run)
         report = (run.path / "report.md").read_text(encoding="utf-8")

@@ -118,16 +118,17 @@ SOCCER_FIELDS = {
 def test_a_job_file_names_no_neutral_option_at_its_default():
     # Improved PARP's kinds (None) is a neutral option: a job file written today must read like one
     # written before it existed, key for key (the committed example and the full run mix both).
-    import json
     from pathlib import Path
 
     from xol.sim.reproduce import run_job
     from xol.sim.reproduce.experiment import Job
 
     # The full run under §2.1's mark gives the learners no option at all: the mark at its default is left out too.
-    committed = json.loads(
-        (Path(__file__).resolve().parents[2] / "sim/reproduce/example/full/jobs/improved_parp-g0.8-s0001.json").read_text()
-    )
+    from xol.sim.reproduce.store import stored_results
+
+    committed = stored_results(Path(__file__).resolve().parents[2] / "sim/reproduce/example/full")[
+        "improved_parp-g0.8-s0001"
+    ]
     assert "mark" not in committed["learner_config"]
     job = Job("improved_parp", 0.8, 1, JobConfig(trials=10, block=10, soccer=(("decision_period", 25),)))
     assert run_job(job)["learner_config"] == committed["learner_config"]

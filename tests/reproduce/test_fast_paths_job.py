@@ -15,10 +15,11 @@ import pytest
 from xol.fast_paths import spec_paths
 from xol.sim.reproduce import JobConfig, run_job
 from xol.sim.reproduce.experiment import Job
+from xol.sim.reproduce.store import stored_results
 
 from .conftest import TINY_JOB, strip_timing
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "sim" / "reproduce" / "example" / "jobs"
+EXAMPLE = Path(__file__).resolve().parents[2] / "sim" / "reproduce" / "example"
 
 
 def _bytes(result: dict) -> str:
@@ -48,7 +49,7 @@ def test_a_job_is_the_same_bytes_with_the_fast_and_the_spec_paths(method, gamma)
 @pytest.mark.spec("REP-1", "IPARP-8")
 @pytest.mark.parametrize("name", ["improved_parp-g0.8-s0001.json", "paps-s0002.json"])
 def test_the_first_block_of_a_committed_example_job_is_reproduced(name):
-    committed = json.loads((EXAMPLE / name).read_text(encoding="utf-8"))
+    committed = stored_results(EXAMPLE)[name.removesuffix(".json")]
     cfg = committed["config"]
     job = Job(
         committed["method"],
@@ -72,6 +73,6 @@ def test_the_first_block_of_a_committed_example_job_is_reproduced(name):
 def test_a_whole_committed_example_job_is_rerun_to_the_same_bytes(name):
     # The refactorings (registry, agent split, one trial loop, fast simulator) change no result: the
     # committed job file is reproduced field for field, timing aside (issue 12's "behaviour must not change").
-    committed = json.loads((EXAMPLE / name).read_text(encoding="utf-8"))
+    committed = stored_results(EXAMPLE)[name.removesuffix(".json")]
     job = Job(committed["method"], committed["gamma"], committed["seed"], JobConfig.from_dict(committed["config"]))
     assert _bytes(run_job(job)) == _bytes(committed)

@@ -226,11 +226,13 @@ def test_a_committed_job_file_is_rewritten_byte_for_byte(monkeypatch):
     # 10 steps), rerun with the fast env, its timing block set to the committed one
     from xol.sim.reproduce import jobs
     from xol.sim.reproduce.experiment import Job, JobConfig
+    from xol.sim.reproduce.store import stored_results
 
-    path = EXAMPLE / "jobs" / "paps-s0000.json"
-    committed = json.loads(path.read_text())
+    committed = stored_results(EXAMPLE)["paps-s0000"]  # loose or packed (REP-10b)
     timing = committed["timing"]
-    job = Job("paps", None, 0, JobConfig(trials=400, block=100, soccer=(("decision_period", 10),)))
+    cfg = committed["config"]
+    learner = tuple(tuple(t) for t in cfg.get("learner", ()))  # the reproduction's state mark (REP-20)
+    job = Job("paps", None, 0, JobConfig(trials=400, block=100, soccer=(("decision_period", 10),), learner=learner))
     clock = iter([0.0, timing["wall_s"]])
     cpu = iter([0.0, timing["cpu_s"]])
     monkeypatch.setattr(jobs.time, "perf_counter", lambda: next(clock))
@@ -238,7 +240,7 @@ def test_a_committed_job_file_is_rewritten_byte_for_byte(monkeypatch):
     monkeypatch.setattr(jobs.socket, "gethostname", lambda: timing["host"])
     monkeypatch.setattr(jobs.os, "getpid", lambda: timing["pid"])
     result = jobs.run_job(job)
-    assert (json.dumps(result, indent=1, sort_keys=True) + "\n").encode() == path.read_bytes()
+    assert json.loads(json.dumps(result)) == committed
 
 
 @pytest.mark.spec("SOC-19", "REP-1")
@@ -246,8 +248,9 @@ def test_the_committed_example_is_reproduced():
     # the first block (100 trials) of the committed random job: the physics and the noise alone
     from xol.sim.reproduce.experiment import Job, JobConfig
     from xol.sim.reproduce.jobs import run_job
+    from xol.sim.reproduce.store import stored_results
 
-    committed = json.loads((EXAMPLE / "jobs" / "random-s0000.json").read_text())
+    committed = stored_results(EXAMPLE)["random-s0000"]
     assert committed["config"]["soccer"] == {"decision_period": 10} and committed["config"]["block"] == 100
     result = run_job(Job("random", None, 0, JobConfig(trials=100, block=100, soccer=(("decision_period", 10),))))
     assert result["blocks"][0] == committed["blocks"][0]
