@@ -47,7 +47,7 @@ lint: $(STAMP)
 	ln -s $(CURDIR)/conformance $(VIEW)/xol/conformance
 	cd $(VIEW) && $(CURDIR)/$(VENV)/bin/mypy --config-file $(CURDIR)/pyproject.toml \
 		--cache-dir $(CURDIR)/build/mypy-cache -p xol
-	cd $(VIEW) && $(CURDIR)/$(VENV)/bin/lint-imports --config $(CURDIR)/pyproject.toml --no-cache
+	cd $(VIEW) && $(CURDIR)/$(VENV)/bin/lint-imports --no-cache --no-logo $(CURDIR)/pyproject.toml
 
 bench: $(STAMP)
 	$(PY) -m bench

@@ -1,6 +1,7 @@
 """PARP's incremental judgment against full PRJ, and its fast policy against its spec form (PARP-2..PARP-4, PARP-6).
 
-Under Fig. 2's second clause alone, mark="fig2-closed" (PRJ-6, PRJ-7), PARP judges with ``prj_closed`` after every episode: against its spec form.
+Under Fig. 2's second clause alone, ``mark="fig2-closed"`` (PRJ-6, PRJ-7), PARP judges with
+``prj_closed`` after every episode: against its spec form.
 """
 
 from collections import defaultdict
