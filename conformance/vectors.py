@@ -106,9 +106,20 @@ def _registry():
     return Registry().with_resources(resources)
 
 
+def _needs_jsonschema() -> None:
+    """Raise a one-line error naming the extra if jsonschema (and its referencing) is not installed (CLI-1)."""
+    import importlib.util
+
+    if importlib.util.find_spec("jsonschema") is None or importlib.util.find_spec("referencing") is None:
+        raise ModuleNotFoundError(
+            "xol conform checks vectors against their JSON schemas and needs jsonschema: pip install 'xol[conformance]'"
+        )
+
+
 @cache
 def validator(schema_id: str):
     """A Draft 2020-12 validator for the schema with ``$id`` ``schema_id``."""
+    _needs_jsonschema()
     from jsonschema import Draft202012Validator
 
     schema = _registry().contents(schema_id)

@@ -133,6 +133,9 @@ def main(argv: list[str] | None = None) -> int:
     except (SpecError, OSError) as exc:
         print(error_line(f"xol {name}", exc), file=sys.stderr)
         return 2
+    except ModuleNotFoundError as exc:  # an optional dependency the command needs only now (CLI-1)
+        print(f"xol {name}: not available: {exc}", file=sys.stderr)
+        return 2
     return int(result or 0)
 
 

@@ -173,3 +173,18 @@ def test_demo_help_prints_help_and_runs_nothing(tmp_path):
 def test_every_subcommand_help_exits_0(name, capsys):
     status, out, _ = run([name, "--help"], capsys)
     assert status in (0, None) and "usage" in out
+
+
+@pytest.mark.spec("CLI-1")
+def test_a_missing_optional_dependency_is_one_line_naming_the_extra(monkeypatch, capsys):
+    import importlib.util
+
+    from xol.conformance import vectors
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "jsonschema" else real(name, *a))
+    vectors.validator.cache_clear()
+    assert cli.main(["conform", "--python", "xol.conformance.adapter:ReferenceAdapter", "--family", "detours"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "xol[conformance]" in err and "Traceback" not in err
+    vectors.validator.cache_clear()
