@@ -84,6 +84,8 @@ SEARCHES = {
     "conformance": "howto/conformance.html",
     # The function users call, not only the module that holds it (issue 17).
     "penalty%20level": "reference/api/xol.penalty_level.html",
+    # Saving an agent finds the module that does it (issue 31).
+    "save%20agent": "reference/api/xol.persist.html",
 }
 
 
@@ -93,6 +95,11 @@ SCREENSHOTS = (
     "tutorials/first-run.html",
     "reference/spec/core.html",
     "reproduction/index.html",
+    "reproduction/runs/full.html",
+    "reproduction/studies/sensitivity.html",
+    "reproduction/studies/marks.html",
+    "howto/which-learner.html",
+    "howto/faq.html",
     "reference/api/index.html",
 )
 
@@ -418,6 +425,7 @@ def main(argv: list[str] | None = None) -> int:
                     check_page(dom)
                     + missing_assets(args.site, rel, dom)
                     + copy_problems(probe(dom))
+                    + overflow_problems(probe(dom))  # at 1280 px too: a results table wider than the column
                     + overflow_problems(probe(phone))
                     + ([f"clause ids not linked: {', '.join(unlinked[:8])}"] if unlinked else [])
                 )
