@@ -28,7 +28,7 @@ back to the start, and the penalty ends the agent's episode there, GYM-4),
 Taxi's illegal moves and Blackjack's losses are penalties, and a time limit
 is discarded (W-2).  Blackjack fits a discrete learner (a ``Tuple`` of
 ``Discrete``, 704 observations, 2 actions); its success is the win rate.
-The generated worlds are :func:`xol.sim.compare.sparse_world` MDPs (a
+The generated worlds are the MDPs of ``sparse_world`` in :mod:`xol.sim.compare` (a
 new world per seed), run with :func:`xol.sim.worlds.run_trial` as
 ``xol compare`` runs them: a trial of more than :data:`WORLD_MAX_STEPS`
 steps ends in a timeout penalty.
@@ -104,7 +104,7 @@ class Task:
     kwargs : dict
         Given to :func:`xol.sim.gym.make`.
     world_states : int or None
-        N of the generated world (:func:`xol.sim.compare.sparse_world`).
+        N of the generated world (``sparse_world`` of :mod:`xol.sim.compare`).
     stochastic : bool
         Whether a rule's successor is drawn at random.
     """

@@ -125,12 +125,14 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
         "`xol.sim.compare` sets PARP against Improved PARP on generated worlds (`xol compare`); "
         "`xol.sim.coincide` measures §3.3's claim that Improved PARP at γ = 0 coincides with PARP "
         "(`xol coincide`, WLD-14); `xol.sim.parp_readings` measures the readings of PARP's penalty "
-        "level and state mark that interpretation L-3 chose between; `xol.sim.reproduce` reruns the "
+        "level and state mark that interpretation L-3 chose between; `xol.sim.which_learner` measures "
+        "every learner on every toy-text task (the page *Which learner when*); `xol.sim.reproduce` reruns the "
         "paper's soccer experiments (`spec/reproduce.md`, `xol reproduce`).",
         [
             "xol.sim.compare",
             "xol.sim.coincide",
             "xol.sim.parp_readings",
+            "xol.sim.which_learner",
             "xol.sim.reproduce",
             "xol.sim.reproduce.experiment",
             "xol.sim.reproduce.jobs",
