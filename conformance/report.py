@@ -53,6 +53,20 @@ def _bad(r) -> bool:
     return r.status in ("fail", "error")
 
 
+def _counts(r) -> bool:
+    """Whether ``r`` fails the run without ``--strict`` (CONF-4, VEC-7).
+
+    A required vector that failed or errored; or an optional variant's vector
+    that the implementation *answered* wrongly (a result that differs, a
+    result where an error was due, or an error naming another clause).  An
+    optional vector refused with a plain error, or skipped, is a variant the
+    implementation does not offer.
+    """
+    if r.required:
+        return _bad(r)
+    return r.status == "fail" and r.path != "$.error"
+
+
 def _family_verdict(results) -> str:
     """FAIL (a required failure), FAIL (optional), PARTIAL, SKIP or PASS: CONF-4 for one family.
 
@@ -63,7 +77,7 @@ def _family_verdict(results) -> str:
     if results and not offered:
         return "SKIP (optional)"
     results = offered
-    if any(_bad(r) and r.required for r in results):
+    if any(_counts(r) for r in results):
         return "FAIL"
     if any(_bad(r) for r in results):
         return "FAIL (optional)"
@@ -78,16 +92,19 @@ def _family_verdict(results) -> str:
 def verdict(run, strict: bool = False) -> tuple[int, str]:
     """The exit status of a run and, when it is not 0, its reason in one line (CONF-4).
 
-    0 if every required vector passed or was skipped and at least one vector
-    that expects a result passed; with ``strict`` also no vector skipped and
-    no optional vector failed.  1 otherwise.
+    0 if every required vector passed or was skipped, no optional variant's
+    vector was answered wrongly (VEC-7), and at least one vector that expects
+    a result passed; with ``strict`` also no vector skipped and no optional
+    vector failed or was refused.  1 otherwise.
     """
-    required = [r for r in run.results if _bad(r) and r.required]
+    required = [r for r in run.results if _counts(r)]
     if required:
         first = required[0]
+        wrong = sum(not r.required for r in required)
+        also = f" (of them {wrong} optional variant(s) answered wrongly, VEC-7)" if wrong else ""
         return (
             1,
-            f"{len(required)} required vector(s) failed or errored; "
+            f"{len(required)} required vector(s) failed or errored{also}; "
             f"first: {first.vector_id or first.file}: {first.message}",
         )
     if strict:

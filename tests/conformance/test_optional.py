@@ -184,12 +184,13 @@ class WrongPolicyOf(ReferenceAdapter):
 @pytest.mark.spec("CONF-18", "VEC-7")
 @pytest.mark.parametrize("clause", ["SEL-4a", "KIND-5"])
 def test_a_may_variant_of_the_optional_family_stays_optional(clause):
-    """A failed vector citing a MAY clause (here SEL-4a, RPM mode) is optional; one citing none fails the run."""
+    """A vector citing a MAY clause (here SEL-4a, RPM mode) is optional, one citing none required; either,
+    answered with a wrong result, fails the run: an implementation that answers a variant offers it (VEC-7)."""
     target = next(v["id"] for v in BEYOND if clause in v["clauses"] and v["generator"]["name"] != "hand")
     run = run_suite(in_process(lambda: WrongPolicyOf(target)), families=["beyond"], suite=SUITE)
     r = by_id(run)[target]
     assert r.status == "fail" and r.required == (clause != "SEL-4a")
-    assert report.exit_code(run) == (0 if clause == "SEL-4a" else 1)
+    assert report.exit_code(run) == 1
 
 
 @pytest.mark.spec("VEC-19", "CONF-9", "VEC-14")

@@ -51,11 +51,36 @@ def test_a_wrong_answer_fails_with_its_json_path_and_exit_1():
 
 
 @pytest.mark.spec("CONF-4", "VEC-7")
-def test_an_optional_failure_is_reported_but_does_not_fail_the_run():
+def test_an_optional_variant_answered_wrongly_fails_the_run():
+    # the implementation answers the RPM-mode vector, so it offers the variant: a wrong result fails (VEC-7)
     run = run_suite(in_process(make("wrong-answer", "selection/rpm-mode")), families=["selection"], suite=SUITE)
     r = by_id(run)["selection/rpm-mode"]
-    assert r.status == "fail" and not r.required
-    assert report.exit_code(run) == 0
+    assert r.status == "fail" and not r.required and r.path != "$.error"
+    assert report.exit_code(run) == 1
+    code, why = report.verdict(run)
+    assert "1 optional variant(s) answered wrongly, VEC-7" in why
+
+
+@pytest.mark.spec("CONF-4", "VEC-7")
+def test_an_optional_variant_refused_or_skipped_is_reported_but_does_not_fail_the_run():
+    class NoRPM:
+        """The reference, but it refuses every vector of RPM's mode with a plain error, as an implementation
+        without the variant may (VEC-7)."""
+
+        def __init__(self):
+            from xol.conformance.adapter import ReferenceAdapter
+
+            self.inner = ReferenceAdapter()
+
+        def handle(self, m):
+            if m.get("cmd") == "run" and m["vector"]["id"] == "selection/rpm-mode":
+                return {"seq": m.get("seq", 0), "error": {"message": "no RPM mode here"}}
+            return self.inner.handle(m)
+
+    run = run_suite(in_process(NoRPM), families=["selection"], suite=SUITE)
+    r = by_id(run)["selection/rpm-mode"]
+    assert r.status == "fail" and not r.required and r.path == "$.error"
+    assert report.exit_code(run) == 0 and report.exit_code(run, strict=True) == 1
     assert "FAIL (optional)" in report.format_table(run)
 
 
