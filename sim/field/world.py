@@ -21,7 +21,7 @@ Chipmunk moves the bodies by their velocities before it solves the joints
 and contacts of a step, so a new command shows in the positions from the
 second step on: a lag of one step, which a task keeps small with substeps.
 
-A task that wants walls or a ball with a shape adds them to :attr:`Field.space`;
+A task that wants walls or a ball with a shape adds them to the field's ``space``;
 this module owns only what every task on the field shares.
 """
 
