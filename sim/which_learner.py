@@ -33,7 +33,7 @@ new world per seed), run with :func:`xol.sim.worlds.run_trial` as
 ``xol compare`` runs them: a trial of more than :data:`WORLD_MAX_STEPS`
 steps ends in a timeout penalty.
 
-Run ``python -m xol.sim.which_learner run`` (about 40 CPU-minutes for the
+Run ``python -m xol.sim.which_learner run`` (about 30 CPU-minutes for the
 ten seeds; ``--tasks``, ``--learners``, ``--seeds`` choose a part), then
 ``python -m xol.sim.which_learner report`` to write the table, the summary
 and the figure into :data:`REPORT` from the runs.
