@@ -17,7 +17,6 @@ that any distribution within the vector's tolerance samples the same action.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 from typing import Any
 
@@ -25,7 +24,7 @@ import numpy as np
 
 import xol
 from xol.agent import stated_fields
-from xol.errors import ConfigError
+from xol.registry import check_config_fields
 
 from .generate import FORMAT_VERSION, GENERATOR_NAME, vector_file
 from .operations import sample_walk
@@ -178,21 +177,6 @@ def _maker(cls) -> Callable:
         return cls(list(actions), cls.Config(**config))
 
     return make
-
-
-def check_config_fields(cls, config: dict) -> None:
-    """Refuse a ``config`` field that learner ``cls`` does not have, citing AG-9b.
-
-    The fields are those of the learner's row of the configuration table
-    (``spec/learners.md`` section 1), which are its configuration
-    dataclass's fields; ``kinds`` is Improved PARP's alone (KIND-2).
-    """
-    have = {f.name for f in dataclasses.fields(cls.Config)}
-    unknown = sorted(set(config) - have)
-    if unknown:
-        raise ConfigError(
-            "AG-9b", f"{cls.__name__} has no configuration field {unknown[0]!r}; its fields are {sorted(have)}", config
-        )
 
 
 def _safe_u(rng: np.random.Generator, distribution: dict) -> float:

@@ -115,14 +115,36 @@ def learner(key: str) -> LearnerEntry:
     raise ConfigError("REG-1", f"unknown learner; choose from {sorted(_LEARNERS)}", key)
 
 
+def check_config_fields(cls: type, fields: Any) -> None:
+    """Refuse a configuration field that learner ``cls`` does not have, citing AG-9b.
+
+    The fields are those of the learner's row of the configuration table
+    (``spec/learners.md`` section 1), which are its configuration
+    dataclass's fields; ``kinds`` is Improved PARP's alone (KIND-2).
+
+    >>> try:
+    ...     check_config_fields(RandomAgent, {"gamma": 0.5})
+    ... except ConfigError as e:
+    ...     print(e.clause, "gamma" in str(e))
+    AG-9b True
+    """
+    have = {f.name for f in dataclasses.fields(cls.Config)}
+    unknown = sorted(set(fields) - have)
+    if unknown:
+        raise ConfigError(
+            "AG-9b", f"{cls.__name__} has no configuration field {unknown[0]!r}; its fields are {sorted(have)}", fields
+        )
+
+
 def make_learner(key: str, actions: Any, *, seed: Any, observations: Any = None, **config: Any) -> Agent:
     """A learner of ``key`` over ``actions``: its class with ``Config(**config)`` (its defaults for the rest).
 
     ``seed`` is the learner's generator or seed (AG-7), ``observations`` its
     declared observation space (AG-8).  A field the configuration does not
-    have, or a value out of range, is rejected by the configuration (AG-9).
+    have is refused citing AG-9b, a value out of range by the configuration (AG-9).
     """
     entry = learner(key)
+    check_config_fields(entry.cls, config)
     return entry.cls(actions, entry.config(**config), seed=seed, observations=observations)
 
 

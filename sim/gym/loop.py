@@ -37,6 +37,7 @@ from xol.agent import Agent, Outcome
 from xol.errors import ConfigError, check_whole, is_whole
 from xol.gamma_schedule import gamma_for_trial, schedule_of
 from xol.improved_parp import ImprovedPARP
+from xol.registry import check_config_fields
 
 from .boundary import StepCapWarning, check_reset, check_step, env_name
 from .log import TrainingLog
@@ -367,6 +368,7 @@ def make_agent(
     ((0, 1, 2, 3, 4, 5), 0.5, 3000)
     """
     if config is None and fields:
+        check_config_fields(learner, fields)  # AG-9b: a field the learner does not have, before building it
         config = learner.Config(**fields)
     elif fields:
         raise ConfigError("AG-9", "give config or configuration fields, not both", sorted(fields))

@@ -136,3 +136,18 @@ def test_the_vision_host_takes_its_learners_from_the_registry():
     with pytest.raises(ConfigError) as e:
         make_learner("sarsa", None, 0, 9000)
     assert e.value.clause == "VIS-12"
+
+
+@pytest.mark.spec("AG-9b")
+def test_make_learner_and_make_agent_refuse_a_field_the_learner_does_not_have():
+    import gymnasium
+
+    from xol.sim.gym import make_agent
+
+    with pytest.raises(ConfigError) as e:
+        xol.make_learner("paps", 2, seed=0, gamma=0.5)  # PAPS has no cut
+    assert e.value.clause == "AG-9b" and "'gamma'" in str(e.value)
+    with pytest.raises(ConfigError) as e:
+        make_agent(gymnasium.make("FrozenLake-v1"), xol.PAPS, gamma=0.5)
+    assert e.value.clause == "AG-9b"
+    assert xol.make_learner("improved_parp", 2, seed=0, gamma=0.5).config.gamma == 0.5  # a field it has
