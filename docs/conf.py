@@ -76,6 +76,7 @@ exclude_patterns = [
     # included by reproduction/index.md, written by _ext/xol_results.py
     "reproduction/runs.md",
     "reproduction/headline.md",
+    "reproduction/studies.md",
 ]
 nitpicky = True
 suppress_warnings = [
