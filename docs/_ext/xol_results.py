@@ -365,14 +365,19 @@ def study_page(folder: Path) -> str:
     up = "../../../"
     rel = folder.relative_to(ROOT).as_posix()
     st = json.loads((folder / "study.json").read_text(encoding="utf-8"))
+    from xol.sim.reproduce.store import stored_results
+
     cpu = 0.0
     jobs = 0
-    for job in folder.glob("*/jobs/*.json"):
-        try:
-            cpu += float(json.loads(job.read_text(encoding="utf-8")).get("timing", {}).get("cpu_s", 0.0))
-            jobs += 1
-        except (OSError, ValueError):
-            continue
+    for row in sorted(p.parent for p in folder.glob("*/experiment.json")):
+        if (row / "jobs.jsonl.gz").is_symlink():
+            continue  # a baseline borrowed from another run (the marks study's): counted there
+        for result in stored_results(row).values():  # loose and packed (REP-10b)
+            try:
+                cpu += float(result.get("timing", {}).get("cpu_s", 0.0))
+                jobs += 1
+            except (AttributeError, TypeError, ValueError):
+                continue
     out = [
         f"# Study `{st.get('name', '?')}`",
         "",
@@ -388,12 +393,16 @@ def study_page(folder: Path) -> str:
     if base.exists():
         out += stale_lines(json.loads(base.read_text(encoding="utf-8")))
     out.append("")
-    for fig in sorted((folder / "figures").glob("*.png")):
+    # The verdicts in words come first (the report opens with them), the figures after (issue 31).
+    if (folder / "study.md").exists():
+        out += _included(f"{up}{rel}/study.md", "`study.md` as `xol reproduce --study` wrote it")
+    figures = sorted((folder / "figures").glob("*.png"))
+    if figures:
+        out += ["", "## Figures", ""]
+    for fig in figures:
         caption, alt = STUDY_FIGURES.get(fig.stem, (fig.stem.replace("_", " "), fig.stem.replace("_", " ")))
         out += [f"```{{figure}} {up}{fig.relative_to(ROOT).as_posix()}", f":alt: {alt}", ":width: 100%", "", caption]
         out += ["```", ""]
-    if (folder / "study.md").exists():
-        out += _included(f"{up}{rel}/study.md", "`study.md` as `xol reproduce --study` wrote it")
     return "\n".join(out)
 
 
