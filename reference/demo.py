@@ -80,10 +80,20 @@ def prj_example(out=print) -> None:
 #: The quick reproduction, the one part that ``--no-reproduce`` skips.
 REPRODUCE = "xol.sim.reproduce.cli:run_demo"
 
-#: Further demo parts: (title, "module:function"), run if importable.
+#: Further demo parts: (title, what it shows in one line, "module:function"), run if importable.
 PARTS = [
-    ("conformance suite against the reference adapter", "xol.conformance.runner:run_demo"),
-    ("quick reproduction of the paper's experiments", REPRODUCE),
+    (
+        "conformance suite against the reference adapter",
+        "every language-neutral vector run through the protocol, as another language's implementation would be "
+        "(about half a minute)",
+        "xol.conformance.runner:run_demo",
+    ),
+    (
+        "quick reproduction of the paper's experiments",
+        "the soccer pass task, 4 seeds, the learners against each other and the paper's six claims; it shows "
+        "that everything runs, not what the paper's claims come to (about 5 minutes on 2 cores)",
+        REPRODUCE,
+    ),
 ]
 
 
@@ -99,10 +109,12 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     print("xol demo: the worked examples of spec/core.md\n")
+    print("Part 1: the paper's Fig. 1 episodes, their detours and which rules are rational (spec/core.md §3-§4).")
     fig1()
+    print("Part 2: PRJ and PRJ[episode], which rules lead to a penalty (spec/core.md §5-§7).")
     prj_example()
     status = 0
-    for title, target in PARTS:
+    for title, what, target in PARTS:
         if args.no_reproduce and target == REPRODUCE:
             continue
         module_name, func = target.split(":")
@@ -112,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
             continue
         if not hasattr(module, func):
             continue
-        print(f"== {title} ==", flush=True)
+        print(f"== {title} ==\n{what}", flush=True)
         status |= int(getattr(module, func)() or 0)
     return status
 
