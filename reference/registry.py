@@ -115,7 +115,7 @@ def learner(key: str) -> LearnerEntry:
     raise ConfigError("REG-1", f"unknown learner; choose from {sorted(_LEARNERS)}", key)
 
 
-def check_config_fields(cls: type, fields: Any) -> None:
+def check_config_fields(cls: Any, fields: Any) -> None:
     """Refuse a configuration field that learner ``cls`` does not have, citing AG-9b.
 
     The fields are those of the learner's row of the configuration table
