@@ -133,8 +133,10 @@ def paired(a: np.ndarray, b: np.ndarray) -> Comparison:
     The interval is clipped to :data:`RANGE` (REP-15c); with fewer than two
     seeds it is the whole range.
 
+    The differences 40, 40, 37 have mean 39, SD √3, SE 1; t(0.975, 2) = 4.303:
+
     >>> paired(np.array([50.0, 52.0, 48.0]), np.array([10.0, 12.0, 11.0])).text()
-    '+39.0 [+34.0, +44.0] (n=3)'
+    '+39.0 [+34.7, +43.3] (n=3)'
     >>> paired(np.array([100.0, 100.0]), np.array([0.0, 1.0])).high  # the t interval reaches +106.5
     100.0
     """

@@ -183,7 +183,7 @@ def test_a_folder_of_another_digest_is_refused_and_left_as_it_is(tmp_path, capsy
     run_experiment(exp, tmp_path, executor="serial", progress=False)
     _made_by_other_defaults(tmp_path)
     before = _files(tmp_path)
-    flags = mode or ["--preset", "test", "--trials", "6", "--block", "3", "--decision-period", "40"]
+    flags = mode or ["--preset", "test", "--trials", "6", "--block", "3", "--decision-period", "40", "--mark", "s2.1"]
     flags = flags if mode else [*flags, "--methods", "random", "--seeds", "1"]
     if not mode:
         with pytest.raises(SpecError, match="REP-19") as err:

@@ -24,6 +24,8 @@ ARGS = [
     "3",
     "--decision-period",
     "40",
+    "--mark",
+    "s2.1",  # TINY_JOB's learners: no option (REP-20)
     "--seeds",
     "3",
     "--methods",
