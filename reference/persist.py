@@ -125,6 +125,7 @@ TABLE_MAGNITUDE = 1e300
 #: :func:`load` allocates at most ``MEMORY_FACTOR * size + MEMORY_BASE`` bytes for a file of ``size``
 #: bytes (AG-12a); the fuzz suite measures the peak against this bound.
 MEMORY_FACTOR = 64
+#: The constant part of that bound, in bytes: the tables of an empty agent and the container's index (AG-12a).
 MEMORY_BASE = 32 * 2**20
 
 _META_KEYS = ("format", "version", "learner", "actions", "config", "observations", "rows", "tables", "rng")

@@ -35,6 +35,7 @@ from .game import Game
 
 __all__ = ["KeepawayParallelEnv", "KeepawayGymEnv", "RENDER_MODES", "observation_space"]
 
+#: The render modes of both environments: a pygame window, or an ``(H, W, 3)`` frame (KEEP-11).
 RENDER_MODES = ("human", "rgb_array")
 
 
@@ -95,6 +96,7 @@ class _Episode:
         return self.observe(), elapsed, self.game.outcome is not None, self.info(elapsed)
 
     def render(self):
+        """An ``(H, W, 3)`` frame in ``rgb_array`` mode; in ``human`` mode the frame shown in a window, and None."""
         from .render import HumanWindow, render_frame
 
         if self.render_mode is None or not self.started:
@@ -108,6 +110,7 @@ class _Episode:
         return None
 
     def close(self) -> None:
+        """Close the window of ``human`` mode, if one is open."""
         if self.window is not None:
             self.window.close()
             self.window = None
@@ -127,6 +130,7 @@ class KeepawayParallelEnv(ParallelEnv):
     render_mode : {None, "human", "rgb_array"}
     """
 
+    #: PettingZoo's metadata: the environment's name, its render modes and frames per simulated second.
     metadata = {"name": "keepaway_v0", "render_modes": list(RENDER_MODES), "render_fps": 10.0}
 
     def __init__(self, config: KeepawayConfig | None = None, render_mode: str | None = None) -> None:
@@ -134,6 +138,7 @@ class KeepawayParallelEnv(ParallelEnv):
         self._episode = _Episode(self.config, render_mode)
         self.render_mode = render_mode
         self.possible_agents = [f"keeper_{i}" for i in range(self.config.n_keepers)]
+        #: The keepers of the episode under way (PettingZoo's live agents); empty before a reset and after the end.
         self.agents: list[str] = []
         self._action_space = spaces.Discrete(self.config.n_actions)
 
@@ -203,6 +208,7 @@ class KeepawayParallelEnv(ParallelEnv):
         return self._episode.render()
 
     def close(self) -> None:
+        """Close the window of ``human`` mode, if one is open."""
         self._episode.close()
 
 
@@ -215,6 +221,7 @@ class KeepawayGymEnv(gym.Env):
     Keywords are config fields.
     """
 
+    #: Gymnasium's metadata: the render modes and frames per simulated second.
     metadata = {"render_modes": list(RENDER_MODES), "render_fps": 10.0}
 
     def __init__(self, render_mode: str | None = None, **config: Any) -> None:
@@ -242,7 +249,9 @@ class KeepawayGymEnv(gym.Env):
         return obs, elapsed, done, False, info
 
     def render(self):
+        """An ``(H, W, 3)`` frame in ``rgb_array`` mode; a pygame window in ``human`` mode."""
         return self._episode.render()
 
     def close(self) -> None:
+        """Close the window of ``human`` mode, if one is open."""
         self._episode.close()

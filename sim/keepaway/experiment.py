@@ -86,10 +86,13 @@ class Preset:
     """A named experiment: arms, seeds and simulated hours per job."""
 
     arms: tuple[str, ...]
+    #: Seeds per arm, ``0 .. seeds - 1``.
     seeds: int
+    #: Simulated hours of training per job.
     hours: float
 
 
+#: The experiment's presets (KEEP-18): a pilot, and the full run the issue asks for.
 PRESETS = {
     "pilot": Preset(tuple(ARMS), 2, 3.0),
     "full": Preset(tuple(ARMS), 10, 30.0),

@@ -67,6 +67,7 @@ class Game:
         self._grid = [tuple(p) for p in skills.grid(config).tolist()]
         self._factors = skills.path_factors(config)
         self._width = 2 * self.n + 2 + 2 * self.n
+        #: The pymunk field of the episode under way; None before the first reset.
         self.field: Field | None = None
         self.cycles = 0
         self.outcome: str | None = None

@@ -143,10 +143,11 @@ class FixedKeeper:
         self.rng = rng
 
     def decide(self, state: Sequence[float], holder: int, now: float) -> int:
+        """The fixed policy's action for the holder's state variables (``holder`` and ``now`` unused)."""
         return int(self.policy(state, self.rng))
 
     def end(self, outcome: str, now: float) -> None:
-        pass
+        """Nothing: a fixed policy learns nothing from the episode's end."""
 
 
 class SarsaKeeper:
@@ -161,6 +162,7 @@ class SarsaKeeper:
         self._last: float | None = None
 
     def decide(self, state: Sequence[float], holder: int, now: float) -> int:
+        """Sarsa's action; the reward of the previous decision is the seconds since it (SMDP, KEEP-14)."""
         if self._last is None:
             a = self.agent.start_episode(state)
         else:
@@ -169,6 +171,7 @@ class SarsaKeeper:
         return a
 
     def end(self, outcome: str, now: float) -> None:
+        """End Sarsa's episode: the last decision's reward is the seconds until the end."""
         if self._last is not None:
             self.agent.end_episode(now - self._last)
         self._last = None
@@ -230,6 +233,8 @@ class XolKeeper:
         self._passer: int | None = None  # the keeper whose last decision was a pass
 
     def decide(self, state: Sequence[float], holder: int, now: float) -> int:
+        """The learner's action on the discretised state; first ends its XoL episode in a reward if the mapping
+        says one was earned since the last decision (KEEP-16, KEEP-17)."""
         if self._pending:
             if self.mapping == "pass":
                 earned = self._passer is not None and holder != self._passer
@@ -247,6 +252,7 @@ class XolKeeper:
         return a
 
     def end(self, outcome: str, now: float) -> None:
+        """End the XoL episode under way in a penalty of the outcome's kind, ``"taken"`` or ``"out"`` (KEEP-16)."""
         if self._pending:
             self.agent.end_episode("penalty", kind=outcome)
             self.outcomes[outcome] += 1

@@ -16,6 +16,7 @@ __all__ = ["OUTCOMES", "TAKEN", "OUT", "judge", "start_positions"]
 
 #: The two ways an episode ends: a taker kept the ball (``"taken"``) or the ball left the region (``"out"``).
 TAKEN, OUT = "taken", "out"
+#: Both, in that order: the penalty kinds of the XoL learners (KEEP-16).
 OUTCOMES = (TAKEN, OUT)
 
 XY = tuple[float, float]

@@ -67,6 +67,7 @@ class HumanWindow:
         self.fps = fps
 
     def show(self, frame: np.ndarray) -> None:
+        """Show ``frame``, an ``(H, W, 3)`` array, and wait for the next frame's time."""
         pygame = self._pygame
         pygame.event.pump()
         surface = pygame.surfarray.make_surface(np.ascontiguousarray(frame.swapaxes(0, 1)))
@@ -75,4 +76,5 @@ class HumanWindow:
         self.clock.tick(self.fps)
 
     def close(self) -> None:
+        """Close the window."""
         self._pygame.display.quit()

@@ -116,6 +116,7 @@ class TileSarsa:
         return int(best[0]) if len(best) == 1 else int(self.rng.choice(best))
 
     def start_episode(self, state: Sequence[float]) -> int:
+        """The first action of an episode from ``state``, ε-greedy; no update yet."""
         tiles = self.coder.tiles(state)
         q = self.q(tiles)
         a = self._select(q)

@@ -22,7 +22,7 @@ import numpy as np
 from .experiment import PAPER_GAMMA, PAPER_GAMMAS, Experiment, gamma_text, method_label
 from .jobs import OUTCOME_KINDS
 from .stats import Comparison, Proportions, paired
-from .verdicts import BETTER, BY_MARGIN, MARGIN, NO_BETTER, Claim, Part, adjust, combine, judge, verdict_of
+from .verdicts import BETTER, BY_MARGIN, NO_BETTER, Claim, Part, adjust, combine, judge, verdict_of
 
 __all__ = [
     "RATES",
@@ -37,7 +37,6 @@ __all__ = [
     "Comparison",
     "Proportions",
     "learned_shares",
-    "MARGIN",
     "better",
     "no_gain",
     "combine",

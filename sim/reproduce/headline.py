@@ -42,8 +42,9 @@ class Reading:
     row: str
     #: The reading in words.
     words: str
-    #: The seeds whose every arm has finished, and the study's seeds.
+    #: The seeds whose every arm has finished.
     complete: int
+    #: The study's seeds.
     seeds: int
     #: The claims judged on the complete seeds (REP-15), Holm-adjusted across the six.
     claims: tuple[Claim, ...]

@@ -15,7 +15,6 @@ from pathlib import Path
 from .analysis import (
     CLAIMS_V1,
     LEARNED,
-    MARGIN,
     Claim,
     Proportions,
     Rates,
@@ -30,7 +29,7 @@ from .analysis import (
 from .experiment import PRESETS, departures, method_label
 from .figures import BAND
 from .store import finished_jobs
-from .verdicts import MIN_SEEDS, judge
+from .verdicts import MARGIN, MIN_SEEDS, judge
 
 __all__ = ["build_report", "claims_section", "write_comparison"]
 

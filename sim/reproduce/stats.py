@@ -204,11 +204,13 @@ class Proportions:
     arm's learners draw from their own streams, REP-4).
     """
 
-    #: Seeds counted in ``a`` (e.g. that learned) and seeds of ``a``.
+    #: Seeds counted in ``a`` (e.g. that learned).
     xa: int
+    #: Seeds of ``a``.
     na: int
-    #: Seeds counted in ``b`` and seeds of ``b``.
+    #: Seeds counted in ``b``.
     xb: int
+    #: Seeds of ``b``.
     nb: int
 
     @property

@@ -525,6 +525,7 @@ def _marks() -> Study:
     )
 
 
+#: The studies by name (STU-7): each a function that builds its :class:`Study`.
 STUDIES: dict[str, Any] = {
     "sensitivity": _sensitivity,
     "sensitivity-fig2-literal": lambda: _sensitivity("fig2-literal"),

@@ -72,8 +72,11 @@ class Criterion:
     reject: tuple[str, float]
 
 
+#: "a is better than b": confirmed if the low end is above 0, rejected if the high end is below δ (REP-15).
 BETTER = Criterion("better", ("low", 0.0), ("high", MARGIN))
+#: "a exceeds b by more than δ": confirmed if the low end is above δ, rejected if the high end is below δ.
 BY_MARGIN = Criterion("better by more than δ", ("low", MARGIN), ("high", MARGIN))
+#: "a is no better than b": confirmed if the high end is below δ, rejected if the low end is above 0.
 NO_BETTER = Criterion("no better", ("high", MARGIN), ("low", 0.0))
 
 

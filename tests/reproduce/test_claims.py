@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from xol.sim.reproduce import Experiment, JobConfig
-from xol.sim.reproduce.analysis import MARGIN, Rates, better, combine, early, evaluate_claims, late, no_gain, paired
+from xol.sim.reproduce.analysis import Rates, better, combine, early, evaluate_claims, late, no_gain, paired
+from xol.sim.reproduce.verdicts import MARGIN
 
 
 def rates_from(arms: dict, blocks=4, seeds=(0, 1, 2, 3), gammas=(0.5, 0.8, 1.0)) -> Rates:
