@@ -67,6 +67,10 @@ def _counts(r) -> bool:
     return r.status == "fail" and r.path != "$.error"
 
 
+#: Whether a result fails the run without ``--strict`` (CONF-4, VEC-7): a public name for the mutant tests.
+fails_run = _counts
+
+
 def _family_verdict(results) -> str:
     """FAIL (a required failure), FAIL (optional), PARTIAL, SKIP or PASS: CONF-4 for one family.
 

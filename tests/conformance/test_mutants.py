@@ -24,6 +24,10 @@ def _run(m):
 def test_the_suite_kills_every_mutant():
     """Each mutant must fail the run by a wrong answer; a crash would kill it for the wrong reason.
 
+    A wrong answer is one that fails the run without ``--strict``: in a
+    required vector, or in an optional variant's vector the implementation
+    answered (VEC-7), as a mutant of an optional variant must be caught.
+
     And no misreading hangs on one random draw (VEC-15): each mutant is
     caught by a hand-worked vector, or by at least two generated ones.
     """
@@ -32,7 +36,7 @@ def test_the_suite_kills_every_mutant():
     survivors, crashed, thin = [], [], []
     for m in MUTANTS:
         run = _run(m)
-        caught = [r.vector_id for r in run.results if r.status == "fail" and r.required]
+        caught = [r.vector_id for r in run.results if r.status == "fail" and report.fails_run(r)]
         if report.exit_code(run) == 0:
             survivors.append(f"{m.name} ({m.bug})")
         elif not any(r.status == "fail" for r in run.results):
@@ -58,7 +62,7 @@ def _matches(vector_id: str, killers) -> bool:
 
 @pytest.mark.spec("CONF-12", "VEC-15", "CONF-11")
 def test_each_new_mutant_is_caught_by_its_own_vectors_only():
-    """A mutant that names its killers (issue 30) fails one of them, and no other required vector.
+    """A mutant that names its killers (issue 30) fails one of them, and no other vector that fails the run (VEC-7).
 
     So the vectors written for a misreading are what catches it: without
     them the suite would let it pass.
@@ -69,7 +73,7 @@ def test_each_new_mutant_is_caught_by_its_own_vectors_only():
     wrong = []
     for m in named:
         assert any(_matches(i, m.killers) for i in ids), f"{m.name}: no vector matches {m.killers}"
-        caught = {r.vector_id for r in _run(m).results if r.status == "fail" and r.required}
+        caught = {r.vector_id for r in _run(m).results if r.status == "fail" and report.fails_run(r)}
         if not any(_matches(i, m.killers) for i in caught):
             wrong.append(f"{m.name}: not caught by {m.killers} (caught by {sorted(caught)[:3]})")
         elif others := sorted(i for i in caught if not _matches(i, m.killers)):

@@ -677,6 +677,20 @@ class _OneCutForAllKinds(xol.ImprovedPARP):
             self.gamma = dict(zip(self.kinds, self.gammas))
 
 
+class _KnownSelectedEpisodeOnly(xol.ImprovedPARP):
+    """Improved PARP under ``known="selected"`` knowing only this episode's rules, not every rule of ``N > 0`` (KNOW-3a)."""
+
+    def _known_counts(self, pv, gamma, bit):
+        live, prior, irrational = super()._known_counts(pv, gamma, bit)
+        if self.config.known != "selected":
+            return live, prior, irrational
+        live = dict.fromkeys(live, 0)
+        for rule in set(self._trace):
+            if rule not in prior and rule not in irrational:
+                live[rule[0]] += 1
+        return live, prior, irrational
+
+
 MUTANTS: list[Mutant] = [
     Mutant(
         "detour_first_occurrence",
@@ -1018,6 +1032,12 @@ MUTANTS: list[Mutant] = [
         "RPM's fallback leaving the irrational rules out",
         learner_mutant("RPM", _RpmFallbackSkipsIrrational),
         ("learner_rpm/irrational-only-state-uniform",),
+    ),
+    Mutant(
+        "known_selected_episode_only",
+        'Improved PARP under known="selected" knowing only the rules of the episode it judges',
+        learner_mutant("ImprovedPARP", _KnownSelectedEpisodeOnly),
+        ("learner_improved_parp/known-selected-earlier-episodes",),
     ),
 ]
 
