@@ -1,11 +1,12 @@
-"""A field of round players and a ball on pymunk, for any task played on one (spec/keepaway.md, KEEP-3).
+"""A field of round players and a ball on pymunk: the one field model both tasks play on (KEEP-3, SOC-3 … SOC-5).
 
-The physics ideas of the soccer pass simulator (``xol.sim.soccer.physics``),
-written once without a task: players are discs pulled by force-limited pivot
-joints toward kinematic control bodies, the space is rebuilt for every
-episode, the solver mode is set explicitly and the collision slop is sized
-for metres.  :mod:`xol.sim.keepaway` plays on it; the soccer task keeps its
-own copy for now (see the keepaway page).
+Players are discs pulled by force-limited pivot joints toward kinematic
+control bodies, the space is rebuilt for every episode, the solver mode is
+set explicitly and the collision slop is sized for metres.  The soccer pass
+task (:mod:`xol.sim.soccer`) plays on a walled field with a ball that
+bounces and rolls (:func:`xol.sim.soccer.physics.field_config`);
+:mod:`xol.sim.keepaway` on an open one with a ball without a shape.
+:mod:`xol.sim.field.render` writes and shows the frames the tasks draw.
 
 >>> from xol.sim.field import Field, FieldConfig
 >>> field = Field(FieldConfig(), players=[(0.0, 0.0), (2.0, 0.0)], ball=(1.0, 0.0))
@@ -17,6 +18,6 @@ own copy for now (see the keepaway page).
 
 from __future__ import annotations
 
-from .world import Field, FieldConfig
+from .world import Field, FieldConfig, LeanField
 
-__all__ = ["Field", "FieldConfig"]
+__all__ = ["Field", "FieldConfig", "LeanField"]

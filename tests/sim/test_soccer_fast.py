@@ -275,8 +275,9 @@ def test_the_body_layout_is_recognised_and_the_call_fallback_gives_the_same_tria
 
 @pytest.mark.spec("SOC-19", "SOC-3")
 def test_a_world_built_without_space_add_s_checks_is_the_world_space_add_builds(monkeypatch):
-    # physics._add stands for Space.add while a World is built: the space knows the same
-    # objects, and the trials are the same bit for bit
+    # the field model's _add stands for Space.add while a World is built: the space knows the
+    # same objects, and the trials are the same bit for bit
+    from xol.sim.field import world as field_world
     from xol.sim.soccer import physics
 
     start = Poses(CFG.learner_0_start, CFG.learner_1_start, CFG.opponent_start, CFG.ball_start)
@@ -287,7 +288,7 @@ def test_a_world_built_without_space_add_s_checks_is_the_world_space_add_builds(
     cfg = make_config(decision_period=5)
     spec = _scripted(SoccerPassSpecEnv(cfg), 5, 4)
     monkeypatch.setattr(
-        physics, "_add", lambda space, bodies, shapes, constraints: space.add(*bodies, *shapes, *constraints)
+        field_world, "_add", lambda space, bodies, shapes, constraints: space.add(*bodies, *shapes, *constraints)
     )
     assert_same(_scripted(SoccerPassSpecEnv(cfg), 5, 4), spec)
 
