@@ -109,9 +109,9 @@ GROUPS: dict[str, tuple[str, str, list[str]]] = {
     ),
     "keepaway": (
         "Keepaway: `xol.sim.keepaway` on `xol.sim.field`",
-        "3 vs 2 keepaway on pymunk without a RoboCup server (`spec/keepaway.md`): the shared field of round "
-        "players, the referee, the state variables, the fixed policies, the envs, Sarsa, the XoL learners on a "
-        "discretised state and the experiment (`xol keepaway`).",
+        "3 vs 2 keepaway on pymunk without a RoboCup server (`spec/keepaway.md`): the field of round players "
+        "that the soccer pass task plays on too, the referee, the state variables, the fixed policies, the envs, "
+        "Sarsa, the XoL learners on a discretised state and the experiment (`xol keepaway`).",
         ["xol.sim.field", "xol.sim.field.*", "xol.sim.keepaway", "xol.sim.keepaway.*"],
     ),
     "vision": (

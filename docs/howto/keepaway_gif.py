@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from xol.sim.field.render import write_gif
 from xol.sim.keepaway import Game, KeepawayConfig, hand_coded
-from xol.sim.keepaway.render import render_frame, write_gif
+from xol.sim.keepaway.render import render_frame
 
 OUT = Path(__file__).resolve().parents[1] / "_static" / "keepaway.gif"
 

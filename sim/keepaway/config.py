@@ -14,12 +14,12 @@ project's, with the reason in the spec's Interpretations.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from xol.errors import ConfigError, check_positive, check_whole
+from xol.sim.field.config import configure
 
 __all__ = ["KeepawayConfig", "make_config"]
 
@@ -180,9 +180,6 @@ class KeepawayConfig:
         return self.n_keepers
 
 
-_FIELDS = frozenset(f.name for f in dataclasses.fields(KeepawayConfig) if f.init)
-
-
 def make_config(config: KeepawayConfig | None = None, /, **overrides: Any) -> KeepawayConfig:
     """Return a :class:`KeepawayConfig` with ``overrides`` applied (KEEP-2).
 
@@ -200,9 +197,4 @@ def make_config(config: KeepawayConfig | None = None, /, **overrides: Any) -> Ke
     ...
     xol.errors.ConfigError: [KEEP-2] unknown config key; got 'lenght'
     """
-    for key in overrides:
-        if key not in _FIELDS:
-            raise ConfigError("KEEP-2", "unknown config key", key)
-    if config is None:
-        return KeepawayConfig(**overrides)
-    return dataclasses.replace(config, **overrides)
+    return configure(KeepawayConfig, config, overrides, "KEEP-2")

@@ -97,7 +97,9 @@ class _Episode:
 
     def render(self):
         """An ``(H, W, 3)`` frame in ``rgb_array`` mode; in ``human`` mode the frame shown in a window, and None."""
-        from .render import HumanWindow, render_frame
+        from xol.sim.field.render import HumanWindow
+
+        from .render import render_frame
 
         if self.render_mode is None or not self.started:
             return None
@@ -105,7 +107,7 @@ class _Episode:
         if self.render_mode == "rgb_array":
             return frame
         if self.window is None:
-            self.window = HumanWindow(frame.shape, 1.0 / self.config.cycle)
+            self.window = HumanWindow(frame.shape, 1.0 / self.config.cycle, "xol keepaway")
         self.window.show(frame)
         return None
 

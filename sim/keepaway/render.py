@@ -1,15 +1,17 @@
-"""Top views of the keepaway region, and a pygame window for ``render_mode="human"`` (KEEP-12)."""
+"""Top views of the keepaway region (KEEP-12).
+
+The GIF writer and the pygame window of ``render_mode="human"`` are the field's
+(:mod:`xol.sim.field.render`), shared with the soccer pass task.
+"""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw
 
 from .config import KeepawayConfig
 
-__all__ = ["render_frame", "write_gif", "HumanWindow"]
+__all__ = ["render_frame"]
 
 GRASS, LINE, KEEPER, TAKER, BALL, REACH = (
     (40, 110, 60),
@@ -45,36 +47,3 @@ def render_frame(game, config: KeepawayConfig, scale: float = 16.0, margin: floa
     b = max(2.0, 0.085 * 2 * scale)
     draw.ellipse((bx - b, by - b, bx + b, by + b), fill=BALL)
     return np.asarray(image)
-
-
-def write_gif(frames: list[np.ndarray], path: str | Path, fps: float = 10.0) -> None:
-    """Write RGB frames as an animated GIF that loops."""
-    images = [Image.fromarray(f) for f in frames]
-    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
-
-
-class HumanWindow:
-    """A pygame window showing frames in real time (pygame is imported only here; the ``sim`` extra)."""
-
-    def __init__(self, shape: tuple[int, ...], fps: float) -> None:
-        import pygame
-
-        self._pygame = pygame
-        pygame.init()
-        self.screen = pygame.display.set_mode((shape[1], shape[0]))
-        pygame.display.set_caption("xol keepaway")
-        self.clock = pygame.time.Clock()
-        self.fps = fps
-
-    def show(self, frame: np.ndarray) -> None:
-        """Show ``frame``, an ``(H, W, 3)`` array, and wait for the next frame's time."""
-        pygame = self._pygame
-        pygame.event.pump()
-        surface = pygame.surfarray.make_surface(np.ascontiguousarray(frame.swapaxes(0, 1)))
-        self.screen.blit(surface, (0, 0))
-        pygame.display.flip()
-        self.clock.tick(self.fps)
-
-    def close(self) -> None:
-        """Close the window."""
-        self._pygame.display.quit()

@@ -12,12 +12,12 @@ counter-clockwise from +x).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from xol.errors import ConfigError, check_positive, check_whole
+from xol.sim.field.config import configure
 
 __all__ = [
     "SoccerConfig",
@@ -273,9 +273,6 @@ def _is_real(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
-_FIELDS = frozenset(f.name for f in dataclasses.fields(SoccerConfig) if f.init)
-
-
 def make_config(config: SoccerConfig | None = None, /, **overrides: Any) -> SoccerConfig:
     """Return a :class:`SoccerConfig` with ``overrides`` applied (SOC-2).
 
@@ -301,9 +298,4 @@ def make_config(config: SoccerConfig | None = None, /, **overrides: Any) -> Socc
     ...
     xol.errors.ConfigError: [SOC-2] unknown config key; got 'dtt'
     """
-    for key in overrides:
-        if key not in _FIELDS:
-            raise ConfigError("SOC-2", "unknown config key", key)
-    if config is None:
-        return SoccerConfig(**overrides)
-    return dataclasses.replace(config, **overrides)
+    return configure(SoccerConfig, config, overrides, "SOC-2")

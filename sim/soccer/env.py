@@ -439,10 +439,10 @@ class SoccerPassEnv(ParallelEnv):
         frame = render_top_view(self.poses(), self.config)
         if self.render_mode == "rgb_array":
             return frame
-        from .render import HumanWindow
+        from xol.sim.field.render import HumanWindow
 
         if self._window is None:
-            self._window = HumanWindow(frame.shape, self.metadata["render_fps"])
+            self._window = HumanWindow(frame.shape, self.metadata["render_fps"], "xol soccer pass")
         self._window.show(frame)
         return None
 

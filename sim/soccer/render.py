@@ -1,6 +1,8 @@
 """Top views of the field like the paper's Fig. 4, and animated GIFs of frames (SOC-17).
 
-A trial drawn as a GIF is :func:`xol.sim.soccer.trial.write_trial_gif`.
+A trial drawn as a GIF is :func:`xol.sim.soccer.trial.write_trial_gif`; the GIF
+writer and the pygame window of ``render_mode="human"`` are the field's
+(:mod:`xol.sim.field.render`), shared with keepaway.
 
 Colours follow Table 2 of the paper (green field, white walls, black robots,
 orange ball) and the robot markers Table 1: ``learner_0`` yellow and light
@@ -17,7 +19,6 @@ robot's centre and the direction between them its heading (Fig. 13a, Eq. 2).
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw
@@ -25,7 +26,7 @@ from PIL import Image, ImageDraw
 from .config import SoccerConfig
 from .geometry import Poses
 
-__all__ = ["render_top_view", "write_gif", "HumanWindow"]
+__all__ = ["render_top_view"]
 
 # Inside the Table 2 boxes, as xol.sim.vision.colours.RENDER_COLOURS (a test holds them equal).
 FIELD, WALL, ROBOT, BALL = (25, 88, 52), (255, 255, 255), (10, 10, 10), (165, 110, 65)
@@ -71,52 +72,3 @@ def render_top_view(poses: Poses, config: SoccerConfig, scale: float = 160.0) ->
         disc(x + c, y + s, MARKER_RADIUS * r, outside)
     disc(*poses.ball, config.ball_radius, BALL)
     return np.asarray(image)
-
-
-def write_gif(frames: list[np.ndarray], path: str | Path, fps: float = 30.0) -> None:
-    """Write RGB frames as an animated GIF that loops (SOC-17)."""
-    images = [Image.fromarray(f) for f in frames]
-    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
-
-
-class HumanWindow:
-    """A pygame window that shows frames at real time, for ``render_mode="human"`` (SOC-17).
-
-    Parameters
-    ----------
-    shape : tuple
-        ``(height, width, 3)`` of the frames.
-    fps : float
-        Frames per second of simulated time; :meth:`show` waits so that
-        frames are shown no faster (pygame's clock; the display may drop
-        frames it cannot draw that fast).
-
-    Notes
-    -----
-    Needs pygame (the ``sim`` extra).  With ``SDL_VIDEODRIVER=dummy`` it
-    runs without a display, as the tests do.
-    """
-
-    def __init__(self, shape: tuple[int, ...], fps: float) -> None:
-        import pygame
-
-        self._pygame = pygame
-        pygame.init()
-        pygame.display.init()
-        self.screen = pygame.display.set_mode((shape[1], shape[0]))
-        pygame.display.set_caption("xol soccer pass")
-        self.clock = pygame.time.Clock()
-        self.fps = fps
-
-    def show(self, frame: np.ndarray) -> None:
-        """Draw ``frame`` (an ``(H, W, 3)`` uint8 array) and keep the window responsive."""
-        pygame = self._pygame
-        pygame.event.pump()
-        surface = pygame.surfarray.make_surface(np.ascontiguousarray(frame.swapaxes(0, 1)))
-        self.screen.blit(surface, (0, 0))
-        pygame.display.flip()
-        self.clock.tick(self.fps)
-
-    def close(self) -> None:
-        """Close the window."""
-        self._pygame.display.quit()

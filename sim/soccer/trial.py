@@ -13,9 +13,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from xol.sim.field.render import write_gif
+
 from .config import LEARNERS
 from .policies import policy_for
-from .render import render_top_view, write_gif
+from .render import render_top_view
 
 if TYPE_CHECKING:
     from .env import SoccerPassEnv
