@@ -4,12 +4,14 @@ PARP stores every transition it has experienced (each rule with the states
 it has led to, and how often) and, after every episode, judges penalty rules
 with the full PRJ over all of them.  It selects among the rational rules
 that are not penalty rules by PS[+] roulette (or uniformly, RPM mode); where
-there is none it selects the rule of least *penalty level*, the estimate
-``k/n`` of its probability of reaching a penalty (or a penalty state) in one
-step, so that a rule never seen to lead to one, untried rules among them,
-has level 0 and is tried.  :meth:`PARP.penalty_interval` gives the Wilson
-score interval around that estimate at the configured confidence.  Paper
-§2.2 (Fig. 2); spec ``spec/learners.md`` section *PARP* (PARP-*),
+there is none it selects the rule of least *penalty level*, an estimate of
+its probability of reaching a penalty (or a penalty state) in one step:
+by default the point estimate ``k/n`` (``level="point"``), or the lower
+bound of the Wilson score interval of ``k`` in ``n`` at the configured
+confidence (``level="wilson-lower"``, PARP-4b).  Under either a rule never
+seen to lead to one, untried rules among them, has level 0 and is tried.
+:meth:`PARP.penalty_interval` gives the whole Wilson interval.  Paper §2.2
+(Fig. 2); spec ``spec/learners.md`` section *PARP* (PARP-*),
 interpretation L-3; core clauses PRJ-*, PEN-*.
 
 The judgment is kept current incrementally (PARP-6), in the manner of
@@ -52,7 +54,7 @@ import numpy as np
 
 from .agent import Agent, CreditConfig, Outcome
 from .credit import add_credits, classify_reward_episode
-from .errors import ConfigError, check_unit
+from .errors import ConfigError, check_choice, check_unit
 from .fast_paths import is_plain, walk_of
 from .known import check_known, every_action
 from .marks import check_mark, prj_closed, prj_literal
@@ -60,7 +62,11 @@ from .prj import prj
 from .selection import penalty_avoiding_policy
 from .tables import IRRATIONAL, RATIONAL
 
-__all__ = ["PARP", "PARPConfig", "point_level", "wilson_lower", "wilson_upper"]
+__all__ = ["LEVEL_READINGS", "PARP", "PARPConfig", "point_level", "wilson_lower", "wilson_upper"]
+
+#: The readings of PARP's penalty level (PARP-4a): the point estimate ``k/n`` (the default, PARP-4)
+#: and the lower bound of its Wilson score interval (PARP-4b).  Untried rules are at 0 under both.
+LEVEL_READINGS = ("point", "wilson-lower")
 
 
 def point_level(k: int, n: int) -> float:
@@ -73,7 +79,7 @@ def point_level(k: int, n: int) -> float:
 
 
 def wilson_lower(k: int, n: int, z: float) -> float:
-    """Lower bound of the Wilson score interval for ``k`` successes in ``n`` trials (PARP-7).
+    """Lower bound of the Wilson score interval for ``k`` successes in ``n`` trials (PARP-7, PARP-4b).
 
     ``(p + z²/2n - z·sqrt(p(1-p)/n + z²/4n²)) / (1 + z²/n)`` with ``p = k/n``,
     computed as the equal ``p² / (p + z²/2n + z·sqrt(p(1-p)/n + z²/4n²))``
@@ -117,8 +123,9 @@ class PARPConfig(CreditConfig):
     reward, ratio, competing
         PS[+]'s, as :class:`~xol.agent.CreditConfig`.
     confidence : float
-        Confidence of the Wilson interval of :meth:`PARP.penalty_interval`,
-        in (0, 1).  Default 0.95.  The level itself is ``k/n`` (L-3).
+        Confidence of the Wilson interval of :meth:`PARP.penalty_interval`
+        (and of the level under ``level="wilson-lower"``), in (0, 1).
+        Default 0.95.
     selection : {"ps", "rpm"}
         Among the candidates: PS[+] roulette (default) or uniform.
     mark : {"s2.1", "fig2-literal", "fig2-closed"}
@@ -134,6 +141,12 @@ class PARPConfig(CreditConfig):
         each state of an ended episode (default; one never selected is
         stored with no transition), or the rules of ended episodes only,
         the earlier reading (interpretation L-9).
+    level : {"point", "wilson-lower"}
+        The reading of the penalty level compared where a state has no
+        candidate (PARP-4a): the point estimate ``k/n`` (default, PARP-4)
+        or the lower bound of the Wilson score interval of ``k`` in ``n``
+        at ``confidence`` (PARP-4b, :func:`wilson_lower`); an untried rule
+        is at 0 under both.  Interpretation L-3.
     """
 
     confidence: float = 0.95
@@ -142,6 +155,8 @@ class PARPConfig(CreditConfig):
     mark: str = field(default="s2.1", metadata={"neutral": True})
     #: The rules known at a state (KNOW-1, KNOW-3); in digests, as it changed the default behaviour (L-9).
     known: str = "actions"
+    #: The reading of the penalty level (PARP-4a); left out of digests at its default (REP-3a).
+    level: str = field(default="point", metadata={"neutral": True})
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -152,6 +167,7 @@ class PARPConfig(CreditConfig):
             raise ConfigError("PARP-3", "selection must be 'ps' or 'rpm'", self.selection)
         object.__setattr__(self, "mark", check_mark(self.mark, error=ConfigError))
         check_known(self.known)
+        check_choice(self.level, LEVEL_READINGS, "PARP-4a", "level", error=ConfigError)
 
 
 class PARP(Agent):
@@ -305,8 +321,16 @@ class PARP(Agent):
         return int(self.n_penalized[row, ai]) + into, int(self.n_consequences[row, ai])
 
     def penalty_level(self, row: int, ai: int) -> float:
-        """The estimate ``k/n`` of ``P(penalty or penalty state next)`` for a rule, 0 if untried (PARP-4, L-3)."""
-        return point_level(*self.penalty_counts(row, ai))
+        """The configured estimate of ``P(penalty or penalty state next)`` for a rule, 0 if untried (PARP-4).
+
+        ``k/n`` under ``level="point"``, the Wilson lower bound of ``k`` in
+        ``n`` at the configured confidence under ``"wilson-lower"`` (PARP-4a,
+        PARP-4b, L-3).  Either is 0 exactly when ``k = 0``.
+        """
+        k, n = self.penalty_counts(row, ai)
+        if self.config.level == "wilson-lower":
+            return wilson_lower(k, n, self.z)
+        return point_level(k, n)
 
     def penalty_interval(self, row: int, ai: int) -> tuple[float, float]:
         """The Wilson score interval of that probability at the configured confidence (PARP-7).
@@ -342,7 +366,8 @@ class PARP(Agent):
         # path).  Levels are computed only where there is no candidate, and a
         # rule that is not a penalty rule needs none: its k is 0 (a penalty or
         # a move into a penalty state makes it one, PEN-1), so its level is
-        # exactly 0, below every penalty rule's (k > 0, n >= k: level > 0).
+        # exactly 0 under either reading, below every penalty rule's (k > 0,
+        # n >= k: k/n > 0, and the Wilson lower bound is positive too).
         P = self.penalty_rules
         cls = self.cls[row].tolist()
         free = [(row, i) not in P for i in range(self.n_actions)]
@@ -363,7 +388,7 @@ class PARP(Agent):
             return self._uniform
         if any(free):  # SEL-5: the least level is 0, held by the rules that are not penalty rules
             ties = free
-        else:  # every rule here is a penalty rule: least k/n, ties uniform
+        else:  # every rule here is a penalty rule: least configured level, ties uniform (PARP-4a)
             levels = [self.penalty_level(row, i) for i in range(self.n_actions)]
             lowest = min(levels)
             ties = [v == lowest for v in levels]

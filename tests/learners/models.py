@@ -10,9 +10,21 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from statistics import NormalDist
 
 import xol
 from xol import spec_forms
+
+
+def wilson_lower_textbook(k: int, n: int, confidence: float) -> float:
+    """The Wilson score interval's lower bound as usually written, for ``k`` in ``n >= 1`` (PARP-4b).
+
+    ``(p + z²/2n − z·sqrt(p(1−p)/n + z²/4n²)) / (1 + z²/n)``, ``p = k/n``, ``z`` the normal quantile of
+    ``1/2 + confidence/2``: the form the reference rewrites without its cancellation.
+    """
+    z = NormalDist().inv_cdf(0.5 + confidence / 2)
+    p = k / n
+    return (p + z * z / (2 * n) - z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))) / (1 + z * z / n)
 
 
 class Model:
@@ -121,6 +133,10 @@ class Model:
             for a in A:
                 r = (s, a)
                 k = self.n_penalized[r] + sum(c for s2, c in self.stored.get(r, {}).items() if s2 in judged.states)
-                levels[a] = k / self.consequences[r] if self.consequences[r] else 0.0  # L-3
+                n = self.consequences[r]
+                if self.cfg.level == "wilson-lower":  # PARP-4b: the Wilson lower bound, 0 when k = 0
+                    levels[a] = wilson_lower_textbook(k, n, self.cfg.confidence) if k else 0.0
+                else:  # PARP-4, L-3
+                    levels[a] = k / n if n else 0.0
             return spec_forms.penalty_avoiding_policy(A, rational, penalty, weights, levels, mode=self.cfg.selection)
         raise AssertionError(kind)

@@ -26,7 +26,13 @@ CONFIGS = {
     "RandomAgent": [None],
     "QLearning": [None, xol.QLearningConfig(epsilon=0.0, alpha=0.5, step_reward=-0.1)],
     "PAPS": [None, xol.PAPSConfig(penalty=3.0), xol.PAPSConfig(known="selected")],
-    "PARP": [None, xol.PARPConfig(selection="rpm", confidence=0.5), xol.PARPConfig(known="selected")],
+    "PARP": [
+        None,
+        xol.PARPConfig(selection="rpm", confidence=0.5),
+        xol.PARPConfig(known="selected"),
+        xol.PARPConfig(level="wilson-lower"),
+        xol.PARPConfig(level="wilson-lower", confidence=0.5, known="selected"),
+    ],
     "ImprovedPARP": [
         xol.ImprovedPARPConfig(gamma=g, selection=m, counting=c, known=k)
         for g in (0.0, 1 / 3, 0.5, 0.8, 1.0)
@@ -88,6 +94,7 @@ def check_program(cls, config, program, seed):
     "PARP-2",
     "PARP-3",
     "PARP-4",
+    "PARP-4b",
     "PAPS-1",
     "PAPS-2",
     "PAPS-3",

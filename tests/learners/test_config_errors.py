@@ -87,6 +87,23 @@ def test_parp_confidence_outside_the_open_unit_interval_is_a_config_error(bad):
         xol.PARPConfig().replace(confidence=bad)
 
 
+@pytest.mark.spec("PARP-4a", "AG-9", "AG-9b")
+@pytest.mark.parametrize("bad", ["wilson-upper", "Point", "wilson_lower", "", None, 0.5, ("point",)])
+def test_a_parp_level_other_than_the_two_is_a_config_error(bad):
+    assert xol.PARPConfig().level == "point" and xol.PARPConfig(level="wilson-lower").level == "wilson-lower"
+    with pytest.raises(xol.ConfigError, match=r"\[PARP-4a\]") as err:
+        xol.PARPConfig(level=bad)
+    assert "level" in str(err.value)
+    with pytest.raises(xol.ConfigError, match=r"\[PARP-4a\]"):
+        xol.PARPConfig().replace(level=bad)
+    # by name, as the conformance create and make_learner give it: a field of PARP's, checked by PARP-4a
+    with pytest.raises(xol.ConfigError, match=r"\[PARP-4a\]"):
+        xol.make_learner("parp", ["a", "b"], seed=0, level=bad)
+    # and a field of PARP's alone (AG-9b)
+    with pytest.raises(xol.ConfigError, match=r"\[AG-9b\]"):
+        xol.make_learner("improved_parp", ["a", "b"], seed=0, level="point")
+
+
 @pytest.mark.spec("PRJ-6", "AG-9")
 @pytest.mark.parametrize("config_cls", [xol.PARPConfig, xol.PAPSConfig, xol.ImprovedPARPConfig])
 @pytest.mark.parametrize("bad", ["Fig2", "fig 2", "s2", "", None, 2.1, ("fig2",)])

@@ -4,6 +4,7 @@ Under Fig. 2's second clause alone, ``mark="fig2-closed"`` (PRJ-6, PRJ-7), PARP 
 ``prj_closed`` after every episode: against its spec form.
 """
 
+import math
 from collections import defaultdict
 
 import pytest
@@ -11,6 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import xol
+from tests.learners.models import wilson_lower_textbook
+from xol.parp import LEVEL_READINGS
 from xol.tables import IRRATIONAL
 
 ACTS = ["a", "b", "c"]
@@ -99,16 +102,56 @@ def test_fast_policy_equals_spec_form_bit_for_bit(program, config):
             assert ag.policy(s) == ag.policy_spec(s)
 
 
-@pytest.mark.spec("PARP-4")
+#: The two readings of the penalty level (PARP-4a): k/n (PARP-4) and the Wilson lower bound (PARP-4b).
+levels = st.sampled_from(LEVEL_READINGS)
+
+
+@pytest.mark.spec("PARP-4", "PARP-4a", "PARP-4b")
 @settings(max_examples=200, deadline=None)
-@given(programs, readings)
-def test_a_rule_is_a_penalty_rule_iff_its_level_is_positive(program, known):
+@given(programs, readings, levels)
+def test_a_rule_is_a_penalty_rule_iff_its_level_is_positive(program, known, level):
     # k counts penalties and moves into current penalty states, so k > 0 exactly
-    # for the penalty rules (PEN-1), and the Wilson lower bound is 0 iff k = 0.
-    ag = xol.PARP(ACTS, xol.PARPConfig(known=known), seed=0)
+    # for the penalty rules (PEN-1), and k/n and the Wilson lower bound are 0 iff k = 0.
+    ag = xol.PARP(ACTS, xol.PARPConfig(known=known, level=level), seed=0)
     for _ in _drive([ag], program):
         for r in ag.transitions:
             assert (ag.penalty_level(*r) > 0) == (r in ag.penalty_rules)
+
+
+@pytest.mark.spec("PARP-3", "PARP-4", "PARP-4a", "PARP-4b", "SEL-5")
+@settings(max_examples=300, deadline=None)
+@given(
+    programs,
+    levels,
+    readings,
+    st.sampled_from(["ps", "rpm"]),
+    st.sampled_from([0.5, 0.8, 0.95, 0.999]),
+    st.sampled_from(["s2.1", "fig2-closed"]),
+)
+def test_fast_policy_equals_spec_form_under_either_level(program, level, known, selection, confidence, mark):
+    """Under both levels the fast policy is the spec form's, bit for bit, and the configured level decides.
+
+    Where every rule at a state is a penalty rule the policy is uniform over the rules of least level, the
+    level recomputed here from ``(k, n)`` by the textbook formulas: ``k/n``, or the Wilson lower bound at
+    the configured confidence.
+    """
+    config = xol.PARPConfig(level=level, known=known, selection=selection, confidence=confidence, mark=mark)
+    ag = xol.PARP(ACTS, config, seed=0)
+    for _ in _drive([ag], program):
+        for s in range(8):
+            policy = ag.policy(s)
+            assert policy == ag.policy_spec(s)
+            row = ag.index.row(s, create=False)
+            if row is None or any((row, ai) not in ag.penalty_rules for ai in range(len(ACTS))):
+                continue
+            model = [
+                k / n if level == "point" else wilson_lower_textbook(k, n, confidence)
+                for k, n in (ag.penalty_counts(row, ai) for ai in range(len(ACTS)))
+            ]
+            for ai, v in enumerate(model):
+                assert math.isclose(ag.penalty_level(row, ai), v, rel_tol=1e-12, abs_tol=1e-15)
+            least = [ai for ai, v in enumerate(model) if math.isclose(v, min(model), rel_tol=1e-12)]
+            assert policy == {a: (1 / len(least) if ai in least else 0.0) for ai, a in enumerate(ACTS)}
 
 
 @pytest.mark.spec("PARP-2", "PARP-6")

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import xol
+from tests.learners.models import wilson_lower_textbook
 from tests.learners.strategies_learners import run
 from xol.parp import wilson_lower, wilson_upper
 
@@ -112,6 +113,51 @@ def test_parp_least_penalty_estimate_when_no_candidate():
     # A known rule that is no penalty rule has level 0 too: w.b led to a safe v.
     episodes(w, ([("w", "b"), ("v", "a")], "penalty"), ([("w", "b"), ("v", "b")], "reward"))
     assert w.judgment()[0] == {("w", "a"), ("v", "a")} and w.penalty_level(*w.rule("w", "b")) == 0.0
+
+
+#: Every rule at x made a penalty rule, no reward (so no candidate anywhere): x.a with one move to the
+#: safe y and three moves to z, which becomes a penalty state (k = 3, n = 4); x.b penalised once (k = n = 1).
+#: The conformance vectors learner_parp/level-*-every-rule-penalised are this run.
+EVERY_RULE_PENALISED = (
+    ([("x", "a"), ("y", "a")], "penalty"),
+    ([("x", "a"), ("z", "a"), ("x", "a"), ("z", "a")], "penalty"),
+    ([("x", "a"), ("z", "b")], "penalty"),
+    ([("x", "b")], "penalty"),
+)
+
+
+@pytest.mark.spec("PARP-4", "PARP-4a", "PARP-4b", "PEN-1", "PEN-2", "SEL-5")
+def test_parp_level_point_and_wilson_lower_differ_where_every_rule_is_a_penalty_rule():
+    point = episodes(xol.PARP(["a", "b"], seed=0), *EVERY_RULE_PENALISED)
+    lower = episodes(xol.PARP(["a", "b"], xol.PARPConfig(level="wilson-lower"), seed=0), *EVERY_RULE_PENALISED)
+    for ag in (point, lower):
+        assert ag.judgment() == ({("x", "a"), ("x", "b"), ("y", "a"), ("z", "a"), ("z", "b")}, {"x", "z"})
+        assert ag.penalty_counts(*ag.rule("x", "a")) == (3, 4) and ag.penalty_counts(*ag.rule("x", "b")) == (1, 1)
+    # point (the default): 3/4 below 1/1, so x.a
+    assert point.config.level == "point" and point.penalty_level(*point.rule("x", "a")) == 0.75
+    assert point.policy("x") == point.policy_spec("x") == {"a": 1.0, "b": 0.0}
+    # wilson-lower: 1/(1 + z²) = 0.2065 for k = n = 1, below 0.3006 for k = 3, n = 4, so x.b, the least tried
+    a, b = lower.penalty_level(*lower.rule("x", "a")), lower.penalty_level(*lower.rule("x", "b"))
+    assert math.isclose(b, 1 / (1 + Z95**2), rel_tol=1e-12) and math.isclose(b, 0.20655, abs_tol=1e-5)
+    assert math.isclose(a, wilson_lower_textbook(3, 4, 0.95), rel_tol=1e-12) and math.isclose(a, 0.30064, abs_tol=1e-5)
+    assert lower.policy("x") == lower.policy_spec("x") == {"a": 0.0, "b": 1.0}
+    # x.b penalised again: k = n = 2, 1/(1 + z²/2) = 0.3424, now above x.a's 0.3006
+    episodes(lower, ([("x", "b")], "penalty"))
+    assert math.isclose(lower.penalty_level(*lower.rule("x", "b")), 1 / (1 + Z95**2 / 2), rel_tol=1e-12)
+    assert lower.policy("x") == lower.policy_spec("x") == {"a": 1.0, "b": 0.0}
+    # under wilson-lower too an untried rule is at 0 and a rule that is no penalty rule at 0 (k = 0)
+    w = episodes(xol.PARP(["a", "b", "c"], xol.PARPConfig(level="wilson-lower"), seed=0), ([("w", "a")], "penalty"))
+    assert w.policy("w") == w.policy_spec("w") == {"a": 0.0, "b": 0.5, "c": 0.5}
+    assert w.penalty_level(*w.rule("w", "b")) == 0.0
+
+
+@pytest.mark.spec("PARP-4a", "REP-3a")
+def test_parp_level_is_neutral_at_its_default():
+    from xol.agent import stated_fields
+
+    for config in (xol.PARPConfig(), xol.PARPConfig(level="point")):
+        assert "level" not in stated_fields(config)
+    assert stated_fields(xol.PARPConfig(level="wilson-lower"))["level"] == "wilson-lower"
 
 
 @pytest.mark.spec("PARP-7")
