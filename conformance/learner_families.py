@@ -131,6 +131,8 @@ RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
         ("rpm-selection", {"selection": "rpm"}, ["SEL-4a"]),
         ("known-selected", {"known": "selected"}, ["KNOW-3a"]),
         *FIG2_RUNS["PRJ"],
+        # after the others, so that their seeds stay as they were: the level's variant reading (PARP-4b)
+        ("level-wilson-lower", {"level": "wilson-lower"}, ["PARP-4b"]),
     ],
     "learner_paps": [
         ("default", {}, []),

@@ -28,7 +28,7 @@ from xol.conformance.adapter import ReferenceAdapter
 from xol.conformance.learner_families import _maker, reference_learners
 from xol.conformance.operations import reference_core, sample_walk
 from xol.kinds import kinds_policy
-from xol.parp import wilson_upper
+from xol.parp import LEVEL_READINGS, point_level, wilson_upper
 from xol.tables import IRRATIONAL, RATIONAL, rules_where
 
 __all__ = ["Mutant", "MUTANTS", "BEYOND_MUTANTS"]
@@ -691,6 +691,13 @@ class _KnownSelectedEpisodeOnly(xol.ImprovedPARP):
         return live, prior, irrational
 
 
+class _ParpPointUnderWilsonLower(xol.PARP):
+    """PARP comparing ``k/n`` whatever its ``level`` says: ``"wilson-lower"`` read as ``"point"`` (PARP-4b)."""
+
+    def penalty_level(self, row, ai):
+        return point_level(*self.penalty_counts(row, ai))
+
+
 MUTANTS: list[Mutant] = [
     Mutant(
         "detour_first_occurrence",
@@ -1038,6 +1045,18 @@ MUTANTS: list[Mutant] = [
         'Improved PARP under known="selected" knowing only the rules of the episode it judges',
         learner_mutant("ImprovedPARP", _KnownSelectedEpisodeOnly),
         ("learner_improved_parp/known-selected-earlier-episodes",),
+    ),
+    Mutant(
+        "parp_point_under_wilson_lower",
+        'PARP comparing k/n under level="wilson-lower", not the Wilson lower bound',
+        learner_mutant("PARP", _ParpPointUnderWilsonLower),
+        ("learner_parp/level-wilson-lower-",),
+    ),
+    Mutant(
+        "parp_level_unchecked",
+        'PARP taking a level of no known name for "point"',
+        config_mutant("PARP", _default_if_unknown("level", LEVEL_READINGS, "point")),
+        ("learner_parp/level-wilson-upper",),
     ),
 ]
 

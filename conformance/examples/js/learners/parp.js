@@ -1,10 +1,11 @@
 // PARP, the Penalty Avoiding Rational Policy making algorithm: PRJ over
 // every stored transition, PS[+] among the safe rational rules, and the
-// least penalty level k/n when there is none
+// least penalty level (k/n, or its Wilson lower bound) when there is none
 // (spec/learners.md §4: PARP-1..PARP-7; interpretation L-3).
 "use strict";
 
 const { key } = require("../encoding");
+const { SpecError, show } = require("../errors");
 const { Classes } = require("../classes");
 const { checkMark, prjUnder } = require("../prj");
 const { checkMode, penaltyAvoidingPolicy } = require("../selection");
@@ -13,13 +14,26 @@ const { Agent, configure, checkKnown } = require("./agent");
 const { PS_FIELDS, ratioOf, Weights } = require("./weights");
 
 // PARP-4, L-3: the penalty level of a rule with `penalties` of its `trials`
-// recorded consequences ending in a penalty or a current penalty state:
-// the estimate k/n, and 0 for an untried rule, so that the rules that are
-// not penalty rules (k = 0) all have level 0 and are chosen first.  This
-// is the one place the level's reading lives.  A double division is
-// correctly rounded, so equal ratios are equal levels, compared exactly.
-function parpLevel(penalties, trials) {
+// recorded consequences ending in a penalty or a current penalty state,
+// read as `reading` says (PARP-4a): under "point" the estimate k/n, under
+// "wilson-lower" the lower bound of the Wilson score interval of k in n at
+// `confidence` (PARP-4b); 0 for an untried rule under both, and 0 exactly
+// when k = 0, so that the rules that are not penalty rules all have level
+// 0 and are chosen first.  This is the one place the level's reading
+// lives.  A double division is correctly rounded, so equal ratios are
+// equal levels, compared exactly.
+function parpLevel(penalties, trials, reading = "point", confidence = 0.95) {
+  if (reading === "wilson-lower") return wilsonInterval(penalties, trials, confidence)[0];
   return trials === 0 ? 0 : penalties / trials;
+}
+
+// PARP-4a: the reading of the level, "point" (PARP-4, the default) or
+// "wilson-lower" (PARP-4b).
+function checkLevel(value) {
+  if (value !== "point" && value !== "wilson-lower") {
+    throw new SpecError("PARP-4a", `$.config.level: must be "point" or "wilson-lower", not ${show(value)}`);
+  }
+  return value;
 }
 
 class PARP extends Agent {
@@ -32,6 +46,7 @@ class PARP extends Agent {
         selection: ["ps", (x) => checkMode(x, "PARP-3", "$.config.selection")],
         mark: ["s2.1", (x) => checkMark(x, "$.config.mark")], // PRJ-6
         known: ["actions", checkKnown], // KNOW-1, KNOW-3
+        level: ["point", checkLevel], // PARP-4a
       },
       given,
       "PARP",
@@ -110,7 +125,7 @@ class PARP extends Agent {
   }
 
   level(k) {
-    return parpLevel(...this.counts(k));
+    return parpLevel(...this.counts(k), this.config.level, this.config.confidence);
   }
 
   // PARP-7: the Wilson score interval around the level, for inspection only
@@ -132,4 +147,4 @@ class PARP extends Agent {
   }
 }
 
-module.exports = { PARP, parpLevel };
+module.exports = { PARP, parpLevel, checkLevel };
