@@ -33,7 +33,7 @@ second step on: a lag of one step, which a task keeps small with substeps.
 Because a world is built thousands of times in a run, the shapes', bodies'
 and joints' properties are set by the Chipmunk calls their pymunk setters
 make (``cpShapeSetElasticity`` for ``shape.elasticity = e``, and so on),
-and the objects are added by :func:`_add`, which skips pymunk's checks; the
+and the objects are added by ``_add``, which skips pymunk's checks; the
 world is the same.  :class:`LeanField` goes further: the parts nobody reads
 (walls, control bodies, joints) are bare Chipmunk objects.  The order in
 which the objects are made and added (walls, then each player, then the
