@@ -7,6 +7,9 @@ Two studies ask what the paper's §4.2 could not try:
   importance) is set against the baseline, the paper's learner with the
   three penalties merged, at every γ of the sweep (the paper's 0.8 and the
   full run's best, 0.5): K1 (miss), K2 (short pass), K3 (success holds).
+* ``parp-level`` (a reading, not beyond the paper; spec/reproduce.md STU-8):
+  does PARP's level as the Wilson lower bound (L-3 (c)) do worse (L1) or
+  better (L2) than the point estimate (L-3 (b)) on the paper's task?
 * ``schedules``: does a γ that falls while learning (GAM-1 … GAM-4) learn
   faster than a constant γ, and end as well?  Each row (a schedule) is set
   against every constant γ of the baseline: S1 (early success), S2 (late
@@ -26,9 +29,10 @@ from .analysis import Claim, Rates, early, late, paired
 from .experiment import gamma_text
 from .verdicts import BETTER, NO_BETTER, Part
 
-__all__ = ["BEYOND_CLAIMS", "evaluate_kinds", "evaluate_schedules", "not_tested"]
+__all__ = ["BEYOND_CLAIMS", "evaluate_kinds", "evaluate_levels", "evaluate_schedules", "not_tested"]
 
 _KINDS_SOURCE = "§4.2: “we should not give the same penalty to the different types of behaviors”"
+_LEVEL_SOURCE = "§2.2: “The penalty level is estimated by interval estimation of transition probability”"
 _GAMMA_SOURCE = "§4.2: “we should change γ dynamically … set γ large to get a goal in the initial phase”"
 
 #: The questions, each ``(text, source, criterion)``, fixed before any run (BEX-3, BEX-4).
@@ -61,6 +65,18 @@ BEYOND_CLAIMS = {
         _GAMMA_SOURCE,
         "late success rate, constant γ − schedule: confirmed if the interval's high end is below δ; not "
         "supported if its low end is above 0.",
+    ),
+    "L1": (
+        "PARP under the Wilson lower bound does no worse than under the point estimate.",
+        _LEVEL_SOURCE,
+        "late success rate, point − Wilson lower, paired by seed: confirmed if the interval's high end is below "
+        "δ; not supported if its low end is above 0.",
+    ),
+    "L2": (
+        "PARP under the Wilson lower bound does no better than under the point estimate.",
+        _LEVEL_SOURCE,
+        "late success rate, Wilson lower − point: judged as L1.  L1 and L2 both confirmed: the readings are "
+        "equal within δ and behaviour does not decide between them.",
     ),
 }
 
@@ -118,3 +134,34 @@ def evaluate_schedules(base: Rates, row: Rates, arm: tuple, gammas: tuple) -> li
         c = paired(late(constant["success"]), late(scheduled["success"]))
         out.append(_claim("S2", suffix, [Part(f"γ={suffix} − schedule, late success (pp)", c, NO_BETTER)]))
     return out
+
+
+def evaluate_levels(base: Rates, row: Rates) -> list[Claim]:
+    """L1 and L2: the baseline's PARP (the point estimate) against the row's (the Wilson lower bound), STU-8."""
+    point, lower = base.arm("parp"), row.arm("parp")
+    if point is None or lower is None:
+        return [_claim(cid, "parp", [], "needs PARP in both rows") for cid in ("L1", "L2")]
+    return [
+        _claim(
+            "L1",
+            "parp",
+            [
+                Part(
+                    "point − Wilson lower, late success (pp)",
+                    paired(late(point["success"]), late(lower["success"])),
+                    NO_BETTER,
+                )
+            ],
+        ),
+        _claim(
+            "L2",
+            "parp",
+            [
+                Part(
+                    "Wilson lower − point, late success (pp)",
+                    paired(late(lower["success"]), late(point["success"])),
+                    NO_BETTER,
+                )
+            ],
+        ),
+    ]

@@ -44,7 +44,7 @@ __all__ = [
 ]
 
 #: What a study's rows are judged on (:attr:`Study.claims`).
-CLAIM_SETS = ("paper", "kinds", "schedules")
+CLAIM_SETS = ("paper", "kinds", "schedules", "levels")
 
 #: Version tag of ``study.json``.
 STUDY_FORMAT = "xol.reproduce.study/1"
@@ -152,7 +152,7 @@ class Study:
         The rows; the first is the baseline (``default``, no change).
     purpose : str
         Why the study exists and how its seeds were chosen, for the report.
-    claims : {"paper", "kinds", "schedules"}
+    claims : {"paper", "kinds", "schedules", "levels"}
         What each row is judged on: the paper's C1–C6 in the row itself
         (REP-15, the default), or the beyond-the-paper questions of
         spec/beyond.md, each row against the baseline (BEX-3, BEX-4).
@@ -525,6 +525,36 @@ def _marks() -> Study:
     )
 
 
+def _parp_level() -> Study:
+    """PARP's penalty level on the paper's task: the point estimate against the Wilson lower bound (STU-8, L-3).
+
+    The baseline is the ``full`` preset's PARP arm, seeds 0–19, under the
+    reproduction's mark (Fig. 2 as written): its job files are the ``marks``
+    study's row ``mark-fig2-literal``'s (same digest).  The row gives PARP
+    ``level="wilson-lower"`` (PARP-4b).
+    """
+    from .experiment import PRESETS
+
+    full = PRESETS["full"]
+    return Study(
+        "parp-level",
+        Experiment("parp-level", ("parp",), (), tuple(range(20)), full.job),
+        (
+            Variant("default", "PARP's level the point estimate k/n (L-3 reading (b), the default)"),
+            Variant(
+                "wilson-lower",
+                "PARP's level the Wilson score interval's lower bound at 95 % (L-3 reading (c), PARP-4b)",
+                learner=(("parp", "level", "wilson-lower"),),
+            ),
+        ),
+        purpose=(
+            "Does behaviour on the paper's own task decide between PARP's two surviving readings of "
+            "\u201cestimated by interval estimation\u201d (§2.2; interpretation L-3)? If it does not, the text does."
+        ),
+        claims="levels",
+    )
+
+
 #: The studies by name (STU-7): each a function that builds its :class:`Study`.
 STUDIES: dict[str, Any] = {
     "sensitivity": _sensitivity,
@@ -532,6 +562,7 @@ STUDIES: dict[str, Any] = {
     "kinds": _kinds,
     "schedules": _schedules,
     "marks": _marks,
+    "parp-level": _parp_level,
     "tiny": _tiny,
 }
 

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .analysis import CLAIMS, Claim, Proportions, Rates, collect, early, evaluate_claims, late, seed_spread
-from .beyond_claims import BEYOND_CLAIMS, evaluate_kinds, evaluate_schedules, not_tested
+from .beyond_claims import BEYOND_CLAIMS, evaluate_kinds, evaluate_levels, evaluate_schedules, not_tested
 from .experiment import PAPER_GAMMA, gamma_text, method_label
 from .store import finished_jobs, write_text_atomic
 from .study import Study, Variant, borrowed_methods, variant_experiment
@@ -201,6 +201,8 @@ def study_rows(st: Study, out: Path | str) -> list[Row]:
         for r in rows[1:]:
             if st.claims == "kinds":
                 r.claims = evaluate_kinds(base, r.rates, st.base.gammas)
+            elif st.claims == "levels":
+                r.claims = evaluate_levels(base, r.rates)
             else:
                 arm = ("improved_parp", (r.variant.gammas or st.base.gammas)[0])
                 r.claims = evaluate_schedules(base, r.rates, arm, st.base.gammas)

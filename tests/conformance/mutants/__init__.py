@@ -678,7 +678,7 @@ class _OneCutForAllKinds(xol.ImprovedPARP):
 
 
 class _KnownSelectedEpisodeOnly(xol.ImprovedPARP):
-    """Improved PARP under ``known="selected"`` knowing only this episode's rules, not every rule of ``N > 0`` (KNOW-3a)."""
+    """Improved PARP under ``known="selected"`` knowing only this episode's rules, not every rule of N > 0 (KNOW-3a)."""
 
     def _known_counts(self, pv, gamma, bit):
         live, prior, irrational = super()._known_counts(pv, gamma, bit)
