@@ -18,6 +18,7 @@ A cycle, from the positions sensed at its start:
 
 from __future__ import annotations
 
+import gc
 import math
 
 import numpy as np
@@ -36,6 +37,8 @@ HOLD = 0
 #: Noise values drawn per cycle: (vx, vy) per player, the ball's (vx, vy), and (x, y) per kick
 #: (at most one per player).
 _CHUNK = 256
+#: Noise rows made Python floats at once.
+_ROWS = 16
 
 XY = tuple[float, float]
 
@@ -64,7 +67,7 @@ class Game:
             collision_slop=config.collision_slop,
             iterations=config.solver_iterations,
         )
-        self._grid = [tuple(p) for p in skills.grid(config).tolist()]
+        self._open_spots = skills.OpenSpots(config, self.n)
         self._factors = skills.path_factors(config)
         self._width = 2 * self.n + 2 + 2 * self.n
         #: The pymunk field of the episode under way; None before the first reset.
@@ -80,6 +83,7 @@ class Game:
         cfg = self.config
         self._rng = rng
         keepers, takers, ball = start_positions(rng, cfg)
+        self._drop_field()
         self.field = Field(self._field_config, keepers + takers, ball)
         self._noise = np.empty((0, self._width))
         self._row = 0
@@ -91,14 +95,39 @@ class Game:
         self._sense()
         self.advance(None)
 
+    def _drop_field(self) -> None:
+        """Free the last episode's field with the garbage collector off.
+
+        Freeing a pymunk space walks its constraints with the space locked,
+        and the field's bodies sit in reference cycles, so a collection that
+        happens to start inside that walk frees a body of the very space,
+        whose constraint removal Chipmunk then refuses (it aborts the
+        process).  Whether one starts there is a matter of allocation counts;
+        with the collector off the space is freed whole, its bodies left to a
+        later collection, when they are in no space.
+        """
+        field, self.field = self.field, None
+        if field is None:
+            return
+        enabled = gc.isenabled()
+        gc.disable()
+        try:
+            del field
+        finally:
+            if enabled:
+                gc.enable()
+
     def _noise_row(self) -> list[float]:
-        if self._row >= len(self._noise):
+        # a chunk of _CHUNK rows is drawn at once, and made Python floats _ROWS rows at a time (an episode uses
+        # few of them: the rest are drawn, as the generator's stream has it, but never converted)
+        r = self._row
+        if r >= len(self._noise):
             self._noise = self._rng.uniform(-1.0, 1.0, size=(_CHUNK, self._width))
-            self._rows = self._noise.tolist()
-            self._row = 0
-        row = self._rows[self._row]
-        self._row += 1
-        return row
+            r = 0
+        if r % _ROWS == 0:
+            self._rows = self._noise[r : r + _ROWS].tolist()
+        self._row = r + 1
+        return self._rows[r % _ROWS]
 
     def _sense(self) -> None:
         """Read the field, judge (KEEP-4) and find the decision that is due (KEEP-7)."""
@@ -116,8 +145,8 @@ class Game:
         if self.outcome is not None:
             return
         bx, by = ball
-        dists = [math.hypot(x - bx, y - by) for x, y in keepers]
-        h = min(range(K), key=lambda i: (dists[i], i))
+        self._k_dist = dists = [math.hypot(x - bx, y - by) for x, y in keepers]  # the cycle's too
+        h = dists.index(min(dists))  # ties by index
         if dists[h] < cfg.kickable_distance:
             last = self._last_pass
             if last is not None and last[0] == h and last[1] == self.cycles - 1:
@@ -189,19 +218,23 @@ class Game:
                     order.insert(0, h)
                 kicks.append(skills.pass_velocity(ball, keepers[order[a]], cfg))
                 self._last_pass = (h, self.cycles, a)
-        self._intercepts = skills.intercepts(pos, ball, bv, cfg, self._factors)
-        kc = self._intercepts[0][:K]
-        first = min(range(K), key=lambda i: (kc[i], i))  # the fastest keeper; ties by index
+        # the keepers race to the ball (the fastest, ties by index, is the last with a value); every taker's reach
+        self._intercepts = skills.intercepts(pos, ball, bv, cfg, self._factors, race=K)
+        kc = self._intercepts[0]
+        first = K - 1
+        while kc[first] is None:
+            first -= 1
         point = self._intercepts[1][first]
+        assert point is not None
         getting_open = [i for i in range(K) if i != first and i != holder]
         if first != holder:
-            bx, by = ball
-            if math.hypot(keepers[first][0] - bx, keepers[first][1] - by) >= reach:
+            if self._k_dist[first] >= reach:
                 commands[first] = skills.move_velocity(keepers[first], point, cfg)
         if getting_open:
-            spots = skills.open_spots(getting_open, pos, takers, point, cfg, self._grid)
+            spots = self._open_spots(getting_open, pos, takers, point)
+            hyp, buffer = math.hypot, cfg.get_open_buffer
             for i, spot in zip(getting_open, spots):
-                if math.hypot(spot[0] - keepers[i][0], spot[1] - keepers[i][1]) >= cfg.get_open_buffer:
+                if hyp(spot[0] - keepers[i][0], spot[1] - keepers[i][1]) >= buffer:
                     commands[i] = skills.move_velocity(keepers[i], spot, cfg)
         self._first = first
 
@@ -228,10 +261,10 @@ class Game:
             speed = cfg.ball_speed_max
         r = cfg.ball_rand * speed
         field.set_ball_velocity(vx + r * noise[2 * n], vy + r * noise[2 * n + 1])
-        pr = cfg.player_rand
+        pr, hyp, drive = cfg.player_rand, math.hypot, field.drive
         for i, (cx, cy) in enumerate(commands):
-            r = pr * math.hypot(cx, cy)
-            field.drive(i, cx + r * noise[2 * i], cy + r * noise[2 * i + 1])
+            r = pr * hyp(cx, cy)
+            drive(i, cx + r * noise[2 * i], cy + r * noise[2 * i + 1])
         field.step(cfg.cycle, cfg.substeps)
         self.cycles += 1
 
@@ -242,9 +275,8 @@ class Game:
         bx, by = ball
         reach = cfg.kickable_distance
         t_dist = [math.hypot(x - bx, y - by) for x, y in takers]
-        t_order = sorted(range(len(takers)), key=lambda j: (t_dist[j], j))
-        k_dist = [math.hypot(x - bx, y - by) for x, y in keepers]
-        closest_keeper = min(k_dist)
+        t_order = sorted(range(len(takers)), key=t_dist.__getitem__)  # a stable sort: ties by index
+        closest_keeper = min(self._k_dist)
         with_ball = None
         for rank, j in enumerate(t_order):
             me = takers[j]
@@ -263,7 +295,8 @@ class Game:
             other = t_order[0] if rank else None
             if other is not None and t_dist[other] < reach and t_dist[other] <= closest_keeper:
                 continue
-            point = self._intercepts[1][K + j]
+            point = self._intercepts[1][K + j]  # a taker's reach: never None (no race)
+            assert point is not None
             commands[K + j] = skills.move_velocity(me, point, cfg)
 
     def _mark(self, with_ball: int, keepers, takers, ball) -> XY:
@@ -275,11 +308,13 @@ class Game:
         """
         cfg = self.config
         start = keepers[with_ball]
+        sx, sy = start
+        lanes, w2 = skills._lanes_from(start, takers), cfg.cone_width * cfg.cone_width  # one a taker
         best, fewest = None, None
         for i, k in enumerate(keepers):
             if i == with_ball:
                 continue
-            count = sum(not skills.lane_is_open(start, [k], [t], cfg.cone_width)[0] for t in takers)
+            count = sum(not skills._lane_open_to(k[0] - sx, k[1] - sy, [lane], w2) for lane in lanes)
             if fewest is None or count < fewest:
                 best, fewest = i, count
         assert best is not None

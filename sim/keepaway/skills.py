@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from itertools import chain
 
 import numpy as np
 
@@ -37,9 +38,13 @@ __all__ = [
     "intercepts",
     "path_factors",
     "open_spots",
+    "OpenSpots",
 ]
 
 XY = tuple[float, float]
+
+#: What :func:`intercepts` takes off a skip for rounding (m): far above the floats' error, far below a cycle's reach.
+_SKIP_MARGIN = 1e-6
 
 
 def ball_after(ball: XY, v: XY, t: float, config: KeepawayConfig) -> XY:
@@ -90,19 +95,89 @@ def path_factors(config: KeepawayConfig) -> list[float]:
     return ((1.0 - np.exp(-k * config.cycle * i)) / k).tolist()
 
 
+def _reach_rule(config: KeepawayConfig, factors: Sequence[float] | None) -> tuple[Sequence[float], int, float, float]:
+    """``(factors, horizon, reach, step)`` of the reach test ``dist - reach <= step * i`` (KEEP-8)."""
+    f = path_factors(config) if factors is None else factors
+    return f, config.intercept_horizon, config.kickable_distance, config.player_speed * config.cycle
+
+
 def intercepts(
-    players: Sequence[XY], ball: XY, v: XY, config: KeepawayConfig, factors: Sequence[float] | None = None
-) -> tuple[list[int], list[XY]]:
+    players: Sequence[XY],
+    ball: XY,
+    v: XY,
+    config: KeepawayConfig,
+    factors: Sequence[float] | None = None,
+    race: int = 0,
+) -> tuple[list[int | None], list[XY | None]]:
     """:func:`intercept` for every player at once: ``(cycles, points)``.
 
-    The ball's path is computed once, as far as the players need it, from
-    ``factors`` (:func:`path_factors`, computed here if not given); the same
-    rule and the same horizon as :func:`intercept` (the tests hold them equal).
-    Plain floats: a simulator calls this every cycle.
+    The ball's positions come from ``factors`` (:func:`path_factors`,
+    computed here if not given); the same rule and the same horizon as
+    :func:`intercept` (the tests hold them equal).  Plain floats: a simulator
+    calls this every cycle.
+
+    With ``race = k`` the first ``k`` players race to the ball, as
+    :func:`fastest` asks: each of them is tried only for cycles before the
+    fastest so far (ties go to the lower index), and one that cannot beat it
+    gets ``None`` for its cycles and point; so the winner is the last of them
+    with a value, and its cycles and point are those of the full scan.
+
+    A player's cycles are not all tried.  From a cycle ``i`` at which the ball
+    is ``r`` from the player and still ``gap = r - reach - step * i`` out of
+    reach, its distance at a later cycle ``l`` is at least ``r + (f[l] - f[i])
+    w`` (``w`` its velocity's component away from the player: the distance is
+    at least the projection on the direction from the player); ``f`` is
+    concave, so ``f[l] - f[i]`` is at most ``(l - i) (f[i+1] - f[i])`` and at
+    least ``(l - i) (f[h] - f[i]) / (h - i)``.  So the gap shrinks by at most
+    ``rate`` a cycle and no cycle before ``i + gap / rate`` is a reach (less
+    :data:`_SKIP_MARGIN` for rounding): the cycles skipped are exactly ones
+    at which the test would fail, and the first reach, and the ball's position
+    then, are the same floats as the cycle-by-cycle scan's
+    (:func:`_intercepts_scan`, which the tests run beside this one).  About 3
+    cycles are tried per player instead of 15.
     """
-    f = path_factors(config) if factors is None else factors
-    h = config.intercept_horizon
-    reach, step = config.kickable_distance, config.player_speed * config.cycle
+    f, h, reach, step = _reach_rule(config, factors)
+    bx, by = ball
+    vx, vy = v
+    hyp = math.hypot
+    margin = _SKIP_MARGIN
+    cycles: list[int | None] = []
+    points: list[XY | None] = []
+    best = h + 1  # the racers' fastest so far
+    for n, (px, py) in enumerate(players):
+        last = best - 1 if n < race else h  # the last cycle worth trying
+        i = 0
+        while i <= last:
+            fi = f[i]
+            qx, qy = bx + vx * fi, by + vy * fi
+            ex, ey = qx - px, qy - py
+            r = hyp(ex, ey)
+            d, s = r - reach, step * i
+            if d <= s or i == h:  # the scan's test, ``hyp(...) - reach <= step * i``; or no reach by the horizon
+                break
+            w = (ex * vx + ey * vy) / r  # r > reach > 0 here
+            rate = step - w * ((f[h] - fi) / (h - i) if w >= 0.0 else f[i + 1] - fi)
+            skip = (d - s - margin) / rate if rate > 0.0 else h
+            i += math.ceil(skip) if skip > 1.0 else 1
+        if i > last:
+            if last < h:
+                cycles.append(None)
+                points.append(None)
+                continue
+            i, fi = h, f[h]  # no reach by the horizon: the horizon and the ball then
+            qx, qy = bx + vx * fi, by + vy * fi
+        if n < race:
+            best = i
+        cycles.append(i)
+        points.append((qx, qy))
+    return cycles, points
+
+
+def _intercepts_scan(
+    players: Sequence[XY], ball: XY, v: XY, config: KeepawayConfig, factors: Sequence[float] | None = None
+) -> tuple[list[int], list[XY]]:
+    """:func:`intercepts` trying every cycle in turn: its reference form (the tests hold the two equal)."""
+    f, h, reach, step = _reach_rule(config, factors)
     bx, by = ball
     vx, vy = v
     hyp = math.hypot
@@ -154,6 +229,104 @@ def open_spots(
             if c < least[j]:
                 best[j], least[j] = p, c
     return [(0.0, 0.0) if b < 0 else (float(points[b][0]), float(points[b][1])) for b in best]
+
+
+class OpenSpots:
+    """:func:`open_spots` for one configuration, fast: the same points, found with the congestion in numpy.
+
+    ``OpenSpots(config, n_players)(getting_open, players, takers, pass_from)``
+    is ``open_spots(getting_open, players, takers, pass_from, config,
+    points)`` with ``points`` the grid of :func:`grid`, to the last bit
+    (the tests hold them equal on random and tied layouts), for
+    ``n_players`` players.
+
+    How: the congestion of every grid point for every player of
+    ``getting_open`` is computed at once in numpy (``np.hypot``, a
+    reciprocal, a matrix product for the sums); these differ from
+    :func:`open_spots`' plain floats in the last bits only, by less than
+    ``KAPPA`` times the largest total congestion (an error bound of about
+    ``(8 + 2 n) 2^-53`` times it, ``n`` the players).  Each player takes
+    the points in order of that congestion and tests the lanes only of
+    those it reaches (the lanes cost more than the congestion, and the
+    least congested point is usually open), so lanes are tested for a
+    point or two instead of 25; the first open point is its spot if every
+    other point within ``KAPPA`` of it is closed, so that no rounding can
+    change the order.  Otherwise (a tie or a near tie) its spot is
+    computed by :func:`open_spots` itself, which breaks ties in grid order,
+    and so it is too when a player stands exactly on a grid point (a
+    distance 0, left out of the congestion).
+    """
+
+    #: The near-tie tolerance, relative to the largest total congestion.
+    KAPPA = 1e-12
+
+    def __init__(self, config: KeepawayConfig, n_players: int) -> None:
+        pts = grid(config)
+        m = config.grid_points
+        self.config = config
+        self.points: list[XY] = [(float(x), float(y)) for x, y in pts.tolist()]
+        self._xs, self._ys = set(pts[::m, 0].tolist()), set(pts[:m, 1].tolist())
+        self._coords = self._xs | self._ys
+        # rows x, y, x, y, ... of the grid, against a column x0, y0, x1, y1, ... of the players
+        self._grid2 = np.repeat(pts.T[None, :, :], n_players, axis=0).reshape(2 * n_players, len(pts))
+        self._n = n_players
+        self._weights: dict[tuple[int, ...], np.ndarray] = {}
+        self._w2 = config.cone_width * config.cone_width
+
+    def _weigh(self, getting_open: Sequence[int]) -> np.ndarray:
+        """The sums of the players' shares: a row per player getting open, the others' 1, then a row of 1."""
+        w = np.ones((len(getting_open) + 1, self._n))
+        for j, me in enumerate(getting_open):
+            w[j, me] = 0.0
+        return w
+
+    def __call__(
+        self, getting_open: Sequence[int], players: Sequence[XY], takers: Sequence[XY], pass_from: XY
+    ) -> list[XY]:
+        """The spots of the players ``getting_open``, as :func:`open_spots`."""
+        points = self.points
+        flat = list(chain.from_iterable(players))  # x0, y0, x1, y1, ...
+        if not self._coords.isdisjoint(flat) and any(x in self._xs and y in self._ys for x, y in players):
+            return open_spots(getting_open, players, takers, pass_from, self.config, points)  # a distance 0
+        weights = self._weights.get(tuple(getting_open))
+        if weights is None:
+            weights = self._weights[tuple(getting_open)] = self._weigh(getting_open)
+        z = self._grid2 - np.array(flat)[:, None]
+        # each getting-open player's congestion, the others' shares summed, and last the total of all
+        *congestion, totals = (weights @ (1.0 / np.hypot(z[0::2], z[1::2]))).tolist()
+        tol = self.KAPPA * max(totals)
+        sx, sy = pass_from
+        lanes, w2, inf = _lanes_from(pass_from, takers), self._w2, math.inf
+        is_open: list[bool | None] = [None] * len(points)
+        spots: list[XY] = []
+        for me, c in zip(getting_open, congestion):
+            spot: XY | None = (0.0, 0.0)  # no lane open: the centre
+            least = min(c)
+            while least < inf:
+                b = c.index(least)
+                c[b] = inf
+                if is_open[b] is None:
+                    is_open[b] = _lane_open_to(points[b][0] - sx, points[b][1] - sy, lanes, w2)
+                if not is_open[b]:
+                    least = min(c)
+                    continue
+                # b is the least congested open point; is every other open point clearly more congested?
+                spot = points[b]
+                nxt = min(c)
+                while nxt - least <= tol:
+                    k = c.index(nxt)
+                    if is_open[k] is None:
+                        is_open[k] = _lane_open_to(points[k][0] - sx, points[k][1] - sy, lanes, w2)
+                    if is_open[k]:
+                        spot = None  # a near tie: open_spots decides
+                        break
+                    c[k] = inf
+                    nxt = min(c)
+                break
+            if spot is None:
+                spot = open_spots([me], players, takers, pass_from, self.config, points)[0]
+            spots.append(spot)
+        return spots
 
 
 def grid(config: KeepawayConfig) -> np.ndarray:

@@ -20,7 +20,9 @@ XY = tuple[float, float]
 def order_by_distance(points: Sequence[XY], origin: XY) -> list[int]:
     """Indices of ``points`` by distance from ``origin``, nearest first; ties by the lower index."""
     ox, oy = origin
-    return sorted(range(len(points)), key=lambda i: (math.hypot(points[i][0] - ox, points[i][1] - oy), i))
+    hyp = math.hypot
+    dists = [hyp(x - ox, y - oy) for x, y in points]
+    return sorted(range(len(points)), key=dists.__getitem__)  # a stable sort: ties by index
 
 
 def lane_angle(k1: XY, k: XY, t: XY) -> float:
@@ -62,23 +64,37 @@ def state_variables(
     >>> order
     [0, 1, 2]
     """
-    k1 = keepers[holder]
-    order = order_by_distance(keepers, k1)
+    # the distances from K1 are those order_by_distance sorts by, and the ones lane_angle takes: made once
+    k1x, k1y = keepers[holder]
+    hyp, acos, degrees = math.hypot, math.acos, math.degrees
+    dk = [hyp(x - k1x, y - k1y) for x, y in keepers]
+    order = sorted(range(len(keepers)), key=dk.__getitem__)  # order_by_distance(keepers, k1)
     if order[0] != holder:  # another keeper on the very spot: the holder still comes first
         order.remove(holder)
         order.insert(0, holder)
-    t_order = order_by_distance(takers, k1)
-    ks = [keepers[i] for i in order]
+    dt = [hyp(x - k1x, y - k1y) for x, y in takers]
+    t_order = sorted(range(len(takers)), key=dt.__getitem__)  # order_by_distance(takers, k1)
+    rest = order[1:]
     ts = [takers[j] for j in t_order]
     cx, cy = centre
-    hyp = math.hypot
-    state = [hyp(k1[0] - cx, k1[1] - cy)]
-    state += [hyp(k[0] - k1[0], k[1] - k1[1]) for k in ks[1:]]
-    state += [hyp(t[0] - k1[0], t[1] - k1[1]) for t in ts]
-    state += [hyp(k[0] - cx, k[1] - cy) for k in ks[1:]]
+    state = [hyp(k1x - cx, k1y - cy)]
+    state += [dk[i] for i in rest]
+    state += [dt[j] for j in t_order]
+    state += [hyp(keepers[i][0] - cx, keepers[i][1] - cy) for i in rest]
     state += [hyp(t[0] - cx, t[1] - cy) for t in ts]
-    state += [min(hyp(t[0] - k[0], t[1] - k[1]) for t in ts) for k in ks[1:]]
-    state += [min(lane_angle(k1, k, t) for t in ts) for k in ks[1:]]
+    state += [min(hyp(t[0] - keepers[i][0], t[1] - keepers[i][1]) for t in ts) for i in rest]
+    for i in rest:  # min_j lane_angle(k1, Ki, Tj), its float operations in its order
+        kx, ky = keepers[i]
+        ax, ay, na = kx - k1x, ky - k1y, dk[i]
+        angles = []
+        for j in t_order:
+            tx, ty = takers[j]
+            bx, by, nb = tx - k1x, ty - k1y, dt[j]
+            if na == 0.0 or nb == 0.0:
+                angles.append(0.0)
+            else:
+                angles.append(degrees(acos(max(-1.0, min(1.0, (ax * bx + ay * by) / (na * nb))))))
+        state.append(min(angles))
     return state, order
 
 
