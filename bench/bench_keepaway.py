@@ -2,7 +2,9 @@
 
 ``python -m bench keepaway``.  On one core, in CPU time.  Rows: simulated
 cycles per CPU second under the hand-coded, random and always-hold keepers
-(resets counted in), bare pymunk stepping the same bodies, the cost of the
+(resets counted in), bare pymunk stepping the same bodies, the simulator's two fast forms
+against their reference forms on the calls of a hand-coded run (GetOpen's ``OpenSpots`` against
+the plain-float ``open_spots``, the skipping ``intercepts`` against ``_intercepts_scan``), the cost of the
 issue's experiment (10 seeds x 30 simulated hours = 1.08 M cycles a seed, 10.8 M in all) at
 the measured rate, the CPU seconds per simulated hour of every arm of ``xol keepaway``
 (its learner's decisions counted in) and the full experiment's cost from them, and a
@@ -19,7 +21,7 @@ import time
 
 import numpy as np
 
-from xol.sim.keepaway import POLICIES, Game, KeepawayConfig
+from xol.sim.keepaway import POLICIES, Game, KeepawayConfig, skills
 from xol.sim.keepaway.experiment import PRESETS, run_job
 
 CYCLES = 20_000
@@ -63,6 +65,68 @@ def bare_rate(steps: int = 40_000) -> float:
     return steps / (time.process_time() - start)
 
 
+def _calls(cycles: int = 3_000, seed: int = 0) -> tuple[list[tuple], list[tuple]]:
+    """The arguments of every GetOpen and intercept call of ``cycles`` hand-coded cycles."""
+    cfg = KeepawayConfig()
+    game, rng, prng, done = Game(cfg), np.random.default_rng(seed), np.random.default_rng(seed + 1), 0
+    spots, reaches = [], []
+    fast_spots, fast_reaches = game._open_spots, skills.intercepts
+
+    def record_spots(*args):
+        spots.append(args)
+        return fast_spots(*args)
+
+    def record_reaches(*args, **kw):
+        reaches.append((args, kw))
+        return fast_reaches(*args, **kw)
+
+    game._open_spots = record_spots
+    skills.intercepts = record_reaches
+    try:
+        while done < cycles:
+            game.reset(rng)
+            while game.outcome is None:
+                s, _ = game.state()
+                game.advance(POLICIES["hand"](s, prng))
+            done += game.cycles
+    finally:
+        skills.intercepts = fast_reaches
+    return spots, reaches
+
+
+def _per_call(fn, calls: list, repeats: int = 3) -> float:
+    """CPU microseconds per call of ``fn`` over ``calls``, the best of ``repeats``."""
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.process_time()
+        for args in calls:
+            fn(*args)
+        best = min(best, time.process_time() - start)
+    return best / len(calls) * 1e6
+
+
+def form_rates() -> list[tuple[str, float, float]]:
+    """``(what, fast, reference)`` microseconds per call of each fast form and its reference form."""
+    cfg = KeepawayConfig()
+    spots, reaches = _calls()
+    fast, points = skills.OpenSpots(cfg, cfg.n_keepers + cfg.n_takers), _grid_points(cfg)
+    plain = [(*a, cfg, points) for a in spots]
+    scans = [a[:5] for a, _ in reaches]
+    return [
+        ("GetOpen, OpenSpots against open_spots", _per_call(fast, spots), _per_call(skills.open_spots, plain)),
+        (
+            "intercepts (keepers racing) against every cycle",
+            _per_call(lambda *a: skills.intercepts(*a, race=cfg.n_keepers), scans),
+            _per_call(skills._intercepts_scan, scans),
+        ),
+    ]
+
+
+def _grid_points(cfg: KeepawayConfig) -> list[tuple[float, float]]:
+    """GetOpen's grid as the plain-float form takes it."""
+    return [(float(x), float(y)) for x, y in skills.grid(cfg).tolist()]
+
+
 def main() -> None:
     _one_core()
     cfg = KeepawayConfig()
@@ -73,6 +137,8 @@ def main() -> None:
     print(
         f"bare pymunk steps / CPU s:         {bare:9.0f}   ({bare / cfg.substeps:.0f} cycles of {cfg.substeps} steps)"
     )
+    for what, fast, reference in form_rates():
+        print(f"{what:50s} {fast:6.1f} us a call, {reference:6.1f} us the reference ({reference / fast:.1f} x)")
     hours = EXPERIMENT_CYCLES / rates["hand"] / 3600
     print(f"the experiment, 10 seeds x 30 simulated h ({EXPERIMENT_CYCLES / 1e6:.0f} M cycles): {hours:.1f} CPU-hours")
     full = PRESETS["full"]
@@ -81,7 +147,8 @@ def main() -> None:
         record = run_job(arm, 0, ARM_HOURS)
         per_hour = record["cpu_seconds"] / (sum(record["cycles"]) * cfg.cycle / 3600)
         total += per_hour * full.hours * full.seeds
-        print(f"xol keepaway arm {arm:22s} {per_hour:7.1f} CPU s per simulated hour")
+        rate = 3600 / cfg.cycle / per_hour
+        print(f"xol keepaway arm {arm:22s} {per_hour:7.1f} CPU s per simulated hour ({rate:6.0f} cycles / CPU s)")
     what = f"{full.seeds} seeds x {full.hours:g} h x {len(full.arms)} arms"
     print(f"xol keepaway --preset full ({what}): {total / 3600:.1f} CPU-hours")
     profile = cProfile.Profile()

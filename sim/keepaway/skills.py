@@ -130,10 +130,10 @@ def intercepts(
     concave, so ``f[l] - f[i]`` is at most ``(l - i) (f[i+1] - f[i])`` and at
     least ``(l - i) (f[h] - f[i]) / (h - i)``.  So the gap shrinks by at most
     ``rate`` a cycle and no cycle before ``i + gap / rate`` is a reach (less
-    :data:`_SKIP_MARGIN` for rounding): the cycles skipped are exactly ones
+    ``_SKIP_MARGIN`` for rounding): the cycles skipped are exactly ones
     at which the test would fail, and the first reach, and the ball's position
     then, are the same floats as the cycle-by-cycle scan's
-    (:func:`_intercepts_scan`, which the tests run beside this one).  About 3
+    (``_intercepts_scan``, which the tests run beside this one).  About 3
     cycles are tried per player instead of 15.
     """
     f, h, reach, step = _reach_rule(config, factors)
