@@ -144,9 +144,11 @@ def test_intercepts_of_hand_worked_balls():
     f = skills.path_factors(CFG)
     # at rest 6.085 m away: 5 m beyond reach at 1 m a cycle -> 5 cycles, wherever the skip lands
     assert skills.intercepts([(0.0, 0.0)], (6.085, 0.0), (0.0, 0.0), CFG, f) == ([5], [(6.085, 0.0)])
-    # running away at 30 m/s it stops (30 / k) m further: 16.3 m from the player... reached at the horizon?
-    cycles, _ = skills.intercepts([(0.0, 0.0)], (2.0, 0.0), (30.0, 0.0), CFG, f)
-    assert cycles == skills._intercepts_scan([(0.0, 0.0)], (2.0, 0.0), (30.0, 0.0), CFG, f)[0]
+    # running away at 30 m/s from 2 m: after 30 cycles the ball is 2 + 30 (1 - 0.94^30) / 0.619 = 42.9 m out,
+    # 41.8 m beyond reach against the player's 30 m: no reach by the horizon, so the horizon and the ball then
+    cycles, points = skills.intercepts([(0.0, 0.0)], (2.0, 0.0), (30.0, 0.0), CFG, f)
+    assert f[30] == pytest.approx((1 - 0.94**30) / 0.6188, rel=1e-3)
+    assert cycles == [30] and points == [(2.0 + 30.0 * f[30], 0.0)]
     # racing: the player on the ball reaches it at 0; nobody after it is even tried
     cycles, points = skills.intercepts([(0.0, 0.0), (0.5, 0.0), (9.0, 9.0)], (0.0, 0.0), (3.0, 0.0), CFG, f, race=3)
     assert cycles == [0, None, None] and points[0] == (0.0, 0.0)
