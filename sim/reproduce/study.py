@@ -525,20 +525,23 @@ def _marks() -> Study:
     )
 
 
-def _parp_level() -> Study:
+def _parp_level(mark: str = "fig2-literal") -> Study:
     """PARP's penalty level on the paper's task: the point estimate against the Wilson lower bound (STU-8, L-3).
 
-    The baseline is the ``full`` preset's PARP arm, seeds 0–19, under the
-    reproduction's mark (Fig. 2 as written): its job files are the ``marks``
-    study's row ``mark-fig2-literal``'s (same digest).  The row gives PARP
-    ``level="wilson-lower"`` (PARP-4b).
+    The baseline is the full protocol's PARP arm, seeds 0–19, under the
+    state mark ``mark``: under the reproduction's (Fig. 2 as written) the
+    ``full`` preset's job, whose files are the ``marks`` study's row
+    ``mark-fig2-literal``'s; under ``"s2.1"`` the ``full-s2.1`` preset's,
+    whose files are the committed ``full/`` run's (same digests).  The row
+    gives PARP ``level="wilson-lower"`` (PARP-4b).
     """
     from .experiment import PRESETS
 
-    full = PRESETS["full"]
+    name = "parp-level" if mark == "fig2-literal" else f"parp-level-{mark}"
+    full = PRESETS["full" if mark == "fig2-literal" else f"full-{mark}"]
     return Study(
-        "parp-level",
-        Experiment("parp-level", ("parp",), (), tuple(range(20)), full.job),
+        name,
+        Experiment(name, ("parp",), (), tuple(range(20)), full.job),
         (
             Variant("default", "PARP's level the point estimate k/n (L-3 reading (b), the default)"),
             Variant(
@@ -563,6 +566,7 @@ STUDIES: dict[str, Any] = {
     "schedules": _schedules,
     "marks": _marks,
     "parp-level": _parp_level,
+    "parp-level-s2.1": lambda: _parp_level("s2.1"),
     "tiny": _tiny,
 }
 

@@ -483,13 +483,16 @@ def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: lis
     """``study.md``: the verdicts, what reproduces the paper, what holds everywhere, the diagnostics, the cost."""
     out = Path(out)
     base = st.base
-    what = "the paper's claims under variants" if st.claims == "paper" else "questions beyond the paper"
+    what = {"paper": "the paper's claims under variants", "levels": "a reading's question"}.get(
+        st.claims, "questions beyond the paper"
+    )
     lines = [f"# Study `{st.name}`: {what}", ""]
     if st.purpose:
         lines += [st.purpose, ""]
     lines += [
-        f"Baseline: {', '.join(base.methods)}; Improved PARP at γ = {', '.join(map(gamma_text, base.gammas))}; "
-        f"{len(base.seeds)} seeds; {base.job.trials} trials per job in blocks of {base.job.block} "
+        f"Baseline: {', '.join(base.methods)}; "
+        + (f"Improved PARP at γ = {', '.join(map(gamma_text, base.gammas))}; " if base.gammas else "")
+        + f"{len(base.seeds)} seeds; {base.job.trials} trials per job in blocks of {base.job.block} "
         f"(late = the last {max(1, math.ceil(base.job.blocks / 4))} blocks, early = the first "
         f"{max(1, math.ceil(base.job.blocks / 2))}). Each variant changes what its row says and nothing else. "
         "The verdicts follow REP-15's criteria as revised after the runs (issue 29; the criteria first fixed are "
@@ -511,7 +514,8 @@ def build_study_report(st: Study, out: Path | str, rows: list[Row], figures: lis
     lines += _words(st, rows, texts)
     lines += ["", "## Verdicts", ""]
     if st.claims != "paper":
-        lines += ["Criteria, fixed before the run (spec/beyond.md BEX-3, BEX-4), each row against the baseline:", ""]
+        where = "spec/reproduce.md STU-8" if st.claims == "levels" else "spec/beyond.md BEX-3, BEX-4"
+        lines += [f"Criteria, fixed before the run ({where}), each row against the baseline:", ""]
         for cid, (_, _, criterion) in BEYOND_CLAIMS.items():
             if any(k.startswith(cid + "@") for k in texts):
                 lines.append(f"- {cid}: {criterion}")
