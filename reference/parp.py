@@ -27,25 +27,35 @@ Either way the result equals ``prj(transitions, penalized, irrational)``
 after every episode (PARP-2; checked by the property tests against a full
 recomputation).
 
-Under the two other marks of PRJ-6 the judgment is run over everything
-stored after every episode, in time linear in the store, not
-incrementally: Fig. 2 as written, ``mark="fig2-literal"``
-(:func:`xol.marks.prj_literal`, PRJ-8: a state is marked when no rational
-rule there is unmarked), and Fig. 2's second clause alone,
-``mark="fig2-closed"`` (:func:`xol.marks.prj_closed`, PRJ-7: a state is
-marked only when no rule known there can transit to an unmarked state, a
-reward counting as one).
+Fig. 2 as written, ``mark="fig2-literal"`` (:func:`xol.marks.prj_literal`,
+PRJ-8: a state is marked when no rational rule there is unmarked), is
+``prj`` with every rule that is not rational counted as irrational, and is
+kept current the same way.  Only a rational rule keeps a state safe, so a
+state first known in an episode is marked unless a rule there turned
+rational in it, and the one change that could remove a mark is a rule
+turning rational (from unclassified or irrational) at a penalty state
+(classes never turn back, RAT-2): the region upstream of those states is
+judged again, on the side, and only the marks it loses are removed.  After
+every episode the two sets are copied afresh, so that they are allocated
+as the full run's would be and :meth:`~xol.Agent.memory` reports the same
+bytes.  Fig. 2's second clause alone, ``mark="fig2-closed"``
+(:func:`xol.marks.prj_closed`, PRJ-7: a state is marked only when no rule
+known there can transit to an unmarked state, a reward counting as one),
+is judged over everything stored after every episode, in time linear in
+the store, not incrementally.
 
 Glossary: ``T[r]`` the successor counts of rule ``r``; ``live[s]`` the rules
 known at ``s`` that are neither irrational nor penalty rules; ``k/n`` the
-rule's one-step penalty count over its recorded consequences.
+rule's one-step penalty count over its recorded consequences.  ``live``
+has that meaning under every mark (its keys are the known states); the
+literal mark reads the ``cls`` table for the rational rules instead.
 """
 
 from __future__ import annotations
 
 import math
 from collections import defaultdict
-from collections.abc import Hashable, Iterable
+from collections.abc import Callable, Hashable, Iterable
 from dataclasses import dataclass, field
 from itertools import chain
 from statistics import NormalDist
@@ -133,9 +143,10 @@ class PARPConfig(CreditConfig):
         current incrementally (PARP-6); Fig. 2 as written,
         ``"fig2-literal"`` (PRJ-8, :func:`xol.marks.prj_literal`); or
         Fig. 2's second clause alone, ``"fig2-closed"`` (PRJ-7,
-        :func:`xol.marks.prj_closed`; ``"fig2"`` before 0.2).  The two
-        Fig. 2 marks are judged over everything stored after every episode
-        (linear in the store, not incremental).  Interpretation I-3.
+        :func:`xol.marks.prj_closed`; ``"fig2"`` before 0.2).  The literal
+        mark is kept current incrementally too; ``"fig2-closed"`` is judged
+        over everything stored after every episode (linear in the store,
+        not incremental).  Interpretation I-3.
     known : {"actions", "selected"}
         The rules PRJ counts as known (KNOW-1, KNOW-3): every action at
         each state of an ended episode (default; one never selected is
@@ -203,8 +214,10 @@ class PARP(Agent):
         "n_penalized": (np.int64, 0),
     }
     #: Private: judge with :func:`xol.prj` from scratch whenever a mark could
-    #: be removed, instead of revisiting the upstream region (the benchmark's
-    #: baseline and the property tests' reference).  Same result (PARP-2).
+    #: be removed, instead of revisiting the upstream region, and under
+    #: ``mark="fig2-literal"`` with :func:`xol.marks.prj_literal` after every
+    #: episode (the benchmark's baseline and the property tests' reference).
+    #: Same result (PARP-2).
     _full_recompute = False
 
     config: PARPConfig
@@ -235,7 +248,7 @@ class PARP(Agent):
         self.penalty_rules: set[tuple[int, int]] = set()
         self.penalty_states: set[int] = set()
         self.live: dict[int, int] = defaultdict(int)
-        self.recomputations = 0  # full PRJ runs (with ``_full_recompute``, or every episode under a Fig. 2 mark)
+        self.recomputations = 0  # full PRJ runs (with ``_full_recompute``, or every episode under "fig2-closed")
         self.revisited = 0  # states unmarked and judged again, over all episodes
         super().__init__(actions, config, seed, observations=observations)
         self.z = NormalDist().inv_cdf(0.5 + self.config.confidence / 2)
@@ -403,17 +416,23 @@ class PARP(Agent):
         self._policy_walks = {}  # the tables change: every kept walk is stale
         trace = self._trace
         S = self.penalty_states
-        # Under the Fig. 2 marks the tables are recorded alike and judged afresh at the end (PRJ-7, PRJ-8).
+        # Under "fig2-closed" the tables are recorded alike and judged afresh at the end (PRJ-7); the literal
+        # mark is kept current as §2.1's is, a rule counting only when it is rational (PRJ-8).
         incremental = self.config.mark == "s2.1"
-        seeds = []  # penalty states that may lose their mark: a live rule appeared there
+        literal = self.config.mark == "fig2-literal" and not self._full_recompute
+        mark_rule = (lambda r: self._mark_literal((r,))) if literal else self._mark_rule
+        seeds = []  # penalty states that may lose their mark: a live (literal: rational) rule appeared there
+        fresh = []  # literal: the states first known in this episode, marked at the end unless one turned safe
         # Rules newly known count as live (PRJ-3): the episode's, and under known="actions" every
         # action at its states (KNOW-1), stored with no transition.
         known = every_action((s for s, _ in trace), self.n_actions) if self.config.known == "actions" else ()
         for r in chain(dict.fromkeys(trace), sorted(known)):
             if r not in self.transitions:
+                if literal and r[0] not in self.live:  # live's keys are the known states
+                    fresh.append(r[0])
                 self.transitions[r] = {}
                 self.live[r[0]] += 1
-                if r[0] in S:
+                if r[0] in S and incremental:  # unclassified, it keeps no state safe under the literal mark
                     seeds.append(r[0])
         for i in range(len(trace) - 1):  # the episode's transitions (EPI-1)
             r, s2 = trace[i], trace[i + 1][0]
@@ -421,8 +440,8 @@ class PARP(Agent):
             succ = self.transitions[r]
             if s2 not in succ:
                 self.leads_to[s2].append(r)
-                if s2 in S and incremental:
-                    self._mark_rule(r)
+                if s2 in S and (incremental or literal):
+                    mark_rule(r)
             succ[s2] = succ.get(s2, 0) + 1
         last = trace[-1]
         self.n_consequences[last] += 1
@@ -443,15 +462,26 @@ class PARP(Agent):
                 elif new == IRRATIONAL and r not in self.penalty_rules:
                     self.live[r[0]] -= 1
                     exhausted.append(r[0])
+                elif new == RATIONAL and literal and r[0] in S:  # unclassified turned rational: safe now?
+                    seeds.append(r[0])
             for s in exhausted:
                 if self.live[s] == 0 and incremental:
                     self._mark_state(s)
         else:
             self.n_penalized[last] += 1
             self.penalized.add(last)
-            if incremental:
-                self._mark_rule(last)
-        if not incremental:
+            if incremental or literal:
+                mark_rule(last)
+        if literal:
+            if seeds:
+                self._revisit_literal(seeds)
+            for s in fresh:
+                if s not in self.penalty_states and not self._safe(s):
+                    self._mark_literal((), s)
+            # Fresh copies, allocated as the full run's sets are: the same bytes in memory() (AG-6).
+            self.penalty_rules = set(self.penalty_rules)
+            self.penalty_states = set(self.penalty_states)
+        elif not incremental:
             self._recompute()
         elif seeds:
             if self._full_recompute:
@@ -494,14 +524,7 @@ class PARP(Agent):
         no live rule, reaches it.
         """
         S, P = self.penalty_states, self.penalty_rules
-        region: set[int] = set()
-        stack = [s for s in seeds if s in S]
-        while stack:
-            s = stack.pop()
-            if s in region:
-                continue
-            region.add(s)
-            stack.extend(r[0] for r in self.leads_to.get(s, ()) if r[0] in S and r[0] not in region)
+        region = self._upstream(seeds)
         S -= region
         self.revisited += len(region)
         T, cls, live = self.transitions, self.cls, self.live
@@ -514,6 +537,111 @@ class PARP(Agent):
         for s in region:
             if live[s] == 0:
                 self._mark_state(s)
+
+    def _upstream(self, seeds: Iterable[int], through: Callable[[tuple[int, int]], bool] | None = None) -> set[int]:
+        """The penalty states from which a path of penalty states leads to a seed (through ``leads_to``).
+
+        With ``through``, only along the rules for which it holds.
+        """
+        S = self.penalty_states
+        region: set[int] = set()
+        stack = [s for s in seeds if s in S]
+        while stack:
+            s = stack.pop()
+            if s in region:
+                continue
+            region.add(s)
+            stack.extend(
+                r[0]
+                for r in self.leads_to.get(s, ())
+                if r[0] in S and r[0] not in region and (through is None or through(r))
+            )
+        return region
+
+    # --- Fig. 2 as written, kept current (PRJ-8, PARP-6) ----------------------------
+
+    def _rational_at(self, s: int) -> list[tuple[int, int]]:
+        """The rules classed rational at row ``s``: the only ones that keep it safe under PRJ-8."""
+        return [(s, ai) for ai, c in enumerate(self.cls[s].tolist()) if c == RATIONAL]
+
+    def _safe(self, s: int) -> bool:
+        """Whether some rational rule at ``s`` is not a penalty rule: ``s`` is then no penalty state (PRJ-8)."""
+        P = self.penalty_rules
+        return any(r not in P for r in self._rational_at(s))
+
+    def _mark_literal(self, rules: Iterable[tuple[int, int]], state: int | None = None) -> None:
+        """Mark ``rules`` and ``state``, and what follows from them under PRJ-8 (prj's worklist).
+
+        A rule marked leads to no change of state unless it is rational and its
+        state has then no rational rule left unmarked; a state marked marks
+        every rule known to lead to it (PEN-1).  ``live`` keeps its meaning.
+        """
+        P, S, cls, live, leads = self.penalty_rules, self.penalty_states, self.cls, self.live, self.leads_to
+        stack = list(rules)
+        if state is not None:
+            S.add(state)
+            stack.extend(leads.get(state, ()))
+        while stack:
+            r = stack.pop()
+            if r in P:
+                continue
+            P.add(r)
+            c = cls[r]
+            if c != IRRATIONAL:
+                live[r[0]] -= 1
+            if c == RATIONAL and r[0] not in S and not self._safe(r[0]):
+                S.add(r[0])
+                stack.extend(leads.get(r[0], ()))
+
+    def _revisit_literal(self, seeds: Iterable[int]) -> None:
+        """Judge again, under PRJ-8, the penalty states upstream of ``seeds``, the rest held fixed (PARP-6).
+
+        ``seeds`` are the penalty states where a rule turned rational.  The
+        region is found as :meth:`_revisit` finds it, but only along the
+        rational rules not penalised directly: no other rule bears on its
+        state's mark (PRJ-8), or can lose its own.  The rules *freed* are
+        those leading into the region, not penalised directly, with no
+        successor among the penalty states outside it.  Every other mark
+        stands, and the new least fixpoint lies below the current marks, so
+        the region's is found on the side (a worklist from the region's
+        states with no rational rule left unmarked, through the freed rules)
+        and only the marks it does not give back are removed.  The marks kept
+        are the very objects held before, as the full run would hold them.
+        """
+        S, P, T, cls, leads = self.penalty_states, self.penalty_rules, self.transitions, self.cls, self.leads_to
+        penalized = self.penalized
+        region = self._upstream(seeds, lambda r: cls[r] == RATIONAL and r not in penalized)
+        self.revisited += len(region)
+        freed = {
+            r
+            for s in region
+            for r in leads.get(s, ())
+            if r in P and r not in penalized and not any(s2 in S and s2 not in region for s2 in T[r])
+        }
+        again_states: set[int] = set()  # the region's states marked in its new fixpoint
+        again: set[tuple[int, int]] = set()  # the freed rules marked in it
+
+        def unsafe(s: int) -> bool:  # no rational rule at s unmarked, the freed ones unmarked unless again
+            return all(r in P and (r not in freed or r in again) for r in self._rational_at(s))
+
+        stack = [s for s in region if unsafe(s)]
+        while stack:
+            s = stack.pop()
+            if s in again_states:
+                continue
+            again_states.add(s)
+            for r in leads.get(s, ()):
+                if r in freed and r not in again:
+                    again.add(r)
+                    q = r[0]
+                    if cls[r] == RATIONAL and q in region and q not in again_states and unsafe(q):
+                        stack.append(q)
+        S.difference_update(region - again_states)
+        live = self.live
+        for r in freed - again:
+            P.discard(r)
+            if cls[r] != IRRATIONAL:
+                live[r[0]] += 1
 
     def rewarded_rules(self) -> set[tuple[int, int]]:
         """The ``(row, ai)`` rules of which some recorded consequence was a reward (PRJ-7's ``rewarded``).

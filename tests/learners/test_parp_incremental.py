@@ -264,3 +264,48 @@ def test_fig2_parp_equals_its_spec_form_bit_for_bit_on_a_generated_world(n_obser
         assert state_of(fast) == state_of(spec)  # tables, episode and generator state
         differs += set(_full(fast).states) != fast.penalty_states
     assert differs > 0  # the two marks do differ on this world
+
+
+# --- Fig. 2 as written, kept current (PRJ-8, PARP-6) ------------------------------------------
+
+
+@pytest.mark.spec("PARP-2", "PARP-6", "PRJ-8")
+def test_literal_mark_is_lifted_by_a_rule_turning_rational_and_only_upstream_is_judged_again():
+    # xa·ya ends in a penalty: no rule is rational, so x and y are both marked (PRJ-8) and xa
+    # leads to the marked y.  A reward for xb makes x safe again; a reward for yb then makes y
+    # safe, and frees xa.  Each time only the region upstream of the change is judged again.
+    ag = xol.PARP(["a", "b"], xol.PARPConfig(mark="fig2-literal", known="selected"), seed=0)
+    for episode, outcome, rules, states, revisited in [
+        ([("x", "a"), ("y", "a")], "penalty", {("x", "a"), ("y", "a")}, {"x", "y"}, 0),
+        ([("x", "b")], "reward", {("x", "a"), ("y", "a")}, {"y"}, 1),
+        ([("y", "b")], "reward", {("y", "a")}, set(), 2),
+    ]:
+        for s, a in episode:
+            ag.take(s, a)
+        ag.end_episode(outcome)
+        assert ag.judgment() == (rules, states)
+        assert (ag.revisited, ag.recomputations) == (revisited, 0)
+
+
+@pytest.mark.spec("PARP-2", "PARP-6", "PRJ-8", "AG-6")
+@pytest.mark.parametrize("n_observations", [None, 12])
+def test_literal_incremental_judgment_equals_full_recomputation_on_a_generated_world(n_observations):
+    import numpy as np
+
+    from tests.learners.strategies_learners import state_of
+    from xol.sim.worlds import generate_world, run_trial
+
+    world = generate_world(
+        n_states=30, n_actions=3, branching=3, n_penalty=3, n_traps=2, n_observations=n_observations, seed=5
+    )
+    cfg = xol.PARPConfig(mark="fig2-literal")
+    inc, full = xol.PARP(3, cfg, seed=1), xol.PARP(3, cfg, seed=1)
+    full._full_recompute = True
+    rngs = [np.random.default_rng(2), np.random.default_rng(2)]
+    for _ in range(300):
+        results = [run_trial(world, ag, rng, 60) for ag, rng in zip((inc, full), rngs)]
+        # the same judgment, hence the same policy and the same draws
+        assert results[0] == results[1]
+        assert (inc.penalty_rules, inc.penalty_states) == (full.penalty_rules, full.penalty_states)
+        assert state_of(inc) == state_of(full) and inc.memory() == full.memory()
+    assert inc.revisited > 0 and inc.recomputations == 0 and full.recomputations == 300

@@ -1,14 +1,21 @@
-"""Invariants of the Fig. 2 state mark against §2.1's (PRJ-6, PRJ-7, PRJE-7, interpretation I-3)."""
+"""Invariants of the Fig. 2 state mark against §2.1's (PRJ-6, PRJ-7, PRJE-7, interpretation I-3), and PARP's
+incremental judgment under Fig. 2 as written against ``prj_literal`` (PARP-2, PARP-6, PRJ-8)."""
 
 import pytest
-from hypothesis import given
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
 import xol
 from tests import strategies as S
+from tests.learners.strategies_learners import state_of
+from tests.learners.test_parp_incremental import ACTS as PARP_ACTS
+from tests.learners.test_parp_incremental import levels as parp_levels
+from tests.learners.test_parp_incremental import programs as parp_programs
+from tests.learners.test_parp_incremental import readings as parp_readings
 from tests.property.test_invariants import small_prj_inputs
 from xol import spec_forms
 from xol.prj_episode import episode_transitions
+from xol.tables import IRRATIONAL
 
 
 def _fig2_step(T, penalized, irrational, rewarded, states):
@@ -189,3 +196,57 @@ def test_prj_episode_literal_equals_prj_literal_when_known_rules_are_the_episode
     rat = data.draw(S.subset_of(sorted(set(ep[:-1]), key=repr)))
     own = xol.prj_literal(episode_transitions(ep), {ep[-1]}, rational=rat)
     assert xol.prj_episode_literal(ep, set(ep), rational=rat) == own.rules & set(ep)
+
+
+# --- PARP keeps Fig. 2 as written current (PARP-2, PARP-6, PRJ-8) ----------------------------
+
+#: Observations are rows of a declared space from BIG up, and every step's observation is a new
+#: int object, as the soccer env gives them: the marks held must be the objects the full run holds.
+BIG = 1000
+
+
+@pytest.mark.spec("PARP-2", "PARP-6", "PRJ-8", "KNOW-1", "KNOW-3", "PARP-4a", "AG-6")
+@settings(max_examples=300, deadline=None)
+@given(parp_programs, parp_readings, parp_levels)
+def test_parp_literal_incremental_judgment_equals_prj_literal_after_every_episode(program, known, level):
+    """PARP under ``mark="fig2-literal"`` against ``prj_literal``'s spec form over its stored tables.
+
+    After every ended episode: the judgment kept incrementally is PRJ-8's least fixpoint over the
+    stored transitions, penalised, irrational and rational rules, and equals that of an agent that
+    recomputes it in full (``_full_recompute``, the spec path), with the same tables, ``live``
+    counts, memory (bytes included) and policies.  A reward that makes a rule rational at a
+    penalty state is the case that unmarks (reported as a hypothesis event); the hand example and
+    the generated world of ``tests/learners/test_parp_incremental.py`` make sure it occurs.
+    """
+    config = xol.PARPConfig(mark="fig2-literal", known=known, level=level)
+    inc, full = (xol.PARP(PARP_ACTS, config, seed=0, observations=BIG + 8) for _ in range(2))
+    full._full_recompute = True
+    for episode, outcome in program:
+        for ag in (inc, full):
+            for s, a in episode:
+                ag.take(BIG + s, a)  # a new int object at every step
+            if outcome is None:
+                ag.reset_episode()
+            else:
+                ag.end_episode(outcome)
+        rational = inc.rational_rules()
+        expected = spec_forms.prj_literal(
+            {r: set(succ) for r, succ in inc.transitions.items()}, inc.penalized, inc.irrational_rules(), rational
+        )
+        assert inc.penalty_rules == set(expected.rules) and inc.penalty_states == set(expected.states)
+        assert (inc.penalty_rules, inc.penalty_states) == (full.penalty_rules, full.penalty_states)
+        # PRJ-8 itself: a known state is marked iff no rational rule there is unmarked
+        for s in {r[0] for r in inc.transitions}:
+            safe = any(r[0] == s and r not in inc.penalty_rules for r in rational)
+            assert (s in inc.penalty_states) != safe
+            # live keeps its meaning: the known rules at s neither irrational nor penalty rules
+            n_live = sum(
+                1 for r in inc.transitions if r[0] == s and inc.cls[r] != IRRATIONAL and r not in inc.penalty_rules
+            )
+            assert inc.live[s] == n_live
+        assert state_of(inc) == state_of(full)
+        assert inc.memory() == full.memory()  # the sets allocated alike, holding the objects the full run holds
+        for s in range(8):
+            assert inc.policy(BIG + s) == full.policy(BIG + s) == inc.policy_spec(BIG + s)
+    assert inc.recomputations == 0
+    event(f"states judged again: {'some' if inc.revisited else 'none'}")
