@@ -7,7 +7,11 @@ the same trials twice from the same seeds: with its incremental judgment
 (PARP-6, the default) and with the private ``_full_recompute`` flag, which
 runs :func:`xol.prj` over the whole store whenever a mark could be removed.
 Both make the same decisions (PARP-2 makes the judgments equal), so the
-ratio of their CPU times is the speed-up of the judgment alone.
+ratio of their CPU times is the speed-up of the judgment alone.  The same
+pair again under Fig. 2 as written (``mark="fig2-literal"``, PRJ-8), where
+the flag runs :func:`xol.marks.prj_literal` over the whole store after every
+episode, for LITERAL_DECISIONS decisions (most states are penalty states
+there, episodes are short and the full run is slow).
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ from xol.sim.worlds import generate_world, run_trial
 
 N, M = 10_000, 7
 DECISIONS = 20_000
+LITERAL_DECISIONS = 5_000
 
 
 def world():
@@ -30,9 +35,9 @@ def world():
     )
 
 
-def run(w, decisions: int, full: bool) -> tuple[float, int, xol.PARP]:
+def run(w, decisions: int, full: bool, mark: str = "s2.1") -> tuple[float, int, xol.PARP]:
     """CPU seconds for ``decisions`` decisions (whole trials), the trials run, and the agent."""
-    agent = xol.PARP(M, seed=0, observations=w.n_observations)
+    agent = xol.PARP(M, xol.PARPConfig(mark=mark), seed=0, observations=w.n_observations)
     agent._full_recompute = full
     rng = np.random.default_rng(1)
     done = trials = 0
@@ -45,10 +50,19 @@ def run(w, decisions: int, full: bool) -> tuple[float, int, xol.PARP]:
 
 def main() -> None:
     w = world()
-    inc_s, inc_n, inc = run(w, DECISIONS, full=False)
-    full_s, full_n, full = run(w, DECISIONS, full=True)
+    compare(w, "s2.1", DECISIONS)
+    compare(w, "fig2-literal", LITERAL_DECISIONS)
+
+
+def compare(w, mark: str, decisions: int) -> None:
+    """The incremental judgment against full recomputation under ``mark``, on the same trials."""
+    inc_s, inc_n, inc = run(w, decisions, full=False, mark=mark)
+    full_s, full_n, full = run(w, decisions, full=True, mark=mark)
     same = (inc.penalty_rules, inc.penalty_states) == (full.penalty_rules, full.penalty_states)
-    print(f"PARP on a {N:,}-state world, M = {M}, {inc_n:,} decisions, learning and world included, one process:")
+    print(
+        f"PARP (mark {mark!r}) on a {N:,}-state world, M = {M}, {inc_n:,} decisions, "
+        "learning and world included, one process:"
+    )
     print(f"  incremental judgment (PARP-6): {inc_n / inc_s:10,.0f} decisions/s ({inc.revisited:,} states revisited)")
     print(
         f"  full PRJ recomputation:        {full_n / full_s:10,.0f} decisions/s "
