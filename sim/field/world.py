@@ -24,7 +24,9 @@ Glossary: ``dt`` one physics step (s), ``r`` radius (m), ``v`` velocity (m/s).
   length / 2, |y| <= width / 2`` by four static segments lying outside it.
 - The world is built anew for every episode: a pymunk space keeps a contact
   cache, and a reused space does not replay an episode bit for bit.  The
-  solver mode is set explicitly and the collision slop is in metres.
+  solver mode is set explicitly and the collision slop is in metres.  The
+  old one is emptied by :meth:`Field.close` before it goes, not left to the
+  order in which pymunk and the garbage collector free it.
 
 Chipmunk moves the bodies by their velocities before it solves the joints
 and contacts of a step, so a new command shows in the positions from the
@@ -153,7 +155,14 @@ class Field:
         The kinematic body driving each player, in the order of ``players``:
         a ``pymunk.Body`` (a bare ``cpBody`` pointer in :class:`LeanField`).
     ball : pymunk.Body
+
+    A field is taken apart by :meth:`close` when the episode is over.
     """
+
+    #: Whether :meth:`close` has run.
+    _closed = False
+    #: Chipmunk, for :meth:`close`.
+    _chipmunk = _lib
 
     def __init__(
         self, config: FieldConfig, players: Sequence[XY], ball: XY, headings: Sequence[float] | None = None
@@ -166,6 +175,7 @@ class Field:
         space.gravity = (0.0, 0.0)
         space.damping = config.damping
         self.space = space
+        self._space_ref = weakref.ref(space)  # dead only while the collector frees the space (close)
         if config.walls is not None:
             self._add_walls(*config.walls)
         self.players: list[pymunk.Body] = []
@@ -180,9 +190,85 @@ class Field:
         self._cp_controls = [_pointer(c) for c in self.controls]
         self._cp_ball = self.ball._body
 
-    def __del__(self) -> None:
-        # drop the raw pointers before pymunk's objects go
+    def close(self) -> None:
+        """Take the field apart now: every object out of the space, the raw pointers dropped (KEEP-3, SOC-3).
+
+        The joints go first, then the shapes, then the bodies (the static
+        body too), each by the Chipmunk removal ``Space.remove`` makes, so at
+        no point does the space hold an object naming one that has left
+        (:class:`LeanField`'s bare objects first, in the reverse of the order
+        made).  Both tasks call it when they replace a field, and ``__del__``
+        when a field goes without it.  Afterwards the space is empty and the
+        field is not stepped or read again (its pymunk bodies keep their last
+        state); closing twice does nothing.
+
+        Why not leave it to pymunk: pymunk's bodies, shapes and joints sit
+        in reference cycles, freed by the garbage collector, and pymunk frees
+        a space by walking it with the space locked, running Python for every
+        object it finds.  When the space's raw pointer outlived the space
+        object (a field's own handle did, and the fast step's handles may),
+        its bodies were garbage by the time the walk ran, so a collection
+        starting inside the walk freed a body of the very space, whose
+        removal Chipmunk refuses in a locked space: it aborted the process.
+        An empty space is walked without running Python.
+
+        A field the collector frees (one in a reference cycle) may find its
+        space's objects freed already, in any order: then only what no pymunk
+        object owns (:class:`LeanField`'s bare objects) is removed, each if
+        still in the space, and pymunk frees the rest, which nothing else
+        runs inside then (collections do not nest).
+        """
+        if self._closed:
+            return
+        self._closed = True
         self._cp_controls = self._cp_players = []
+        self._cp_space = self._cp_ball = None
+        space = self.__dict__.get("space")
+        if space is None:  # __init__ failed before the space was made
+            return
+        self._remove_bare(space._space)
+        alive = self._space_ref() is space  # dead: the collector is freeing the space, pymunk's objects are its
+        if not alive:
+            return
+        # a live space holds its pymunk objects, so none of them has been freed
+        self._remove_pymunk(space)
+
+    def _remove_pymunk(self, space: pymunk.Space) -> None:
+        """``space.remove(*constraints)``, then ``(*shapes)``, then ``(*bodies)``, and the static body out too.
+
+        What pymunk's ``Space.remove`` does for a field's objects (pymunk 7.4,
+        ``Space._remove_constraint``, ``_remove_shape``, ``_remove_body``),
+        without its checks and its record of removed shapes, which only a next
+        step reads: the objects in the space's registries are the ones
+        ``_add`` added, in the space.  The static body (made only if a wall or
+        the ball's joint asked for it) is in no registry.  The tests hold the
+        result to an empty space.  Chipmunk is reached through the class, which
+        outlives the module's globals at interpreter exit.
+        """
+        cp, cp_space, set_attribute = self._chipmunk, space._space, object.__setattr__
+        groups: tuple[tuple[dict[Any, None], Any, str], ...] = (
+            (space._constraints, cp.cpSpaceRemoveConstraint, "_constraint"),
+            (space._shapes, cp.cpSpaceRemoveShape, "_shape"),
+            (space._bodies, cp.cpSpaceRemoveBody, "_body"),
+        )
+        for known, remove, pointer in groups:
+            for obj in known:
+                if pointer != "_constraint":  # a constraint keeps no reference to its space
+                    set_attribute(obj, "_space", None)  # obj._space = None, past pymunk's Python __setattr__
+                remove(cp_space, getattr(obj, pointer))
+            known.clear()
+        space._bodies_to_check.clear()
+        static = space._static_body
+        if static is not None and cp.cpSpaceContainsBody(cp_space, static._body):
+            cp.cpSpaceRemoveBody(cp_space, static._body)
+            set_attribute(static, "_space", None)
+
+    def _remove_bare(self, cp_space) -> None:
+        """Remove and free the objects no pymunk object owns; :class:`Field` has none."""
+
+    def __del__(self) -> None:
+        # the fallback for a field nobody closed; it runs before any of the field's attributes is freed
+        self.close()
 
     # --- construction ---------------------------------------------------------
     def _add_walls(self, length: float, width: float, thickness: float) -> None:
@@ -312,45 +398,41 @@ class LeanField(Field):
     players and the ball are pymunk objects as in :class:`Field`;
     ``controls`` holds the bare ``cpBody`` pointers, and ``space.shapes``,
     ``space.bodies`` and ``space.constraints`` list the pymunk objects only.
-    The bare objects are removed and freed with the field, before pymunk
-    frees its own.
+    :meth:`~Field.close` removes and frees the bare objects before it
+    removes pymunk's own.
     """
 
     def __init__(
         self, config: FieldConfig, players: Sequence[XY], ball: XY, headings: Sequence[float] | None = None
     ) -> None:
-        self._bare: list[tuple] = []  # (remove, free, pointer), in the order made
+        self._bare: list[tuple] = []  # (contains, remove, free, pointer), in the order made
         super().__init__(config, players, ball, headings)
 
-    def __del__(self) -> None:
-        self._cp_controls = self._cp_players = []
-        bare = getattr(self, "_bare", None)
-        space = getattr(self, "space", None)
-        if not bare or space is None:
-            return
-        cp_space = space._space
-        # the reverse of the order made: a joint goes before the bodies it joins
-        for remove, free, pointer in reversed(bare):
-            remove(cp_space, pointer)
+    def _remove_bare(self, cp_space) -> None:
+        # before pymunk's objects, in the reverse of the order made: a joint goes before the bodies it joins;
+        # each only if still in the space (pymunk's destructors, run first by the collector, may have removed it)
+        bare, self._bare = self._bare, []
+        for contains, remove, free, pointer in reversed(bare):
+            if contains(cp_space, pointer):
+                remove(cp_space, pointer)
             free(pointer)
-        self._bare = []
 
     def _wall(self, static: pymunk.Body, a, b, h: float):
         wall = _lib.cpSegmentShapeNew(static._body, a, b, h)
         _lib.cpShapeSetElasticity(wall, self.config.wall_elasticity)
         _lib.cpShapeSetFriction(wall, self.config.contact_friction)
-        self._bare.append((_lib.cpSpaceRemoveShape, _lib.cpShapeFree, wall))
+        self._bare.append((_lib.cpSpaceContainsShape, _lib.cpSpaceRemoveShape, _lib.cpShapeFree, wall))
         return wall
 
     def _kinematic(self, x: float, y: float):
         control = _lib.cpBodyNewKinematic()
         _lib.cpBodySetPosition(control, (x, y))
-        self._bare.append((_lib.cpSpaceRemoveBody, _lib.cpBodyFree, control))
+        self._bare.append((_lib.cpSpaceContainsBody, _lib.cpSpaceRemoveBody, _lib.cpBodyFree, control))
         return control
 
     def _pivot(self, a, b: pymunk.Body, max_force: float):
         joint = _lib.cpPivotJointNew2(_pointer(a), b._body, (0.0, 0.0), (0.0, 0.0))
         _lib.cpConstraintSetMaxBias(joint, 0.0)
         _lib.cpConstraintSetMaxForce(joint, max_force)
-        self._bare.append((_lib.cpSpaceRemoveConstraint, _lib.cpConstraintFree, joint))
+        self._bare.append((_lib.cpSpaceContainsConstraint, _lib.cpSpaceRemoveConstraint, _lib.cpConstraintFree, joint))
         return joint

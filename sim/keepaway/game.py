@@ -18,7 +18,6 @@ A cycle, from the positions sensed at its start:
 
 from __future__ import annotations
 
-import gc
 import math
 
 import numpy as np
@@ -83,7 +82,8 @@ class Game:
         cfg = self.config
         self._rng = rng
         keepers, takers, ball = start_positions(rng, cfg)
-        self._drop_field()
+        if self.field is not None:
+            self.field.close()  # the last episode's, emptied before it goes (KEEP-3)
         self.field = Field(self._field_config, keepers + takers, ball)
         self._noise = np.empty((0, self._width))
         self._row = 0
@@ -94,28 +94,6 @@ class Game:
         self._last_pass: tuple[int, int, int] | None = None  # (keeper, cycle, action)
         self._sense()
         self.advance(None)
-
-    def _drop_field(self) -> None:
-        """Free the last episode's field with the garbage collector off.
-
-        Freeing a pymunk space walks its constraints with the space locked,
-        and the field's bodies sit in reference cycles, so a collection that
-        happens to start inside that walk frees a body of the very space,
-        whose constraint removal Chipmunk then refuses (it aborts the
-        process).  Whether one starts there is a matter of allocation counts;
-        with the collector off the space is freed whole, its bodies left to a
-        later collection, when they are in no space.
-        """
-        field, self.field = self.field, None
-        if field is None:
-            return
-        enabled = gc.isenabled()
-        gc.disable()
-        try:
-            del field
-        finally:
-            if enabled:
-                gc.enable()
 
     def _noise_row(self) -> list[float]:
         # a chunk of _CHUNK rows is drawn at once, and made Python floats _ROWS rows at a time (an episode uses

@@ -213,6 +213,7 @@ class SoccerPassEnv(ParallelEnv):
         rng = self._new_generator(seed)
         cfg = self.config
         start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
+        self._drop_world()
         self.world = world = LeanWorld(cfg, start)
         views, self._layout = world.views()
         self._closed = False
@@ -448,13 +449,19 @@ class SoccerPassEnv(ParallelEnv):
 
     def close(self) -> None:
         """Release the world and the window; ``step`` then raises until the next ``reset``."""
-        self._trial = self._views = ()
-        self.world = None
+        self._drop_world()
         self.agents = []
         self._closed = True
         if self._window is not None:
             self._window.close()
             self._window = None
+
+    def _drop_world(self) -> None:
+        """Forget the last trial's handles and close its world (SOC-3): it is emptied before it goes."""
+        self._trial = self._views = ()
+        if self.world is not None:
+            self.world.close()
+            self.world = None
 
 
 class SoccerPassSpecEnv(SoccerPassEnv):
@@ -469,6 +476,7 @@ class SoccerPassSpecEnv(SoccerPassEnv):
         rng = self._new_generator(seed)
         cfg = self.config
         start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
+        self._drop_world()
         self.world = World(cfg, start)
         self._closed = False
         # All noise of the trial, drawn now in one fixed order (SOC-7).

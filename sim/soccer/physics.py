@@ -108,9 +108,22 @@ class World:
         self.commands = [(0.0, 0.0)] * 3
         self._cp = (field._cp_space, *field._cp_players, *field._cp_controls, field._cp_ball)
 
-    def __del__(self) -> None:
-        # drop the raw pointers before pymunk's objects go, so pymunk frees in its own order
+    def close(self) -> None:
+        """Take the world apart now (SOC-3): the raw pointers dropped, the field closed.
+
+        :meth:`xol.sim.field.Field.close` empties its space.
+
+        The env calls it when a reset replaces the world; afterwards the world
+        is not stepped again.
+        """
         self._cp = ()
+        field = self.__dict__.get("field")
+        if field is not None:
+            field.close()
+
+    def __del__(self) -> None:
+        # the fallback for a world nobody closed
+        self.close()
 
     # --- commands ---------------------------------------------------------------
     def drive(self, robot: int, vx: float, vy: float) -> None:
@@ -161,9 +174,9 @@ class World:
         is exactly what the ``Body.velocity`` setter calls, ``cpSpaceStep``
         what ``Space.step`` calls) skips pymunk's per-call checks; the world
         is the same.  Use them only while this world lives and never keep
-        them: pymunk frees the C objects in an order of its own when the
-        world goes, and a pointer held elsewhere breaks it (Chipmunk aborts);
-        the world drops its own copy first (``__del__``).  Only for a world
+        them: :meth:`close` frees the bare objects, and a space pointer held
+        past the space lets pymunk free its bodies in an order Chipmunk
+        refuses (it aborts); the world drops its own copy when it closes.  Only for a world
         without callbacks or bodies added during a step (this one has none).
         """
         return self._cp
@@ -197,8 +210,8 @@ class LeanWorld(World):
     Chipmunk objects, made and added by the calls pymunk's constructors and
     setters make, in the same order, so the simulation is the same bit for
     bit (the tests run it against :class:`World`); ``controls`` holds the
-    bare ``cpBody`` pointers.  The bare objects are removed and freed with
-    the world's field, before pymunk frees its own.
+    bare ``cpBody`` pointers.  :meth:`~World.close` removes and frees the
+    bare objects, before pymunk's own leave the space.
     """
 
     _field_class = LeanField

@@ -1,6 +1,9 @@
 """The shared field model, xol.sim.field, that the soccer pass task and keepaway play on (KEEP-3, SOC-3 … SOC-5)."""
 
+import json
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -12,6 +15,7 @@ from xol.sim.field import world as field_world
 from xol.sim.keepaway import Game
 from xol.sim.keepaway import make_config as keepaway_config
 from xol.sim.soccer import make_config as soccer_config
+from xol.sim.soccer import parallel_env as soccer_env
 from xol.sim.soccer.geometry import Poses
 from xol.sim.soccer.physics import LeanWorld, World, field_config
 
@@ -126,3 +130,113 @@ def test_players_collide_and_the_shapeless_ball_passes_through_them():
     gap = f.player_xy(1)[0] - f.player_xy(0)[0]
     assert 2 * 0.3 - 0.02 < gap < 2 * 0.3 + 0.01
     assert f.ball_v() == (10.0, 0.0) and f.ball_xy()[0] == pytest.approx(-3.0 + 10.0 * 2.0)
+
+
+# A collection starting inside pymunk's walk of a space it frees (which a low threshold makes likely, and the
+# redefined walk callbacks below make certain) freed bodies of that very space, whose removal Chipmunk refuses
+# in a locked space: it aborted the process.  So the fields are built and dropped in a subprocess.
+_TEARDOWN = """
+import gc, json, sys
+import numpy as np
+from pymunk._chipmunk_cffi import ffi
+from xol.sim import soccer
+from xol.sim.field import Field, LeanField
+from xol.sim.keepaway import Game, make_config
+from xol.sim.soccer.env import SoccerPassSpecEnv
+from xol.sim.soccer.geometry import Poses
+from xol.sim.soccer.physics import LeanWorld, World, field_config
+
+walked = {}
+
+def walk(name):
+    def found(pointer, data):  # pymunk's callback, after a collection started right there
+        walked[case] = walked.get(case, 0) + 1
+        if gc.isenabled():
+            gc.collect()
+        ffi.from_handle(data).append(pointer)
+    ffi.def_extern(name)(found)
+
+for kind in ("Shape", "Constraint", "Body"):
+    walk("ext_cpSpace" + kind + "IteratorFunc")
+thresholds = gc.get_threshold()
+gc.set_threshold(1, 1, 1)
+cfg = soccer.make_config()
+start = Poses(cfg.learner_0_start, cfg.learner_1_start, cfg.opponent_start, cfg.ball_start)
+case = "keepaway"
+game = Game(make_config())
+rng = np.random.default_rng(0)
+for _ in range(8):
+    game.reset(rng)
+del game
+for case, env in (("soccer", soccer.parallel_env()), ("soccer spec", SoccerPassSpecEnv())):
+    for seed in range(8):
+        env.reset(seed=seed)
+        env.step({"learner_0": 0, "learner_1": 0})
+    env.close()
+case = "dropped"
+for cls in (World, LeanWorld):
+    for _ in range(4):
+        world = cls(cfg, start)
+        world.step([0.0] * 8)
+        handles = world.handles()  # the space's pointer held past the world
+        del world, handles
+for cls in (Field, LeanField):
+    for _ in range(4):
+        field = cls(field_config(cfg), [(0.0, 0.0), (0.5, 0.0)], (0.2, 0.2))
+        field.step(0.01)
+        del field
+case = "collected"  # fields in reference cycles, freed by the collector in an order of its own
+for cls in (Field, LeanField):
+    field = cls(field_config(cfg), [(0.0, 0.0), (0.5, 0.0)], (0.2, 0.2))
+    field.cycle = field
+    del field
+    gc.collect()
+gc.set_threshold(*thresholds)
+print(json.dumps(walked))
+"""
+
+
+@pytest.mark.spec("KEEP-3", "SOC-3")
+def test_fields_are_taken_apart_without_aborting_whenever_a_collection_starts():
+    proc = subprocess.run([sys.executable, "-c", _TEARDOWN], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    walked = json.loads(proc.stdout.splitlines()[-1])
+    # every field dropped or replaced was closed first: pymunk walked empty spaces, running no Python
+    assert not {"keepaway", "soccer", "soccer spec", "dropped"} & walked.keys(), walked
+    assert walked.get("collected", 0) > 0  # the collector's own frees walk full spaces (and survive)
+
+
+@pytest.mark.spec("KEEP-3", "SOC-3")
+@pytest.mark.parametrize("cls", [Field, LeanField])
+def test_close_empties_the_space(cls):
+    f = cls(WALLED, [(-0.6, -0.3), (0.6, 0.0)], (-0.4855, -0.3))
+    f.step(0.03, 10)
+    space, players, shapes = f.space, list(f.players), list(f.space.shapes)
+    static, last = space.static_body, f.state()
+    f.close()
+    assert not space.bodies and not space.shapes and not space.constraints
+    assert all(b.space is None for b in (*players, f.ball, static)) and all(s.space is None for s in shapes)
+    cp = space._space
+    assert not any(field_world._lib.cpSpaceContainsBody(cp, b._body) for b in (*players, f.ball, static))
+    assert getattr(f, "_bare", []) == []  # the bare walls, controls and joints are freed
+    f.close()  # twice: nothing
+    with pytest.raises((TypeError, IndexError)):  # a closed field is not stepped or read
+        f.step(0.03)
+    assert [(b.position.x, b.position.y) for b in players] == list(zip(last[0], last[1]))  # the last state kept
+
+
+@pytest.mark.spec("KEEP-3", "SOC-3")
+def test_a_reset_closes_the_last_field():
+    game = Game(keepaway_config())
+    game.reset(np.random.default_rng(0))
+    first = game.field
+    game.reset(np.random.default_rng(1))
+    assert game.field is not first and first._closed and not first.space.bodies
+    assert not game.field._closed and len(game.field.space.bodies) == 2 * 5 + 1  # players, controls, ball
+    env = soccer_env()
+    env.reset(seed=0)
+    world = env.world
+    env.reset(seed=0)
+    assert world.field._closed and world.handles() == () and not world.space.bodies
+    env.close()
+    assert env.world is None

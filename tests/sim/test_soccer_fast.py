@@ -335,7 +335,9 @@ def test_a_lean_world_frees_its_bare_objects_before_pymunk_frees_its_own():
             kept.append((w.space, w.robots[0]))
         assert len(w.space.shapes) == 4 and len(w.space.constraints) == 0 and len(w.space.bodies) == 4
         del w
-    assert len(kept[0][0].shapes) == 4  # the pymunk objects outlive the world; the bare ones went with it
+    # the world closed as it went: the space kept is empty, the robot kept is in no space and keeps its state
+    assert not kept[0][0].shapes and not kept[0][0].bodies and kept[0][1].space is None
+    assert kept[0][1].position.x == CFG.learner_0_start[0]  # told to stand still, it has not moved
     kept.clear()
 
 
