@@ -242,11 +242,17 @@ class PARP(Agent):
         #: Each row's sampling walk (:func:`xol.fast_paths.walk_of` of the policy), kept until the
         #: episode ends: the policy reads tables that only the end of an episode changes (L-8).
         self._policy_walks: dict[int, tuple] = {}
+        #: The transition store, ``{rule: {successor row: count}}`` (PARP-1; O(MN^2)).
         self.transitions: dict[tuple[int, int], dict[int, int]] = {}
+        #: The store read backwards, ``{row: [rules that led to it]}`` (for judging again upstream, PARP-6).
         self.leads_to: dict[int, list[tuple[int, int]]] = defaultdict(list)
+        #: The rules penalised directly: the last rules of penalty-ended episodes (PARP-2's ``penalized``).
         self.penalized: set[tuple[int, int]] = set()
+        #: The judgment's penalty rules (PARP-2), kept current after every episode.
         self.penalty_rules: set[tuple[int, int]] = set()
+        #: The judgment's penalty states, as rows (PARP-2).
         self.penalty_states: set[int] = set()
+        #: ``{row: the rules known there that are neither irrational nor penalty rules}``, a count (PEN-4).
         self.live: dict[int, int] = defaultdict(int)
         self.recomputations = 0  # full PRJ runs (with ``_full_recompute``, or every episode under "fig2-closed")
         self.revisited = 0  # states unmarked and judged again, over all episodes
