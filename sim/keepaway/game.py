@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from xol.sim.field import Field, FieldConfig
+from xol.sim.field import Field, FieldConfig, LeanField
 
 from . import skills
 from .config import KeepawayConfig
@@ -84,7 +84,8 @@ class Game:
         keepers, takers, ball = start_positions(rng, cfg)
         if self.field is not None:
             self.field.close()  # the last episode's, emptied before it goes (KEEP-3)
-        self.field = Field(self._field_config, keepers + takers, ball)
+        # the lean build: the control bodies and joints as bare Chipmunk objects, the same simulation bit for bit
+        self.field = LeanField(self._field_config, keepers + takers, ball)
         self._noise = np.empty((0, self._width))
         self._row = 0
         self.cycles = 0

@@ -82,9 +82,11 @@ def test_keepaway_plays_on_the_open_field_with_a_ball_without_a_shape():
     game = Game(keepaway_config())
     game.reset(np.random.default_rng(0))
     field = game.field
-    assert type(field) is Field and field.config.walls is None and field.config.rolling_force == 0.0
-    # one shape per player and none for the ball, one drive joint per player, no walls
-    assert len(field.space.shapes) == 5 and len(field.space.constraints) == 5
+    # the lean build (its controls and joints bare Chipmunk objects), held to Field by the test below
+    assert type(field) is LeanField and field.config.walls is None and field.config.rolling_force == 0.0
+    # one shape per player and none for the ball; the drive joints and control bodies bare, one per player
+    assert len(field.space.shapes) == 5 and len(field.space.constraints) == 0
+    assert len(field.controls) == 5 and len(field._bare) == 2 * 5  # a control body and a joint per player
     assert all(s.body in field.players for s in field.space.shapes)
     assert field.space.damping == pytest.approx(0.94**10)
 
@@ -232,7 +234,7 @@ def test_a_reset_closes_the_last_field():
     first = game.field
     game.reset(np.random.default_rng(1))
     assert game.field is not first and first._closed and not first.space.bodies
-    assert not game.field._closed and len(game.field.space.bodies) == 2 * 5 + 1  # players, controls, ball
+    assert not game.field._closed and len(game.field.space.bodies) == 5 + 1  # pymunk's: players, ball
     env = soccer_env()
     env.reset(seed=0)
     world = env.world
