@@ -6,10 +6,10 @@ with the full PRJ over all of them.  It selects among the rational rules
 that are not penalty rules by PS[+] roulette (or uniformly, RPM mode); where
 there is none it selects the rule of least *penalty level*, an estimate of
 its probability of reaching a penalty (or a penalty state) in one step:
-by default the point estimate ``k/n`` (``level="point"``), or the lower
-bound of the Wilson score interval of ``k`` in ``n`` at the configured
-confidence (``level="wilson-lower"``, PARP-4b).  Under either a rule never
-seen to lead to one, untried rules among them, has level 0 and is tried.
+by default the lower bound of the Wilson score interval of ``k`` in ``n``
+at the configured confidence (``level="wilson-lower"``, PARP-4b), or the
+point estimate ``k/n`` (``level="point"``, the earlier default).  Under
+either a rule never seen to lead to one, untried rules among them, has level 0 and is tried.
 :meth:`PARP.penalty_interval` gives the whole Wilson interval.  Paper §2.2
 (Fig. 2); spec ``spec/learners.md`` section *PARP* (PARP-*),
 interpretation L-3; core clauses PRJ-*, PEN-*.
@@ -74,8 +74,8 @@ from .tables import IRRATIONAL, RATIONAL
 
 __all__ = ["LEVEL_READINGS", "PARP", "PARPConfig", "point_level", "wilson_lower", "wilson_upper"]
 
-#: The readings of PARP's penalty level (PARP-4a): the point estimate ``k/n`` (the default, PARP-4)
-#: and the lower bound of its Wilson score interval (PARP-4b).  Untried rules are at 0 under both.
+#: The readings of PARP's penalty level (PARP-4a): the point estimate ``k/n`` (PARP-4)
+#: and the lower bound of its Wilson score interval (PARP-4b, the default; L-3).  Untried rules are at 0 under both.
 LEVEL_READINGS = ("point", "wilson-lower")
 
 
@@ -154,10 +154,11 @@ class PARPConfig(CreditConfig):
         the earlier reading (interpretation L-9).
     level : {"point", "wilson-lower"}
         The reading of the penalty level compared where a state has no
-        candidate (PARP-4a): the point estimate ``k/n`` (default, PARP-4)
-        or the lower bound of the Wilson score interval of ``k`` in ``n``
-        at ``confidence`` (PARP-4b, :func:`wilson_lower`); an untried rule
-        is at 0 under both.  Interpretation L-3.
+        candidate (PARP-4a): the lower bound of the Wilson score interval of ``k`` in
+        ``n`` at ``confidence`` (default, PARP-4b, :func:`wilson_lower`), or
+        the point estimate ``k/n`` (PARP-4); an untried rule is at 0 under
+        both.  Interpretation L-3: on the paper's task under Fig. 2 as
+        written the point estimate leaves PARP stuck on 18 seeds of 20.
     """
 
     confidence: float = 0.95
@@ -166,8 +167,10 @@ class PARPConfig(CreditConfig):
     mark: str = field(default="s2.1", metadata={"neutral": True})
     #: The rules known at a state (KNOW-1, KNOW-3); in digests, as it changed the default behaviour (L-9).
     known: str = "actions"
-    #: The reading of the penalty level (PARP-4a); left out of digests at its default (REP-3a).
-    level: str = field(default="point", metadata={"neutral": True})
+    #: The reading of the penalty level (PARP-4a).  In every digest: its default changed from "point" (then
+    #: neutral) to "wilson-lower" on the paper's task's evidence (L-3); the reproduction's jobs of other
+    #: methods keep their digests through REP-3b's legacy table.
+    level: str = "wilson-lower"
 
     def __post_init__(self) -> None:
         super().__post_init__()

@@ -180,7 +180,7 @@ def diagnose_folder(out: Path, exp: Experiment, results: dict, per_arm: int = 2,
         path = folder / f"{job.name}.json"
         if path.exists():
             data = json.loads(path.read_text(encoding="utf-8"))
-            if data.get("digest") == exp.job.digest():
+            if exp.job.accepts(data.get("digest"), job.method):  # REP-3b
                 done.append(data)
                 continue
         data = {**diagnose_job(job, by_job.get((job.method, job.gamma, job.seed))), "digest": exp.job.digest()}

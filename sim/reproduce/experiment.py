@@ -48,6 +48,7 @@ __all__ = [
     "camera_sweep",
     "departures",
     "JOB_FORMAT",
+    "LEGACY_DEFAULTS",
     "TIMEOUTS",
     "learner_options",
     "schedule_from_spec",
@@ -55,6 +56,15 @@ __all__ = [
 
 #: Version tag of a job's result file; part of every digest (REP-3).
 JOB_FORMAT = "xol.reproduce.job/1"
+
+#: The learner defaults changed after results were published (REP-3b), oldest first: ``(method, field,
+#: old default)``, each field neutral (REP-3a) at its old default, so the digests made before the change
+#: left it out.  A job of another method (or one whose run states the field) keeps its result across the
+#: change; a job of ``method`` under the default runs again.
+LEGACY_DEFAULTS: tuple[tuple[str, str, Any], ...] = (
+    # L-3: the paper's task decided for the Wilson lower bound (spec/learners.md PARP-4, PARP-4b)
+    ("parp", "level", "point"),
+)
 
 
 class _Methods(Mapping):
@@ -92,20 +102,26 @@ def takes_gamma(method: str) -> bool:
     return LEARNERS[method].takes_gamma
 
 
-def learner_configs(overrides: tuple = ()) -> dict:
+def learner_configs(overrides: tuple = (), legacy: tuple = ()) -> dict:
     """The configuration of every method's learner, as plain data (part of the digest, REP-3).
 
     The sweep uses the learners' defaults and nothing else (REP-12): no
     parameter is chosen per claim.  ``overrides`` are a study variant's
     ``(method, key, value)`` triples (:attr:`JobConfig.learner`, STU-2).
+    ``legacy`` are entries of :data:`LEGACY_DEFAULTS`: each field takes its
+    old default where ``overrides`` do not state it, and is left out while
+    it holds it, as the digests before the change had it (REP-3b).
     """
-    return {
-        m: {
-            k: repr(record_name(v) if k == "mark" else v)
-            for k, v in digest_fields(learner_config(m, None, overrides)).items()
-        }
-        for m in METHODS
-    }
+    stated = {(m, k) for m, k, _ in overrides}
+    reverted = tuple((m, k, old) for m, k, old in legacy if (m, k) not in stated)
+    out = {}
+    for m in METHODS:
+        fields = digest_fields(learner_config(m, None, overrides + reverted))
+        for lm, key, old in legacy:
+            if lm == m and fields.get(key) == old:
+                del fields[key]
+        out[m] = {k: repr(record_name(v) if k == "mark" else v) for k, v in fields.items()}
+    return out
 
 
 def digest_fields(config: Any) -> dict:
@@ -301,7 +317,32 @@ class JobConfig:
         """
         return _digest(self, tuple(METHODS.items()))
 
-    def _payload(self) -> dict:
+    def legacy_digests(self, method: str | None = None) -> tuple[str, ...]:
+        """The digests this configuration had before each change of :data:`LEGACY_DEFAULTS` (REP-3b).
+
+        The ``i``-th is the digest before the ``i``-th change (and every later one).  With ``method``,
+        only those under which ``method``'s learner was configured as it is now: no change since of
+        one of its defaults that this configuration does not state.  Without, all of them (a folder's
+        record, whose jobs are then checked one by one).
+        """
+        stated = {(m, k) for m, k, _ in self.learner}
+        out = []
+        for i in range(len(LEGACY_DEFAULTS)):
+            since = LEGACY_DEFAULTS[i:]
+            if method is not None and any(m == method and (m, k) not in stated for m, k, _ in since):
+                continue
+            out.append(_digest(self, tuple(METHODS.items()), since))
+        return tuple(out)
+
+    def accepts(self, digest: Any, method: str | None = None) -> bool:
+        """Whether ``digest`` names this configuration: its digest, or a legacy one (REP-3, REP-3b).
+
+        With ``method``, a job result's digest: a legacy digest counts only if ``method``'s learner
+        is configured as it was then (:meth:`legacy_digests`).
+        """
+        return digest == self.digest() or digest in self.legacy_digests(method)
+
+    def _payload(self, legacy: tuple = ()) -> dict:
         return {
             "format": JOB_FORMAT,
             # the learner options enter through the learners' resolved configurations, not as given
@@ -309,7 +350,7 @@ class JobConfig:
                 **{k: v for k, v in self.as_dict().items() if k != "learner"},
                 "soccer": _plain(digest_fields(self.soccer_config())),
             },
-            "learners": learner_configs(self.learner),
+            "learners": learner_configs(self.learner, legacy),
         }
 
 
@@ -384,8 +425,8 @@ def _learner_overrides(value: Any) -> tuple:
 
 
 @functools.lru_cache(maxsize=256)
-def _digest(cfg: JobConfig, methods: tuple) -> str:  # methods: so that a learner registered later is seen
-    text = json.dumps(cfg._payload(), sort_keys=True, separators=(",", ":"), default=repr)
+def _digest(cfg: JobConfig, methods: tuple, legacy: tuple = ()) -> str:  # methods: a learner registered later
+    text = json.dumps(cfg._payload(legacy), sort_keys=True, separators=(",", ":"), default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -33,6 +33,7 @@ from .store import (
     job_path,
     read_experiment,
     remove_partial,
+    set_aside_stale,
     write_json_atomic,
     write_text_atomic,
 )
@@ -143,6 +144,7 @@ def run_experiment(
     out.mkdir(parents=True, exist_ok=True)
     claim_folder(out, exp, new=new)
     remove_partial(out)
+    set_aside_stale(out, exp)  # REP-3b: results of a changed default are kept, not written over
     write_json_atomic(out / "experiment.json", exp.as_dict())
     done = finished_jobs(out, exp)
     todo = [j for j in exp.jobs() if j not in done]

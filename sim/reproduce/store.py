@@ -62,6 +62,8 @@ __all__ = [
     "claim_folder",
     "read_experiment",
     "set_aside",
+    "set_aside_stale",
+    "STALE",
     "PACK",
     "stored",
     "stored_results",
@@ -181,8 +183,8 @@ def check_result(data: Any, job: Job) -> str | None:
         return "not a job file of this format"
     if (data.get("method"), data.get("gamma"), data.get("seed")) != (job.method, job.gamma, job.seed):
         return "another job's result"
-    if data.get("digest") != job.config.digest():
-        return "another configuration's result (digest)"
+    if not job.config.accepts(data.get("digest"), job.method):  # REP-3b: or a legacy digest still valid for it
+        return STALE
     blocks = data.get("blocks")
     if not isinstance(blocks, list):
         return "no list of blocks"
@@ -214,6 +216,9 @@ def check_result(data: Any, job: Job) -> str | None:
 
 #: The packed results of a folder (REP-10b): gzip, one ``{"name": ..., "result": ...}`` JSON line per job.
 PACK = "jobs.jsonl.gz"
+
+#: :func:`check_result`'s reason for a result of another job configuration (REP-3, REP-3b).
+STALE = "another configuration's result (digest)"
 
 #: ``{pack path: ((mtime_ns, size), {name: result or the reason it is unreadable})}``: a pack is read once.
 _PACKS: dict[str, tuple[tuple[int, int], dict[str, Any]]] = {}
@@ -351,17 +356,24 @@ def pack_folder(out: Path | str, *, lock: bool = True) -> tuple[int, int]:
             return pack_folder(out, lock=False)
     results = {k: v for k, v in _pack(out).items() if not isinstance(v, _Unreadable)}
     loose: list[Path] = []
+    replaced: dict[str, Any] = {}
     jobs = out / "jobs"
     if jobs.is_symlink():  # another folder's job files (a study's borrowed baseline): never moved from here
         return len(results), 0
     for path in sorted(jobs.glob("*.json")) if jobs.is_dir() else []:
         try:
-            results[path.stem] = json.loads(path.read_text(encoding="utf-8"))
+            data = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError, RecursionError):
             continue
+        old = results.get(path.stem)
+        if isinstance(old, dict) and isinstance(data, dict) and old.get("digest") != data.get("digest"):
+            replaced[path.stem] = old  # another configuration's result: kept (REP-3b), never dropped
+        results[path.stem] = data
         loose.append(path)
     if not loose:
         return len(results), 0
+    if replaced:
+        write_bytes_atomic(_replaced_folder(out) / PACK, pack_bytes(replaced))
     write_bytes_atomic(out / PACK, pack_bytes(results))
     for path in loose:
         path.unlink()
@@ -501,7 +513,7 @@ def check_digest(out: Path | str, exp: Experiment) -> None:
         REP-19, naming both digests.
     """
     digest = recorded_digest(out)
-    if digest is not None and digest != exp.job.digest():
+    if digest is not None and not exp.job.accepts(digest):  # REP-3b: a legacy digest, its jobs checked each
         raise ConfigError(
             "REP-19",
             f"{out} holds a sweep made under configuration digest {digest}, and this code's is "
@@ -524,15 +536,50 @@ def set_aside(out: Path | str) -> Path | None:
     present = [n for n in names if (out / n).exists()]
     if not present:
         return None
+    dest = _replaced_folder(out)
+    for n in present:
+        shutil.move(str(out / n), str(dest / n))
+    return dest
+
+
+def _replaced_folder(out: Path) -> Path:
+    """A new folder ``out/replaced/<UTC time>[.k]/`` (REP-19)."""
     dest = out / "replaced" / time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     k = 1
     while dest.exists():
         dest = dest.with_name(dest.name.split(".")[0] + f".{k}")
         k += 1
     dest.mkdir(parents=True)
-    for n in present:
-        shutil.move(str(out / n), str(dest / n))
     return dest
+
+
+def set_aside_stale(out: Path | str, exp: Experiment) -> Path | None:
+    """Move ``exp``'s loose job files of another configuration into ``out/replaced/<UTC time>/jobs/`` (REP-3b).
+
+    They are results of a configuration this code no longer runs (a learner's
+    default changed, :data:`~xol.sim.reproduce.experiment.LEGACY_DEFAULTS`);
+    their jobs run again, and the old files are kept, not written over.  A
+    packed one stays in the pack until :func:`pack_folder` replaces it, which
+    keeps it the same way.  A borrowed ``jobs/`` (a symlink) is left alone.
+    Returns the folder they went to, or None if there were none.
+    """
+    out = Path(out)
+    if (out / "jobs").is_symlink():
+        return None
+    stale = []
+    for job in exp.jobs():
+        path = job_path(out, job)
+        if path.exists():
+            data, why = stored(out, job)
+            if why is None and check_result(data, job) == STALE:
+                stale.append(path)
+    if not stale:
+        return None
+    dest = _replaced_folder(out) / "jobs"
+    dest.mkdir()
+    for path in stale:
+        shutil.move(str(path), str(dest / path.name))
+    return dest.parent
 
 
 def claim_folder(out: Path | str, exp: Experiment, *, new: bool = False) -> Path | None:

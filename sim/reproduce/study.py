@@ -532,18 +532,21 @@ def _parp_level(mark: str = "fig2-literal") -> Study:
     state mark ``mark``: under the reproduction's (Fig. 2 as written) the
     ``full`` preset's job, whose files are the ``marks`` study's row
     ``mark-fig2-literal``'s; under ``"s2.1"`` the ``full-s2.1`` preset's,
-    whose files are the committed ``full/`` run's (same digests).  The row
-    gives PARP ``level="wilson-lower"`` (PARP-4b).
+    whose files were the committed ``full/`` run's (same digests).  The
+    baseline states ``level="point"``, PARP's default when the study ran, so
+    that its results keep their digests now that the default is the row's
+    (REP-3b); the row gives PARP ``level="wilson-lower"`` (PARP-4b).
     """
     from .experiment import PRESETS
 
     name = "parp-level" if mark == "fig2-literal" else f"parp-level-{mark}"
-    full = PRESETS["full" if mark == "fig2-literal" else f"full-{mark}"]
+    full = PRESETS["full" if mark == "fig2-literal" else f"full-{mark}"].job
+    base = full.replace(learner=(*full.learner, ("parp", "level", "point")))
     return Study(
         name,
-        Experiment(name, ("parp",), (), tuple(range(20)), full.job),
+        Experiment(name, ("parp",), (), tuple(range(20)), base),
         (
-            Variant("default", "PARP's level the point estimate k/n (L-3 reading (b), the default)"),
+            Variant("default", "PARP's level the point estimate k/n (L-3 reading (b), the default until this study)"),
             Variant(
                 "wilson-lower",
                 "PARP's level the Wilson score interval's lower bound at 95 % (L-3 reading (c), PARP-4b)",

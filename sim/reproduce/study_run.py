@@ -17,7 +17,15 @@ from pathlib import Path
 from xol.errors import ConfigError
 
 from .run import progress_bar, run_jobs, write_outputs
-from .store import FolderLock, claim_folder, invalid_jobs, is_finished, remove_partial, write_json_atomic
+from .store import (
+    FolderLock,
+    claim_folder,
+    invalid_jobs,
+    is_finished,
+    remove_partial,
+    set_aside_stale,
+    write_json_atomic,
+)
 from .study import Study, Variant, read_study, study_jobs, variant_experiment
 
 __all__ = ["run_study", "claim_study", "chosen_variants", "write_study_outputs", "invalid_study_jobs"]
@@ -44,7 +52,7 @@ def claim_study(out: Path | str, st: Study) -> None:
     recorded = read_study(out)
     if recorded is None:
         return
-    if recorded["name"] != st.name or recorded.get("base", {}).get("digest") != st.base.job.digest():
+    if recorded["name"] != st.name or not st.base.job.accepts(recorded.get("base", {}).get("digest")):  # REP-3b
         raise ConfigError(
             "STU-6",
             f"{out} holds another study ({recorded['name']}, baseline digest {recorded.get('base', {}).get('digest')}; "
@@ -105,6 +113,7 @@ def run_study(
             folder.mkdir(exist_ok=True)
             claim_folder(folder, exp)
             remove_partial(folder)
+            set_aside_stale(folder, exp)  # REP-3b: results of a changed default are kept, not written over
             write_json_atomic(folder / "experiment.json", exp.as_dict())
             folders[v.name] = folder
         write_json_atomic(out / "study.json", st.as_dict())

@@ -8,15 +8,66 @@ from xol.sim.reproduce.experiment import PRESETS, JobConfig, learner_configs
 @pytest.mark.spec("REP-3")
 def test_the_presets_digests_do_not_move():
     assert {name: exp.job.digest() for name, exp in PRESETS.items()} == {
-        # re-pinned when the reproduction took Fig. 2 as written as its state mark (REP-20, RI-15); before:
-        # full a24acd9ccb491e63 (now full-s2.1's), quick 120ef7a98caffbe9, test dff3f1ef19214d35.
-        # Before that, when the learners' `known` (KNOW-1, L-9) changed the default behaviour:
-        # full 7813529d102d9423, quick ae05099b1ff59fe9, test 84df6acc8dbf06af
+        # re-pinned when PARP's level default became "wilson-lower" (L-3, REP-3b); the digests before it,
+        # which REP-3b keeps valid for the other methods' jobs, are pinned in the next test.
+        "full": "43b5b538e3b2cd0b",
+        "full-s2.1": "51677470e490a916",
+        "quick": "816dd50aba7b00c9",
+        "test": "7411dac8a3ebff21",
+    }
+
+
+@pytest.mark.spec("REP-3b")
+def test_the_digests_before_parps_level_changed_are_the_legacy_digests():
+    # The values are the digests this test pinned before the change (git history of this file): a legacy
+    # digest is the digest the code without the change gave, so that those runs' files stay readable.
+    before = {
         "full": "95c36f6bd054b64c",
         "full-s2.1": "a24acd9ccb491e63",
         "quick": "b0f5bd04c6a58e5d",
         "test": "293f6169f49e7b11",
     }
+    for name, exp in PRESETS.items():
+        assert exp.job.legacy_digests() == (before[name],)
+        # the other methods' jobs are the same under both defaults: their old results count ...
+        for method in ("improved_parp", "paps", "q_learning", "random"):
+            assert exp.job.accepts(before[name], method)
+        # ... PARP's are not (its learner changed): they run again
+        assert not exp.job.accepts(before[name], "parp")
+        assert exp.job.accepts(exp.job.digest(), "parp")
+
+
+@pytest.mark.spec("REP-3b")
+def test_a_run_that_states_the_old_value_keeps_parps_old_results_too():
+    # A run stating level="point" configures PARP as the old default did: the old digest (level left out,
+    # neutral at "point") names it, for PARP's jobs as well.  Stating "wilson-lower" was stated before too:
+    # no legacy digest differs from today's, and PARP's old "wilson-lower" results keep today's digest.
+    base = PRESETS["full-s2.1"].job
+    point = base.replace(learner=(("parp", "level", "point"),))
+    assert point.digest() != base.legacy_digests()[0]
+    assert point.legacy_digests("parp") == base.legacy_digests()
+    assert point.accepts("a24acd9ccb491e63", "parp")
+    wilson = base.replace(learner=(("parp", "level", "wilson-lower"),))
+    assert wilson.digest() == base.digest()
+    assert wilson.legacy_digests("parp") == (wilson.digest(),)
+
+
+@pytest.mark.spec("REP-3b")
+def test_the_legacy_table_records_only_fields_that_are_no_longer_at_their_old_default():
+    import dataclasses
+
+    from xol.registry import LEARNERS
+    from xol.sim.reproduce.experiment import LEGACY_DEFAULTS
+
+    for method, key, old in LEGACY_DEFAULTS:
+        f = {f.name: f for f in dataclasses.fields(LEARNERS[method].config)}[key]
+        assert f.default != old and not f.metadata.get("neutral")
+
+
+# Earlier pins: when the reproduction took Fig. 2 as written as its state mark (REP-20, RI-15), before it
+# full a24acd9ccb491e63 (now full-s2.1's), quick 120ef7a98caffbe9, test dff3f1ef19214d35; before that, when
+# the learners' `known` (KNOW-1, L-9) changed the default behaviour, full 7813529d102d9423, quick
+# ae05099b1ff59fe9, test 84df6acc8dbf06af.
 
 
 @pytest.mark.spec("REP-3")

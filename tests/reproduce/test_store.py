@@ -102,3 +102,45 @@ def test_finished_jobs_and_partial_files(tmp_path):
     assert list(finished_jobs(tmp_path, TINY)) == [jobs[0]]
     removed = remove_partial(tmp_path)
     assert len(removed) == 1 and not removed[0].exists()
+
+
+@pytest.mark.spec("REP-3b")
+def test_a_changed_default_keeps_the_other_methods_results_and_sets_parps_aside(tmp_path):
+    # Results written under the digest before PARP's level changed: the PAPS one still counts (its learner is
+    # configured as it was); the PARP one does not (it ran under the point estimate), so a run moves it into
+    # replaced/<time>/jobs/ rather than writing over it, and the PAPS file stays where it is.
+    from xol.sim.reproduce import Experiment
+    from xol.sim.reproduce.store import STALE, check_result, set_aside_stale
+
+    exp = Experiment("legacy", ("paps", "parp"), (), (0,), TINY_JOB)
+    (old,) = TINY_JOB.legacy_digests()
+    paps, parp = (Job(m, None, 0, TINY_JOB) for m in ("paps", "parp"))
+    for job in (paps, parp):
+        write_json_atomic(job_path(tmp_path, job), {**fake_result(job), "digest": old})
+    assert check_result(json.loads(job_path(tmp_path, paps).read_text()), paps) is None
+    assert check_result(json.loads(job_path(tmp_path, parp).read_text()), parp) == STALE
+    assert set(finished_jobs(tmp_path, exp)) == {paps}
+    dest = set_aside_stale(tmp_path, exp)
+    assert dest is not None and dest.parent.name == "replaced"
+    assert [p.name for p in (dest / "jobs").iterdir()] == [job_path(tmp_path, parp).name]
+    assert not job_path(tmp_path, parp).exists() and job_path(tmp_path, paps).exists()
+    assert set_aside_stale(tmp_path, exp) is None  # nothing left to move
+
+
+@pytest.mark.spec("REP-3b")
+def test_packing_a_rerun_keeps_the_packed_result_it_replaces(tmp_path):
+    import gzip
+
+    from xol.sim.reproduce.store import PACK, pack_folder
+
+    job = Job("parp", None, 0, TINY_JOB)
+    (old,) = TINY_JOB.legacy_digests()
+    write_json_atomic(job_path(tmp_path, job), {**fake_result(job), "digest": old})
+    assert pack_folder(tmp_path) == (1, 1)
+    write_json_atomic(job_path(tmp_path, job), fake_result(job))  # the rerun under today's default
+    assert pack_folder(tmp_path) == (1, 1)
+    (kept,) = (tmp_path / "replaced").glob(f"*/{PACK}")
+    lines = [json.loads(x) for x in gzip.open(kept, "rt")]
+    assert [(x["name"], x["result"]["digest"]) for x in lines] == [(job.name, old)]
+    (now,) = [json.loads(x) for x in gzip.open(tmp_path / PACK, "rt")]
+    assert now["result"]["digest"] == TINY_JOB.digest()
