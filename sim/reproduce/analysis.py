@@ -25,6 +25,7 @@ from .stats import Comparison, Proportions, paired
 from .verdicts import BETTER, BY_MARGIN, NO_BETTER, Claim, Part, adjust, combine, judge, verdict_of
 
 __all__ = [
+    "CLAIMED_METHODS",
     "RATES",
     "Rates",
     "collect",
@@ -52,6 +53,9 @@ __all__ = [
     "throughput",
     "memory_table",
 ]
+
+#: The methods the paper's claims C1–C6 read (REP-15): PARP's arm is reported beside them, never judged.
+CLAIMED_METHODS = ("improved_parp", "paps", "q_learning", "random")
 
 #: The rates of each block, by their name in tables and plots, and the outcome counted (REP-6).
 #: "miss" is the paper's miss of pass behaviour (Fig. 9): the ball reached the opponent.

@@ -6,10 +6,13 @@ mark (its baseline, the committed ``full/`` run) and under Fig. 2 as written
 module reads both from the repository's job files and says, per reading,
 which claims hold: the sentences ``make demo``, the README and the docs'
 front page give, computed, never pasted.  A reading still running is judged
-on the seeds whose every arm has finished, and says how many those are.
+on the seeds whose every arm the claims read has finished, and says how
+many those are.
 
 Glossary: a *reading* is a row of the ``marks`` study; a seed is *complete*
-in a row when every (method, γ) arm of the row has its job finished.
+in a row when every (method, γ) arm of the row that the claims read
+(:data:`~xol.sim.reproduce.analysis.CLAIMED_METHODS`: all but PARP's) has its
+job finished.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from .analysis import collect, evaluate_claims
+from .analysis import CLAIMED_METHODS, collect, evaluate_claims
 from .store import finished_jobs
 from .study import Study, borrowed_methods, study, variant_experiment
 from .verdicts import Claim
@@ -42,7 +45,7 @@ class Reading:
     row: str
     #: The reading in words.
     words: str
-    #: The seeds whose every arm has finished.
+    #: The seeds whose every arm the claims read has finished.
     complete: int
     #: The study's seeds.
     seeds: int
@@ -59,10 +62,10 @@ def _complete_results(st: Study, out: Path, row: str) -> tuple[dict, int]:
         base = variant_experiment(st, st.variants[0]).replace(methods=borrowed)
         results.update(finished_jobs(out / "default", base))
     every = variant_experiment(st, v, borrowed=False)
-    arms = set(every.arms())
+    arms = {arm for arm in every.arms() if arm[0] in CLAIMED_METHODS}  # PARP's arm is no claim's (REP-21)
     complete = [s for s in st.base.seeds if {(j.method, j.gamma) for j in results if j.seed == s} >= arms]
     keep = set(complete)
-    return {j: r for j, r in results.items() if j.seed in keep}, len(complete)
+    return {j: r for j, r in results.items() if j.seed in keep and j.method in CLAIMED_METHODS}, len(complete)
 
 
 def reading(row: str, out: Path | str = EXAMPLES / "marks") -> Reading:
@@ -82,6 +85,7 @@ def reading(row: str, out: Path | str = EXAMPLES / "marks") -> Reading:
     if not complete:
         return Reading(row, words, 0, len(st.base.seeds), ())
     exp = variant_experiment(st, st.variant(row), borrowed=False)
+    exp = exp.replace(methods=tuple(m for m in exp.methods if m in CLAIMED_METHODS))
     claims = tuple(evaluate_claims(collect(exp.replace(seeds=tuple(sorted({j.seed for j in results}))), results)))
     return Reading(row, words, complete, len(st.base.seeds), claims)
 

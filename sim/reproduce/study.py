@@ -31,6 +31,7 @@ from typing import Any
 
 from xol.errors import ConfigError
 
+from .analysis import CLAIMED_METHODS
 from .experiment import TIMEOUTS, Experiment, Job, JobConfig, learner_config
 
 __all__ = [
@@ -267,7 +268,7 @@ def study_jobs(st: Study, variants: list[Variant] | None = None) -> list[tuple[V
 
 # --- the studies ------------------------------------------------------------------------
 
-_PAPER_SIDE = ("improved_parp", "paps", "q_learning", "random")
+_PAPER_SIDE = CLAIMED_METHODS  # the claims' methods: PARP is left out of the studies
 
 
 def _sim(name: str, label: str, parameter: str = "", value: float | None = None, **soccer: Any) -> Variant:

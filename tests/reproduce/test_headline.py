@@ -48,6 +48,22 @@ def test_a_reading_counts_only_the_seeds_whose_every_arm_finished(tmp_path):
 
 
 @pytest.mark.spec("REP-21")
+def test_parps_arm_does_not_hold_a_reading_back(tmp_path):
+    # No claim reads PARP (C1-C6 read Improved PARP, PAPS, Q-learning and the random walk): a seed whose PARP job
+    # is missing is complete, and a seed missing any other arm is not.
+    st = study("marks")
+    out = tmp_path / "marks"
+    _fake_marks(out, {0, 1, 2})
+    row = out / "mark-fig2-literal"
+    jobs = variant_experiment(st, st.variant("mark-fig2-literal")).jobs()
+    (parp0,) = [j for j in jobs if j.seed == 0 and j.method == "parp"]
+    (paps1,) = [j for j in jobs if j.seed == 1 and j.method == "paps"]
+    job_path(row, parp0).unlink()
+    job_path(row, paps1).unlink()
+    assert reading("mark-fig2-literal", out).complete == 2  # seeds 0 and 2
+
+
+@pytest.mark.spec("REP-21")
 def test_a_reading_with_no_complete_seed_says_so_and_a_missing_folder_is_named(tmp_path):
     assert sentence(Reading("default", "§2.1's definition", 0, 100, ())) == (
         "Under §2.1's definition: no seed has finished every arm yet (0 of 100)."
