@@ -110,19 +110,25 @@ def _streams(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
     return np.random.default_rng(env), np.random.default_rng(agent)
 
 
-def run_job(arm: str, seed: int, hours: float, config: KeepawayConfig | None = None) -> dict:
+def run_job(
+    arm: str, seed: int, hours: float, config: KeepawayConfig | None = None, *, wrap: Callable | None = None
+) -> dict:
     """Train ``arm`` on ``seed`` for ``hours`` simulated hours; the job's record (KEEP-18).
 
     Episodes are played until their durations add up to ``hours``; the last
     episode is played to its end.  The record has every episode's cycles and
     outcome (``"t"`` taken, ``"o"`` out, as one string), the decisions, the
     CPU seconds, and for an XoL learner the XoL episodes' outcomes.
+    ``wrap``, None unless a diagnostic asks (:mod:`xol.sim.keepaway.diagnose`,
+    KEEP-19), is given the arm's decider and returns the one that plays.
     """
     if arm not in ARMS:
         raise ConfigError("KEEP-18", f"an arm is one of {sorted(ARMS)}", arm)
     cfg = config if config is not None else KeepawayConfig()
     env_rng, agent_rng = _streams(seed)
     decider = ARMS[arm][1](cfg, agent_rng)
+    if wrap is not None:
+        decider = wrap(decider)
     game = Game(cfg)
     limit = round(hours * 3600 / cfg.cycle)
     cycles: list[int] = []
