@@ -321,9 +321,10 @@ def diagnose(
     dict
         ``arm``, ``seed``, ``hours``, ``gamma``, ``mapping``; ``cycles``
         (every episode's, as the job's record); ``bins``, one dict per bin
-        (:func:`_bin_summary`); ``states`` (the visits of the discretised
-        states and the best agreement with the hand-coded policy of one
-        action per state); ``passes`` (how the XoL episodes a pass rule
+        (its counters as shares and means, and its :meth:`Probe.snapshot`);
+        ``states`` (the visits of the discretised states and the best
+        agreement with the hand-coded policy of one action per state);
+        ``passes`` (how the XoL episodes a pass rule
         ended came out).
 
     Raises
