@@ -31,6 +31,7 @@ import numpy as np
 
 from xol.errors import ConfigError, SpecError
 
+from .checks import checks_markdown
 from .config import KeepawayConfig
 from .game import Game
 from .keepers import FixedKeeper, SarsaKeeper, XolKeeper
@@ -315,6 +316,7 @@ def summarise(jobs: dict[str, dict[int, dict]], reference: str = "hand", window:
             "window_by_hour": {h: by_hour[h] for h in marks},
             "window_at_end": end,
             "per_seed_end": [round(float(ms[-1]), 3) for _, ms in curves.values()],
+            "per_seed_first_hour": [round(_at(hs, ms, 1.0), 3) for hs, ms in curves.values()] if top >= 1 else None,
             "mean_duration": overall,
             "taken_share": float(np.mean([r["outcomes"].count("t") / len(r["outcomes"]) for r in records.values()])),
             "reached_reference_at_hours": reached,
@@ -353,6 +355,7 @@ def report_markdown(summary: dict) -> str:
         reached = ", ".join("-" if v is None else f"{v:.2f}" for v in a["reached_reference_at_hours"].values())
         lines.append(f"- {arm}: {reached}")
     lines.append("")
+    lines += checks_markdown(summary)  # KEEP-20
     return "\n".join(lines)
 
 
