@@ -24,8 +24,9 @@ __all__ = ["GENERATOR_NAME", "FORMAT_VERSION", "CORE_GENERATORS", "make_vector",
 #: The ``generator`` name recorded in every vector generated from the reference (VEC-1).
 GENERATOR_NAME = "xol.conformance.generate"
 #: The ``format_version`` written in generated vector files and their vectors (VEC-1, VEC-2); 1.2 added the
-#: state marks' inputs of ``prj`` and ``prj_episode`` (``mark``, ``rational``, ``rewarded``, VEC-14).
-FORMAT_VERSION = "1.2"
+#: state marks' inputs of ``prj`` and ``prj_episode`` (``mark``, ``rational``, ``rewarded``, VEC-14); 1.3 reads
+#: a PARP ``config`` without ``level`` as ``"wilson-lower"`` (PARP-4b, L-3), and every generated one states it.
+FORMAT_VERSION = "1.3"
 #: One seed per family; changing one changes that family's file only.
 SEEDS = {
     "detours": 4101,

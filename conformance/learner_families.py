@@ -56,7 +56,9 @@ COMMON_CLAUSES = ["EPI-3", "SEL-1", "SEL-6", "SEL-7", "AG-2", "AG-4", "AG-5"]
 LEARNER_CLAUSES = {
     "ProfitSharing": ["PSL-1", "PSL-2", "PSL-3", "PS-1", "PS-4", "PS-5"],
     "RPM": ["RPM-1", "RPM-2", "RPM-3", "RAT-2", "RAT-3", "RAT-5"],
-    "PARP": ["PARP-1", "PARP-2", "PARP-3", "PARP-4", "PARP-5", "PRJ-2", "PEN-1", "PEN-2", "RAT-5", "KNOW-1"],
+    # Every generated PARP run states its level, the default "wilson-lower" (PARP-4b; format 1.3); only a
+    # hand-worked vector leaves it out, to test the default itself.
+    "PARP": ["PARP-1", "PARP-2", "PARP-3", "PARP-4", "PARP-4b", "PARP-5", "PRJ-2", "PEN-1", "PEN-2", "RAT-5", "KNOW-1"],
     "PAPS": ["PAPS-1", "PAPS-2", "PAPS-3", "PAPS-4", "PRJE-1", "PRJE-2", "PRJE-3", "PS-5", "RAT-5", "KNOW-1"],
     "ImprovedPARP": [
         "KNOW-1",
@@ -131,7 +133,8 @@ RUNS: dict[str, list[tuple[str, dict, list[str]]]] = {
         ("rpm-selection", {"selection": "rpm"}, ["SEL-4a"]),
         ("known-selected", {"known": "selected"}, ["KNOW-3a"]),
         *FIG2_RUNS["PRJ"],
-        # after the others, so that their seeds stay as they were: the level's variant reading (PARP-4b)
+        # after the others, so that their seeds stay as they were: the level named, as the default is since
+        # format 1.3 (PARP-4b); a variant reading while "point" was the default, kept as runs of their own seeds
         ("level-wilson-lower", {"level": "wilson-lower"}, ["PARP-4b"]),
     ],
     "learner_paps": [

@@ -6,9 +6,11 @@ import json
 
 import pytest
 
+import xol
 from xol import clauses
 from xol.conformance.encoding import canonical_key
 from xol.conformance.learner_families import MARGIN
+from xol.conformance.operations import sample_walk
 from xol.conformance.vectors import SCHEMA_DIR, VECTOR_DIR, is_optional, validator
 from xol.conformance.vectors_cli import main as vectors_main
 from xol.conformance.vectors_cli import stale_files
@@ -102,6 +104,47 @@ def test_learner_vectors_keep_u_away_from_boundaries():
                     assert abs(event["u"] - total) > MARGIN, v["id"]
 
 
+def _parp_steps(vector: dict, **config) -> list[dict]:
+    """The steps the reference PARP takes on ``vector``'s trace, its config updated by ``config``."""
+    x = vector["input"]
+    agent = xol.PARP(x["actions"], xol.PARPConfig(**{**x["config"], **config}))
+    steps = []
+    for event in x["trace"]:
+        if "observation" in event:
+            dist = agent.policy(event["observation"])
+            action = sample_walk(dist, event["u"])
+            agent.take(event["observation"], action)
+            steps.append({"distribution": list(dist.values()), "action": action})
+        else:
+            agent.end_episode(event["outcome"], kind=event["kind"])
+    return steps
+
+
+@pytest.mark.spec("VEC-12", "PARP-4b", "VEC-15")
+def test_parp_runs_state_their_level_but_the_one_of_the_default():
+    """Every PARP run states its ``level`` (format 1.3), but one hand-worked vector, where the two readings part.
+
+    So no run hangs on PARP's default, and the default itself is tested: at
+    step 10 every rule at x is a penalty rule, x0 with k = 3 of n = 4, x1
+    with k = n = 1; the Wilson lower bound, the default (0.3006 against
+    0.2065), takes x1 for sure, ``k/n`` (0.75 against 1.0) x0.
+    """
+    runs = [v for v in _vectors() if v["family"] == "learner_parp" and "output" in v["expected"]]
+    absent = [v for v in runs if "level" not in v["input"]["config"]]
+    assert [v["id"] for v in absent] == ["learner_parp/level-absent-every-rule-penalised"]
+    (default,) = absent
+    assert default["generator"]["name"] == "hand" and default["format_version"] == "1.3"
+    want = default["expected"]["output"]["steps"]
+    assert want[9] == {"distribution": [0.0, 1.0], "action": 1} and want[10]["action"] == 0
+    assert _parp_steps(default, level="point")[9]["distribution"] == [1.0, 0.0]
+    by = {v["id"]: v for v in runs}
+    for level in ("point", "wilson-lower"):
+        twin = by[f"learner_parp/level-{level}-every-rule-penalised"]
+        assert twin["input"]["trace"] == default["input"]["trace"] and twin["input"]["config"]["level"] == level
+    assert by["learner_parp/level-wilson-lower-every-rule-penalised"]["expected"]["output"]["steps"] == want
+    assert by["learner_parp/level-point-every-rule-penalised"]["expected"]["output"]["steps"] != want
+
+
 @pytest.mark.spec("VEC-15")
 def test_hand_written_edge_cases_exist_for_every_core_family():
     hand = {v["family"] for f, v in SUITE.vectors if v["generator"]["name"] == "hand"}
@@ -133,6 +176,12 @@ def test_variants_are_optional_and_the_rest_required():
     optional = {v["id"] for v in _vectors() if is_optional(v)}
     assert "selection/rpm-mode" in optional and "penalty_level/counts-once" in optional
     assert "prj/docstring-trap" not in optional
+    # PARP-4b is a MUST since "wilson-lower" became the default (L-3, format 1.3): its vectors are required.
+    assert clauses.load()["PARP-4b"]["level"] == "MUST"
+    assert {
+        "learner_parp/level-wilson-lower-every-rule-penalised",
+        "learner_parp/level-wilson-lower-mdp-6x2",
+    }.isdisjoint(optional)
 
 
 def test_vector_dir_is_the_shipped_package_data():

@@ -1,7 +1,8 @@
 // The Wilson score interval of PARP's penalty probability
 // (spec/learners.md PARP-7, interpretation L-3).  The policy compares the
-// estimate k/n (PARP-4) by default, or, under level="wilson-lower", the
-// interval's lower bound (PARP-4b); the whole interval is for inspection.
+// interval's lower bound by default (level="wilson-lower", PARP-4b), or,
+// under level="point", the estimate k/n (PARP-4); the whole interval is
+// for inspection.
 //
 // For k successes in n trials at confidence c, with p = k/n and z the
 // standard normal quantile of 1/2 + c/2 (the two-sided interval):

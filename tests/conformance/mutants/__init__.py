@@ -497,6 +497,11 @@ def _default_if_unknown(field: str, names: tuple, default: str) -> Callable[[dic
     return lambda config: {**config, field: default} if field in config and config[field] not in names else config
 
 
+def _level_point_when_absent(config: dict) -> dict:
+    """A config rewrite that reads a PARP config without ``level`` as ``"point"``, the default before L-3 (PARP-4b)."""
+    return {"level": "point", **config}
+
+
 def _drop_unknown_fields(learner: str) -> Callable[[dict], dict]:
     """A config rewrite that drops the fields ``learner`` does not have instead of refusing them (AG-9b)."""
     cls = next(e.cls for e in xol.LEARNERS.values() if e.cls.__name__ == learner)
@@ -1046,17 +1051,23 @@ MUTANTS: list[Mutant] = [
         learner_mutant("ImprovedPARP", _KnownSelectedEpisodeOnly),
         ("learner_improved_parp/known-selected-earlier-episodes",),
     ),
+    # No killers of its own since "wilson-lower" became the default (L-3, format 1.3): 15 PARP vectors catch it.
     Mutant(
         "parp_point_under_wilson_lower",
         'PARP comparing k/n under level="wilson-lower", not the Wilson lower bound',
         learner_mutant("PARP", _ParpPointUnderWilsonLower),
-        ("learner_parp/level-wilson-lower-",),
     ),
     Mutant(
         "parp_level_unchecked",
         'PARP taking a level of no known name for "point"',
         config_mutant("PARP", _default_if_unknown("level", LEVEL_READINGS, "point")),
         ("learner_parp/level-wilson-upper",),
+    ),
+    Mutant(
+        "parp_default_point",
+        'PARP whose default level is still "point": a config without level read as k/n (PARP-4b, L-3)',
+        config_mutant("PARP", _level_point_when_absent),
+        ("learner_parp/level-absent-every-rule-penalised",),
     ),
 ]
 

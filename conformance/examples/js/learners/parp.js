@@ -15,23 +15,23 @@ const { PS_FIELDS, ratioOf, Weights } = require("./weights");
 
 // PARP-4, L-3: the penalty level of a rule with `penalties` of its `trials`
 // recorded consequences ending in a penalty or a current penalty state,
-// read as `reading` says (PARP-4a): under "point" the estimate k/n, under
-// "wilson-lower" the lower bound of the Wilson score interval of k in n at
-// `confidence` (PARP-4b); 0 for an untried rule under both, and 0 exactly
-// when k = 0, so that the rules that are not penalty rules all have level
-// 0 and are chosen first.  This is the one place the level's reading
-// lives.  A double division is correctly rounded, so equal ratios are
-// equal levels, compared exactly.
-function parpLevel(penalties, trials, reading = "point", confidence = 0.95) {
+// read as `reading` says (PARP-4a): under "wilson-lower", the default, the
+// lower bound of the Wilson score interval of k in n at `confidence`
+// (PARP-4b), under "point" the estimate k/n (PARP-4); 0 for an untried
+// rule under both, and 0 exactly when k = 0, so that the rules that are
+// not penalty rules all have level 0 and are chosen first.  This is the
+// one place the level's reading lives.  A double division is correctly
+// rounded, so equal ratios are equal levels, compared exactly.
+function parpLevel(penalties, trials, reading = "wilson-lower", confidence = 0.95) {
   if (reading === "wilson-lower") return wilsonInterval(penalties, trials, confidence)[0];
   return trials === 0 ? 0 : penalties / trials;
 }
 
-// PARP-4a: the reading of the level, "point" (PARP-4, the default) or
-// "wilson-lower" (PARP-4b).
+// PARP-4a: the reading of the level, "wilson-lower" (PARP-4b, the default
+// when the config has no level, L-3) or "point" (PARP-4).
 function checkLevel(value) {
-  if (value !== "point" && value !== "wilson-lower") {
-    throw new SpecError("PARP-4a", `$.config.level: must be "point" or "wilson-lower", not ${show(value)}`);
+  if (value !== "wilson-lower" && value !== "point") {
+    throw new SpecError("PARP-4a", `$.config.level: must be "wilson-lower" or "point", not ${show(value)}`);
   }
   return value;
 }
@@ -46,7 +46,7 @@ class PARP extends Agent {
         selection: ["ps", (x) => checkMode(x, "PARP-3", "$.config.selection")],
         mark: ["s2.1", (x) => checkMark(x, "$.config.mark")], // PRJ-6
         known: ["actions", checkKnown], // KNOW-1, KNOW-3
-        level: ["point", checkLevel], // PARP-4a
+        level: ["wilson-lower", checkLevel], // PARP-4a, PARP-4b: the default
       },
       given,
       "PARP",
