@@ -90,7 +90,7 @@ def test_parp_confidence_outside_the_open_unit_interval_is_a_config_error(bad):
 @pytest.mark.spec("PARP-4a", "AG-9", "AG-9b")
 @pytest.mark.parametrize("bad", ["wilson-upper", "Point", "wilson_lower", "", None, 0.5, ("point",)])
 def test_a_parp_level_other_than_the_two_is_a_config_error(bad):
-    assert xol.PARPConfig().level == "point" and xol.PARPConfig(level="wilson-lower").level == "wilson-lower"
+    assert xol.PARPConfig().level == "wilson-lower" and xol.PARPConfig(level="point").level == "point"
     with pytest.raises(xol.ConfigError, match=r"\[PARP-4a\]") as err:
         xol.PARPConfig(level=bad)
     assert "level" in str(err.value)

@@ -96,8 +96,9 @@ def test_parp_least_penalty_estimate_when_no_candidate():
     # no candidate and b, the lesser level, is taken.
     eps = [([("x", "a")], "penalty"), ([("x", "b")], "penalty")]
     eps += [([("x", "b"), ("y", "a")], "reward")] * 9
-    # known="selected", so that one penalty of y.a makes y, which knows no other rule, a penalty state
-    ag = episodes(xol.PARP(["a", "b"], xol.PARPConfig(known="selected"), seed=0), *eps)
+    # known="selected", so that one penalty of y.a makes y, which knows no other rule, a penalty state;
+    # level="point", the levels k/n (PARP-4): under the default Wilson lower bound b is the lesser too
+    ag = episodes(xol.PARP(["a", "b"], xol.PARPConfig(known="selected", level="point"), seed=0), *eps)
     row_x = ag.rule("x", "a")[0]
     assert ag.penalty_counts(row_x, 1) == (1, 10) and ag.penalty_level(row_x, 1) == 0.1
     assert ag.policy("x") == {"a": 0.0, "b": 1.0}
@@ -128,18 +129,19 @@ EVERY_RULE_PENALISED = (
 
 @pytest.mark.spec("PARP-4", "PARP-4a", "PARP-4b", "PEN-1", "PEN-2", "SEL-5")
 def test_parp_level_point_and_wilson_lower_differ_where_every_rule_is_a_penalty_rule():
-    point = episodes(xol.PARP(["a", "b"], seed=0), *EVERY_RULE_PENALISED)
-    lower = episodes(xol.PARP(["a", "b"], xol.PARPConfig(level="wilson-lower"), seed=0), *EVERY_RULE_PENALISED)
+    point = episodes(xol.PARP(["a", "b"], xol.PARPConfig(level="point"), seed=0), *EVERY_RULE_PENALISED)
+    lower = episodes(xol.PARP(["a", "b"], seed=0), *EVERY_RULE_PENALISED)
     for ag in (point, lower):
         assert ag.judgment() == ({("x", "a"), ("x", "b"), ("y", "a"), ("z", "a"), ("z", "b")}, {"x", "z"})
         assert ag.penalty_counts(*ag.rule("x", "a")) == (3, 4) and ag.penalty_counts(*ag.rule("x", "b")) == (1, 1)
-    # point (the default): 3/4 below 1/1, so x.a
-    assert point.config.level == "point" and point.penalty_level(*point.rule("x", "a")) == 0.75
+    # point: 3/4 below 1/1, so x.a
+    assert point.penalty_level(*point.rule("x", "a")) == 0.75
     assert point.policy("x") == point.policy_spec("x") == {"a": 1.0, "b": 0.0}
-    # wilson-lower: 1/(1 + z²) = 0.2065 for k = n = 1, below 0.3006 for k = 3, n = 4, so x.b, the least tried
+    # wilson-lower (the default, PARP-4b): 1/(1 + z²) = 0.2065 for k = n = 1, below 0.3006 for k = 3, n = 4, so x.b, the least tried
     a, b = lower.penalty_level(*lower.rule("x", "a")), lower.penalty_level(*lower.rule("x", "b"))
     assert math.isclose(b, 1 / (1 + Z95**2), rel_tol=1e-12) and math.isclose(b, 0.20655, abs_tol=1e-5)
     assert math.isclose(a, wilson_lower_textbook(3, 4, 0.95), rel_tol=1e-12) and math.isclose(a, 0.30064, abs_tol=1e-5)
+    assert lower.config.level == "wilson-lower"
     assert lower.policy("x") == lower.policy_spec("x") == {"a": 0.0, "b": 1.0}
     # x.b penalised again: k = n = 2, 1/(1 + z²/2) = 0.3424, now above x.a's 0.3006
     episodes(lower, ([("x", "b")], "penalty"))
@@ -151,13 +153,14 @@ def test_parp_level_point_and_wilson_lower_differ_where_every_rule_is_a_penalty_
     assert w.penalty_level(*w.rule("w", "b")) == 0.0
 
 
-@pytest.mark.spec("PARP-4a", "REP-3a")
-def test_parp_level_is_neutral_at_its_default():
+@pytest.mark.spec("PARP-4a", "PARP-4b", "REP-3b")
+def test_parp_level_is_stated_at_every_value_since_its_default_changed():
+    # Neutral (left out) while "point" was the default; since the default changed, "point" is no longer the
+    # behaviour of the code without the field, so every value is stated (digests, vectors).
     from xol.agent import stated_fields
 
-    for config in (xol.PARPConfig(), xol.PARPConfig(level="point")):
-        assert "level" not in stated_fields(config)
-    assert stated_fields(xol.PARPConfig(level="wilson-lower"))["level"] == "wilson-lower"
+    assert stated_fields(xol.PARPConfig())["level"] == "wilson-lower"
+    assert stated_fields(xol.PARPConfig(level="point"))["level"] == "point"
 
 
 @pytest.mark.spec("PARP-7")

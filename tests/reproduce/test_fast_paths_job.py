@@ -66,13 +66,17 @@ def test_the_first_block_of_a_committed_example_job_is_reproduced(name):
     assert run_job(job)["blocks"][0] == committed["blocks"][0]
 
 
-@pytest.mark.spec("REP-1", "REP-3a")
+@pytest.mark.spec("REP-1", "REP-3a", "REP-3b")
 @pytest.mark.parametrize(
     "name", ["paps-s0000.json", "improved_parp-g1-s0000.json", "q_learning-s0001.json", "random-s0002.json"]
 )
 def test_a_whole_committed_example_job_is_rerun_to_the_same_bytes(name):
     # The refactorings (registry, agent split, one trial loop, fast simulator) change no result: the
     # committed job file is reproduced field for field, timing aside (issue 12's "behaviour must not change").
+    # Its digest is the one before PARP's level default changed (REP-3b): still this job's, as the rerun shows.
     committed = stored_results(EXAMPLE)[name.removesuffix(".json")]
     job = Job(committed["method"], committed["gamma"], committed["seed"], JobConfig.from_dict(committed["config"]))
-    assert _bytes(run_job(job)) == _bytes(committed)
+    rerun = run_job(job)
+    assert rerun["digest"] == job.config.digest() != committed["digest"]
+    assert job.config.accepts(committed["digest"], job.method)
+    assert _bytes({**rerun, "digest": None}) == _bytes({**committed, "digest": None})

@@ -22,9 +22,10 @@ def test_every_preset_but_full_s2_1_gives_the_three_learners_fig2_literal():
     for name, exp in PRESETS.items():
         want = "s2.1" if name == "full-s2.1" else "fig2-literal"
         assert marks_of(exp.job) == dict.fromkeys(MARKED_METHODS, want), name
-    # §2.1's mark is given as no option, so the full run under it keeps the digest it was made under (REP-3a)
+    # §2.1's mark is given as no option, so the full run under it keeps the digest it was made under (REP-3a),
+    # a legacy digest since PARP's level default changed (REP-3b)
     assert PRESETS["full-s2.1"].job.learner == () and marked("s2.1") == ()
-    assert PRESETS["full-s2.1"].job.digest() == "a24acd9ccb491e63"
+    assert PRESETS["full-s2.1"].job.legacy_digests() == ("a24acd9ccb491e63",)
 
 
 @pytest.mark.spec("REP-20", "REP-8")
@@ -73,7 +74,7 @@ def test_the_marks_study_is_the_full_run_beside_the_full_preset():
 @pytest.mark.spec("STU-7", "REP-20")
 def test_the_sensitivity_study_has_a_twin_under_fig2_literal_and_keeps_its_digest():
     s21, literal = study("sensitivity"), study("sensitivity-fig2-literal")
-    assert s21.base.job.digest() == "5ef5e2624399edec"  # the committed study's, unchanged
+    assert s21.base.job.legacy_digests() == ("5ef5e2624399edec",)  # the committed study's, still its (REP-3b)
     assert s21.names() == literal.names()
     assert marks_of(s21.base.job, s21.base.methods) == {"improved_parp": "s2.1", "paps": "s2.1"}
     assert marks_of(literal.base.job, literal.base.methods) == {"improved_parp": "fig2-literal", "paps": "fig2-literal"}

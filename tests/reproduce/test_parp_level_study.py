@@ -16,8 +16,11 @@ def test_the_baseline_is_the_full_presets_parp_arm_and_the_row_changes_only_the_
     assert st.claims == "levels"
     assert base.methods == row.methods == ("parp",)
     assert base.seeds == tuple(range(20))
-    # the same digest as the full preset: the marks study's literal row serves as the baseline's job files
-    assert base.job.digest() == PRESETS["full"].job.digest()
+    # the baseline states the point estimate, the default when the study ran: its results keep the digest of
+    # the full preset's PARP arm then (REP-3b); the row is the full preset's PARP arm now
+    assert dict(((m, k), v) for m, k, v in base.job.learner)[("parp", "level")] == "point"
+    assert base.job.legacy_digests("parp") == PRESETS["full"].job.legacy_digests()
+    assert row.job.digest() == PRESETS["full"].job.digest()
     assert dict(((m, k), v) for m, k, v in row.job.learner)[("parp", "level")] == "wilson-lower"
     assert row.job.replace(learner=base.job.learner).digest() == base.job.digest()  # nothing else differs
 

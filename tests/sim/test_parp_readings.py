@@ -35,7 +35,7 @@ programs = st.lists(
 @settings(max_examples=100, deadline=None)
 @given(programs)
 def test_the_point_reading_with_the_section_2_1_mark_is_the_reference_parp(program):
-    ref, exp = xol.PARP(ACTS, seed=0), pr.learner("PARP/point/s2.1", ACTS, 0)
+    ref, exp = xol.PARP(ACTS, xol.PARPConfig(level="point"), seed=0), pr.learner("PARP/point/s2.1", ACTS, 0)
     for episode, outcome in program:
         for ag in (ref, exp):
             for s, a in episode:
