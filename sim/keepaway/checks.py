@@ -49,8 +49,9 @@ class Check:
     says: str
     #: The estimate (seconds, or a ratio).
     estimate: float
-    #: The interval's ends.
+    #: The interval's lower end (nan with too few seeds).
     low: float
+    #: The interval's upper end (nan with too few seeds).
     high: float
     #: ``"holds"``, ``"fails"`` or ``"undecided"``.
     verdict: str

@@ -142,7 +142,9 @@ class Probe:
         self.agent = agent
         self.bin_hours = check_positive(bin_hours, "KEEP-19", "bin_hours")
         self.n_actions = agent.n_actions
+        #: The learner's penalty kinds, most important first (``(None,)``: the paper's one kind, KIND-1).
         self.kinds: tuple = agent.kinds if agent.kinds is not None else (None,)
+        #: The cut of each kind (GAM-1), in the order of :attr:`kinds`.
         self.gammas: tuple[float, ...] = agent.gammas if agent.kinds is not None else (agent.gamma,)
         self.bins: list[dict] = []
         self.hand_action: int | None = None
