@@ -137,22 +137,43 @@ STALE = (
 )
 
 
-def current_digest(exp: dict) -> str | None:
-    """The digest this code makes for the settings of ``exp`` (an ``experiment.json``), or None if unknown."""
+#: Said of a committed run whose digest is a legacy one (REP-3b): the methods whose default changed since rerun.
+LEGACY = (
+    "- **made before a learner's default changed** (REP-3b): its digest, `{then}`, is the one this code made "
+    "for these settings before {changes}; the jobs of every other method count as they are, and those of "
+    "{methods} run again when the run is resumed (their old results kept under `replaced/`)."
+)
+
+
+def current_job(exp: dict):
+    """The job configuration of ``exp`` (an ``experiment.json``) as this code reads it, or None if unknown."""
     try:
         from xol.sim.reproduce.experiment import Experiment
     except ImportError:  # the simulator extra is not installed: nothing to compare
         return None
     try:
-        return Experiment.from_dict(exp).job.digest()
+        return Experiment.from_dict(exp).job
     except Exception:  # an old or foreign format: say nothing rather than guess
         return None
 
 
 def stale_lines(exp: dict) -> list[str]:
-    """:data:`STALE`, as a one-item list, if ``exp``'s digest is not the one this code makes; else nothing."""
-    now = current_digest(exp)
-    return [STALE.format(now=now)] if now is not None and now != exp.get("digest") else []
+    """One line if ``exp``'s digest is not the one this code makes: :data:`LEGACY` or :data:`STALE`; else nothing."""
+    job = current_job(exp)
+    then = exp.get("digest")
+    if job is None or then == job.digest():
+        return []
+    if job.accepts(then):
+        from xol.sim.reproduce.experiment import LEGACY_DEFAULTS
+
+        stated = {(m, k) for m, k, _ in job.learner}
+        changed = [(m, k, old) for m, k, old in LEGACY_DEFAULTS if (m, k) not in stated]
+        methods = sorted({m for m, _, _ in changed} & set(exp.get("methods", ())))
+        if not methods:
+            return []  # no method of this run changed: every job counts
+        changes = ", ".join(f"{m}'s `{k}` (then `{old!r}`)" for m, k, old in changed)
+        return [LEGACY.format(then=then, changes=changes, methods=", ".join(methods))]
+    return [STALE.format(now=job.digest())]
 
 
 def runs(root: Path = EXAMPLES) -> list[Run]:

@@ -315,7 +315,7 @@ class JobConfig:
         fields above; a field added later with a neutral default is left
         out while it holds it (REP-3a, :func:`digest_fields`).
         """
-        return _digest(self, tuple(METHODS.items()))
+        return _digest(self, tuple(METHODS.items()), (), _types(self))
 
     def legacy_digests(self, method: str | None = None) -> tuple[str, ...]:
         """The digests this configuration had before each change of :data:`LEGACY_DEFAULTS` (REP-3b).
@@ -331,7 +331,7 @@ class JobConfig:
             since = LEGACY_DEFAULTS[i:]
             if method is not None and any(m == method and (m, k) not in stated for m, k, _ in since):
                 continue
-            out.append(_digest(self, tuple(METHODS.items()), since))
+            out.append(_digest(self, tuple(METHODS.items()), since, _types(self)))
         return tuple(out)
 
     def accepts(self, digest: Any, method: str | None = None) -> bool:
@@ -424,8 +424,13 @@ def _learner_overrides(value: Any) -> tuple:
     return tuple(out)
 
 
+def _types(cfg: JobConfig) -> tuple:
+    """The types of the options' values: part of the cache key, since ``1 == 1.0`` hashes alike but digests not."""
+    return tuple(type(v).__name__ for *_, v in cfg.learner) + tuple(type(v).__name__ for _, v in cfg.soccer)
+
+
 @functools.lru_cache(maxsize=256)
-def _digest(cfg: JobConfig, methods: tuple, legacy: tuple = ()) -> str:  # methods: a learner registered later
+def _digest(cfg: JobConfig, methods: tuple, legacy: tuple, types: tuple) -> str:  # methods: a learner registered later
     text = json.dumps(cfg._payload(legacy), sort_keys=True, separators=(",", ":"), default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

@@ -358,7 +358,7 @@ def pack_folder(out: Path | str, *, lock: bool = True) -> tuple[int, int]:
     loose: list[Path] = []
     replaced: dict[str, Any] = {}
     jobs = out / "jobs"
-    if jobs.is_symlink():  # another folder's job files (a study's borrowed baseline): never moved from here
+    if jobs.is_symlink() or (out / PACK).is_symlink():  # a borrowed folder's files: never moved or replaced here
         return len(results), 0
     for path in sorted(jobs.glob("*.json")) if jobs.is_dir() else []:
         try:
@@ -366,8 +366,12 @@ def pack_folder(out: Path | str, *, lock: bool = True) -> tuple[int, int]:
         except (OSError, ValueError, RecursionError):
             continue
         old = results.get(path.stem)
-        if isinstance(old, dict) and isinstance(data, dict) and old.get("digest") != data.get("digest"):
-            replaced[path.stem] = old  # another configuration's result: kept (REP-3b), never dropped
+        if (
+            isinstance(old, dict)
+            and old != data
+            and not (isinstance(data, dict) and old.get("digest") == data.get("digest"))
+        ):
+            replaced[path.stem] = old  # another configuration's result (or a non-result): kept (REP-3b), never dropped
         results[path.stem] = data
         loose.append(path)
     if not loose:
@@ -532,7 +536,7 @@ def set_aside(out: Path | str) -> Path | None:
     ``jobs/`` move as they are.
     """
     out = Path(out)
-    names = ["experiment.json", "run.json", "summary.csv", "blocks.csv", "report.md", "jobs", "figures"]
+    names = ["experiment.json", "run.json", "summary.csv", "blocks.csv", "report.md", "jobs", PACK, "figures"]
     present = [n for n in names if (out / n).exists()]
     if not present:
         return None
@@ -560,12 +564,12 @@ def set_aside_stale(out: Path | str, exp: Experiment) -> Path | None:
     default changed, :data:`~xol.sim.reproduce.experiment.LEGACY_DEFAULTS`);
     their jobs run again, and the old files are kept, not written over.  A
     packed one stays in the pack until :func:`pack_folder` replaces it, which
-    keeps it the same way.  A borrowed ``jobs/`` (a symlink) is left alone.
+    keeps it the same way.  Through a symlinked ``jobs/`` (REP-10b) they go
+    to the ``replaced/`` beside the folder it points to, which holds them.
     Returns the folder they went to, or None if there were none.
     """
     out = Path(out)
-    if (out / "jobs").is_symlink():
-        return None
+    home = (out / "jobs").resolve().parent  # a symlinked jobs/ (REP-10b): the files live where it points
     stale = []
     for job in exp.jobs():
         path = job_path(out, job)
@@ -575,7 +579,7 @@ def set_aside_stale(out: Path | str, exp: Experiment) -> Path | None:
                 stale.append(path)
     if not stale:
         return None
-    dest = _replaced_folder(out) / "jobs"
+    dest = _replaced_folder(home) / "jobs"
     dest.mkdir()
     for path in stale:
         shutil.move(str(path), str(dest / path.name))
@@ -598,7 +602,7 @@ def claim_folder(out: Path | str, exp: Experiment, *, new: bool = False) -> Path
     recorded = read_experiment(out)
     if recorded is None:
         return None
-    if recorded.job == exp.job:
+    if recorded.job == exp.job or _pins_legacy(recorded.job, exp.job):
         check_digest(out, exp)
         return None
     raise ConfigError(
@@ -608,6 +612,23 @@ def claim_folder(out: Path | str, exp: Experiment, *, new: bool = False) -> Path
         "aside and start this one",
         None,
         has_value=False,
+    )
+
+
+def _pins_legacy(recorded: Any, asked: Any) -> bool:
+    """Whether ``asked`` is ``recorded`` with some fields stated at their legacy old default (REP-3b).
+
+    A study that pins a changed default's old value (``parp-level``) asks
+    for the configuration its folder was made under, stated explicitly.
+    """
+    from .experiment import LEGACY_DEFAULTS
+
+    extra = set(asked.learner) - set(recorded.learner)
+    return (
+        bool(extra)
+        and extra <= set(LEGACY_DEFAULTS)
+        and set(recorded.learner) <= set(asked.learner)
+        and recorded.replace(learner=asked.learner) == asked
     )
 
 
