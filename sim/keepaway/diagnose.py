@@ -346,7 +346,7 @@ def diagnose(
         if gamma is not None:
             decider.agent.set_gamma(gamma)
         probe = Probe(decider.agent, decider.discretise.n_observations, bin_hours)
-        decider.agent = probe  # the keeper calls act and end_episode only
+        decider.agent = probe  # type: ignore[assignment]  # duck-typed: the keeper calls act and end_episode only
         probes.append(probe)
         mappings.append(decider.mapping)
         return _Tap(decider, probe, hand_coded_for(cfg.n_keepers, cfg.n_takers))

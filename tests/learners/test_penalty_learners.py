@@ -137,7 +137,8 @@ def test_parp_level_point_and_wilson_lower_differ_where_every_rule_is_a_penalty_
     # point: 3/4 below 1/1, so x.a
     assert point.penalty_level(*point.rule("x", "a")) == 0.75
     assert point.policy("x") == point.policy_spec("x") == {"a": 1.0, "b": 0.0}
-    # wilson-lower (the default, PARP-4b): 1/(1 + z²) = 0.2065 for k = n = 1, below 0.3006 for k = 3, n = 4, so x.b, the least tried
+    # wilson-lower (the default, PARP-4b): 1/(1 + z²) = 0.2065 for k = n = 1, below 0.3006 for k = 3, n = 4,
+    # so x.b, the least tried
     a, b = lower.penalty_level(*lower.rule("x", "a")), lower.penalty_level(*lower.rule("x", "b"))
     assert math.isclose(b, 1 / (1 + Z95**2), rel_tol=1e-12) and math.isclose(b, 0.20655, abs_tol=1e-5)
     assert math.isclose(a, wilson_lower_textbook(3, 4, 0.95), rel_tol=1e-12) and math.isclose(a, 0.30064, abs_tol=1e-5)
