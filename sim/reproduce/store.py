@@ -218,7 +218,7 @@ def check_result(data: Any, job: Job) -> str | None:
 PACK = "jobs.jsonl.gz"
 
 #: :func:`check_result`'s reason for a result of another job configuration (REP-3, REP-3b).
-STALE = "another configuration's result (digest)"
+STALE = "another configuration's result (digest): a run does it again, the old file kept under replaced/ (REP-3b)"
 
 #: ``{pack path: ((mtime_ns, size), {name: result or the reason it is unreadable})}``: a pack is read once.
 _PACKS: dict[str, tuple[tuple[int, int], dict[str, Any]]] = {}
