@@ -164,10 +164,9 @@ def stale_lines(exp: dict) -> list[str]:
     if job is None or then == job.digest():
         return []
     if job.accepts(then):
-        from xol.sim.reproduce.experiment import LEGACY_DEFAULTS
+        from xol.sim.reproduce.experiment import LEGACY_DEFAULTS, unstated
 
-        stated = {(m, k) for m, k, _ in job.learner}
-        changed = [(m, k, old) for m, k, old in LEGACY_DEFAULTS if (m, k) not in stated]
+        changed = unstated(LEGACY_DEFAULTS, job.learner)
         methods = sorted({m for m, _, _ in changed} & set(exp.get("methods", ())))
         if not methods:
             return []  # no method of this run changed: every job counts

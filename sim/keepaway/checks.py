@@ -91,13 +91,11 @@ def _about(says: str, a: list[float], b: list[float], margin: float = MARGIN_SEC
 
 def _ratio_at_least(says: str, ratios: list[float], bound: float) -> Check:
     """The mean of ``ratios`` at least ``bound``: the 95 % t interval above it; below it: fails."""
-    from scipy import stats
+    from .experiment import _interval  # the report's t interval (KEEP-18); imported here: experiment imports us
 
-    x = np.asarray(ratios, dtype=float)
-    est = float(x.mean())
-    if len(x) < 2 or x.std() == 0:
+    est, half = _interval(ratios)
+    if math.isnan(half) or half == 0:
         return Check(says, est, math.nan, math.nan, "undecided")
-    half = float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
     lo, hi = est - half, est + half
     verdict = "holds" if lo >= bound else "fails" if hi < bound else "undecided"
     return Check(says, est, lo, hi, verdict)

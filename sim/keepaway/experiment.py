@@ -343,19 +343,21 @@ def report_markdown(summary: dict) -> str:
     if summary["reference_seconds"] is not None:
         lines += [f"Reference ({summary['reference']}): {summary['reference_seconds']:.2f} s per episode.", ""]
     marks = sorted({h for a in summary["arms"].values() for h in a["window_by_hour"]})
+
+    def cells(a: dict, hours: list) -> list[str]:
+        return [_fmt(a["window_by_hour"][h]) if h in a["window_by_hour"] else "" for h in hours]
+
     glance = [h for h in (1, 3, 10, 20, 30) if h in marks]
     if len(marks) > 10 and glance:  # a long run: the hours that tell the curve's shape first, every hour below
         lines += ["At a glance (s per episode, the window at these hours):", ""]
         lines += ["| arm | " + " | ".join(f"{h} h" for h in glance) + " | end |", "|" + "---|" * (len(glance) + 2)]
         for arm, a in summary["arms"].items():
-            cells = [_fmt(a["window_by_hour"][h]) if h in a["window_by_hour"] else "" for h in glance]
-            lines.append(f"| {arm} | " + " | ".join(cells) + f" | {_fmt(a['window_at_end'])} |")
+            lines.append(f"| {arm} | " + " | ".join(cells(a, glance)) + f" | {_fmt(a['window_at_end'])} |")
         lines += ["", "Every whole hour:", ""]
     head = ["arm", "seeds", "hours"] + [f"{h} h" for h in marks] + ["end", "whole run", "CPU s"]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for arm, a in summary["arms"].items():
-        cells = [_fmt(a["window_by_hour"][h]) if h in a["window_by_hour"] else "" for h in marks]
-        row = [arm, str(len(a["seeds"])), f"{a['hours']:g}", *cells]
+        row = [arm, str(len(a["seeds"])), f"{a['hours']:g}", *cells(a, marks)]
         row += [_fmt(a["window_at_end"]), _fmt(a["mean_duration"]), f"{a['cpu_seconds']:.0f}"]
         lines.append("| " + " | ".join(row) + " |")
     lines += ["", "Simulated hours at which the window first reached the reference (per seed; - never):", ""]

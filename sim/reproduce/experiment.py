@@ -49,6 +49,7 @@ __all__ = [
     "departures",
     "JOB_FORMAT",
     "LEGACY_DEFAULTS",
+    "unstated",
     "TIMEOUTS",
     "learner_options",
     "schedule_from_spec",
@@ -102,6 +103,19 @@ def takes_gamma(method: str) -> bool:
     return LEARNERS[method].takes_gamma
 
 
+def unstated(legacy: tuple, overrides: tuple) -> tuple:
+    """The entries of ``legacy`` (:data:`LEGACY_DEFAULTS`) whose field ``overrides`` do not state (REP-3b).
+
+    These are the changed defaults a configuration takes: under an old
+    digest its learner took their old values.
+
+    >>> unstated((("parp", "level", "point"),), (("parp", "level", "point"),))
+    ()
+    """
+    stated = {(m, k) for m, k, _ in overrides}
+    return tuple((m, k, old) for m, k, old in legacy if (m, k) not in stated)
+
+
 def learner_configs(overrides: tuple = (), legacy: tuple = ()) -> dict:
     """The configuration of every method's learner, as plain data (part of the digest, REP-3).
 
@@ -112,8 +126,7 @@ def learner_configs(overrides: tuple = (), legacy: tuple = ()) -> dict:
     old default where ``overrides`` do not state it, and is left out while
     it holds it, as the digests before the change had it (REP-3b).
     """
-    stated = {(m, k) for m, k, _ in overrides}
-    reverted = tuple((m, k, old) for m, k, old in legacy if (m, k) not in stated)
+    reverted = unstated(legacy, overrides)
     out = {}
     for m in METHODS:
         fields = digest_fields(learner_config(m, None, overrides + reverted))
@@ -325,11 +338,10 @@ class JobConfig:
         one of its defaults that this configuration does not state.  Without, all of them (a folder's
         record, whose jobs are then checked one by one).
         """
-        stated = {(m, k) for m, k, _ in self.learner}
         out = []
         for i in range(len(LEGACY_DEFAULTS)):
             since = LEGACY_DEFAULTS[i:]
-            if method is not None and any(m == method and (m, k) not in stated for m, k, _ in since):
+            if method is not None and any(m == method for m, _, _ in unstated(since, self.learner)):
                 continue
             out.append(_digest(self, tuple(METHODS.items()), since, _types(self)))
         return tuple(out)
